@@ -1,0 +1,67 @@
+cmake_minimum_required(VERSION 3.25)
+project(lspbd VERSION 0.1.0 DESCRIPTION "Programming by demonstration with LS-SVM" LANGUAGES CXX)
+
+option(LSPBD_BUILD_APPS "Build the lspbd command-line tool" ON)
+option(LSPBD_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
+option(LSPBD_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
+# Portable by default: x86-64-v3 (AVX2, FMA) runs on this project's machines and under their valgrind,
+# which lacks AVX-512 (so not -march=native). Override with -DLSPBD_ARCH_FLAGS=... (empty for none).
+set(LSPBD_ARCH_FLAGS "-march=x86-64-v3" CACHE STRING "Architecture flags for lspbd's own targets")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG" CACHE STRING "" FORCE)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+include(GNUInstallDirs)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+
+add_library(lspbd
+  src/demonstrations.cpp
+  src/io.cpp
+  src/kernel.cpp
+  src/lasa_mat.cpp
+  src/lssvm.cpp
+  src/model_file.cpp
+  src/detail/json.cpp
+)
+add_library(lspbd::lspbd ALIAS lspbd)
+target_compile_features(lspbd PUBLIC cxx_std_20)
+target_include_directories(lspbd
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(lspbd PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE PkgConfig::MATIO)
+# Eigen assumes this alignment of its heap blocks; the library is built with AVX (32 bytes), so a consumer
+# built without it must agree, or a matrix allocated there and used here would be misaligned.
+target_compile_definitions(lspbd PUBLIC EIGEN_MAX_ALIGN_BYTES=32)
+# -Wno-restrict: g++ 12 false positive on std::string concatenation at -O3 (GCC bug 105329).
+target_compile_options(lspbd PRIVATE ${LSPBD_ARCH_FLAGS} -Wall -Wextra -Wpedantic -Wno-restrict)
+set_target_properties(lspbd PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+if(LSPBD_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+if(LSPBD_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(LSPBD_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+# Package: find_package(lspbd) gives lspbd::lspbd.
+include(CMakePackageConfigHelpers)
+install(TARGETS lspbd EXPORT lspbdTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/lspbd DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT lspbdTargets NAMESPACE lspbd:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lspbd)
+configure_package_config_file(cmake/lspbdConfig.cmake.in ${PROJECT_BINARY_DIR}/lspbdConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lspbd)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/lspbdConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/lspbdConfig.cmake ${PROJECT_BINARY_DIR}/lspbdConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lspbd)

@@ -1,0 +1,66 @@
+// lspbd command-line tool. Exit codes: 0 ok, 2 usage, 3 bad input, 1 internal error.
+#include <charconv>
+#include <cmath>
+#include <iostream>
+
+#include "commands.hpp"
+#include "lspbd/error.hpp"
+
+namespace lspbd::cli {
+
+std::vector<double> parse_numbers(const std::string& text, const std::string& option) {
+  std::vector<double> out;
+  for (const auto& field : split_names(text)) {
+    double v = 0;
+    const char* b = field.data();
+    const char* e = b + field.size();
+    if (b != e && *b == '+') ++b;
+    const auto r = std::from_chars(b, e, v);
+    if (field.empty() || r.ec != std::errc() || r.ptr != e || !std::isfinite(v))
+      throw InvalidArgument(option + ": '" + field + "' is not a finite number (expected a,b,c...)");
+    out.push_back(v);
+  }
+  return out;
+}
+
+std::vector<std::string> split_names(const std::string& text) {
+  std::vector<std::string> out;
+  size_t start = 0;
+  while (true) {
+    const size_t comma = text.find(',', start);
+    std::string f = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const auto b = f.find_first_not_of(" \t"), e = f.find_last_not_of(" \t");
+    out.push_back(b == std::string::npos ? std::string() : f.substr(b, e - b + 1));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+}  // namespace lspbd::cli
+
+int main(int argc, char** argv) {
+  CLI::App app{"lspbd: teach a robot arm a task from a few demonstrations (LS-SVM programming by demonstration)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "lspbd 0.1.0");
+  lspbd::cli::add_lssvm_commands(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  } catch (const lspbd::Error& e) {
+    std::cerr << "lspbd: error: " << e.what() << "\n";
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "lspbd: internal error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

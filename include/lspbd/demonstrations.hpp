@@ -1,0 +1,53 @@
+#pragma once
+// Kinesthetic demonstrations: L trajectories, each with sample times and n-D positions, optionally with
+// recorded velocities and accelerations (as in the LASA files). Derivatives follow the paper (text under
+// eq. 6): backward differences xdot_i = (x_i - x_{i-1}) / (t_i - t_{i-1}), and the same again for xddot.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace lspbd {
+
+//! One demonstrated trajectory. Rows are samples.
+struct Demonstration {
+  int id = 0;             //!< the demo's id in its source file
+  Eigen::VectorXd t;      //!< N sample times, s, strictly increasing
+  Eigen::MatrixXd x;      //!< N x d positions, user units
+  Eigen::MatrixXd xdot;   //!< N x d recorded velocities, or empty (then differenced)
+  Eigen::MatrixXd xddot;  //!< N x d recorded accelerations, or empty (then differenced)
+
+  [[nodiscard]] Eigen::Index samples() const noexcept { return t.size(); }
+};
+
+//! A set of demonstrations of one task, all in the same coordinates.
+struct Demonstrations {
+  std::vector<std::string> names;  //!< d position column names
+  std::vector<Demonstration> demos;
+
+  [[nodiscard]] Eigen::Index dim() const noexcept { return static_cast<Eigen::Index>(names.size()); }
+  //! Mean over all demos of (t_last - t_first) / (N - 1), s.
+  [[nodiscard]] double mean_sampling_period() const;
+  //! Longest demo duration, s.
+  [[nodiscard]] double longest_duration() const;
+  //! Mean of the demos' last positions (the default goal).
+  [[nodiscard]] Eigen::VectorXd mean_final_position() const;
+  //! Throws InvalidArgument naming the demo and sample when the set is not usable
+  //! (no demos, < 3 samples, sizes, non-finite values, t not strictly increasing).
+  void validate() const;
+};
+
+//! Aligned kinematic samples of one demonstration after differencing: row k holds t, x, xdot, xddot of
+//! the same sample. Columns of derivatives beyond the requested order are empty.
+struct Kinematics {
+  Eigen::VectorXd t;
+  Eigen::MatrixXd x;
+  Eigen::MatrixXd xdot;
+  Eigen::MatrixXd xddot;
+};
+
+//! Samples of `demo` with derivatives up to `order` (0, 1 or 2), then every `stride`-th sample kept.
+//! Backward differences leave the first `order` samples without a value: they are dropped. Recorded
+//! derivatives are used as they are, and then no sample is dropped.
+[[nodiscard]] Kinematics differentiate(const Demonstration& demo, int order, int stride = 1);
+
+}  // namespace lspbd

@@ -1,0 +1,83 @@
+#pragma once
+// LS-SVM regression (paper eq. 3-6): f(x) = sum_i alpha_i k(x_i, x) + b, with the Gaussian kernel of
+// eq. 6 and the dual solution with bias of eq. 5. Multi-output: one Cholesky factorisation of K + I/C
+// serves every output column (identical to fitting each output on its own).
+#include <Eigen/Core>
+#include <vector>
+
+#include "lspbd/kernel.hpp"
+
+namespace lspbd {
+
+//! Hyperparameters of an LS-SVM.
+struct LssvmParams {
+  double sigma = 1.0;  //!< Gaussian kernel width (eq. 6), in input units; > 0
+  double C = 1.0;      //!< penalty of the training errors (eq. 3); > 0
+};
+
+//! What a fit saw, for diagnostics.
+struct LssvmFitInfo {
+  double rcond = 0.0;  //!< reciprocal condition number estimate of K + I/C (1 = perfect, ~1e-16 = singular)
+};
+
+//! A trained LS-SVM regressor. Immutable after fit; every const member is thread-safe.
+class Lssvm {
+ public:
+  Lssvm() = default;
+
+  //! Fits to the rows of X (N x d inputs) and Y (N x m outputs). Throws InvalidArgument on bad
+  //! parameters or data, NumericalError when K + I/C cannot be factorised.
+  [[nodiscard]] static Lssvm fit(const Eigen::Ref<const Eigen::MatrixXd>& X,
+                                 const Eigen::Ref<const Eigen::MatrixXd>& Y, const LssvmParams& params);
+
+  //! Builds a model from its parts (as read from a file). Validates sizes and values.
+  [[nodiscard]] static Lssvm from_parts(const LssvmParams& params, Eigen::MatrixXd support,
+                                        Eigen::MatrixXd alpha, Eigen::VectorXd bias);
+
+  //! f(x) for one input x (size input_dim()) into out (size output_dim()). Allocates nothing and
+  //! throws nothing: the real-time path. Sizes are the caller's responsibility (asserted in debug).
+  void predict(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> out) const noexcept;
+
+  //! f at every row of X (M x d); returns M x m. Throws InvalidArgument on a size mismatch.
+  [[nodiscard]] Eigen::MatrixXd predict(const Eigen::Ref<const Eigen::MatrixXd>& X) const;
+
+  [[nodiscard]] Eigen::Index input_dim() const noexcept { return support_.rows(); }
+  [[nodiscard]] Eigen::Index output_dim() const noexcept { return alpha_t_.rows(); }
+  [[nodiscard]] Eigen::Index size() const noexcept { return support_.cols(); }  //!< N, training samples
+  [[nodiscard]] bool empty() const noexcept { return support_.cols() == 0; }
+  [[nodiscard]] const LssvmParams& params() const noexcept { return params_; }
+  [[nodiscard]] const LssvmFitInfo& fit_info() const noexcept { return info_; }
+
+  //! Training inputs, N x d (one row a sample).
+  [[nodiscard]] Eigen::MatrixXd support() const { return support_.transpose(); }
+  //! Dual coefficients, N x m (eq. 5).
+  [[nodiscard]] Eigen::MatrixXd alpha() const { return alpha_t_.transpose(); }
+  //! Bias per output, m (eq. 5).
+  [[nodiscard]] const Eigen::VectorXd& bias() const noexcept { return bias_; }
+
+ private:
+  LssvmParams params_;
+  LssvmFitInfo info_;
+  Eigen::MatrixXd support_;  // d x N: a column per sample, so a query streams through memory once
+  Eigen::MatrixXd alpha_t_;  // m x N: a column per sample, for the same reason
+  Eigen::VectorXd bias_;     // m
+};
+
+//! Closed-form leave-one-out residuals y_i - f^(-i)(x_i), N x m, without refitting: r_i = alpha_i / (A^-1)_ii
+//! with A the bordered KKT matrix [[0, 1^T], [1, K + I/C]]. Misleading on densely sampled demonstrations
+//! (neighbours are near-duplicates): prefer block_residuals with a block per demonstration.
+[[nodiscard]] Eigen::MatrixXd loo_residuals(const Eigen::Ref<const Eigen::MatrixXd>& X,
+                                            const Eigen::Ref<const Eigen::MatrixXd>& Y,
+                                            const LssvmParams& params);
+
+//! Closed-form leave-one-block-out residuals, N x m: the residuals of block B are ((A^-1)_BB)^-1 alpha_B,
+//! equal to y_B - f^(-B)(x_B) of the model refitted without B. block[i] names the block of sample i
+//! (any integers; blocks need not be contiguous). At least two blocks are needed.
+[[nodiscard]] Eigen::MatrixXd block_residuals(const Eigen::Ref<const Eigen::MatrixXd>& X,
+                                              const Eigen::Ref<const Eigen::MatrixXd>& Y,
+                                              const std::vector<int>& block, const LssvmParams& params);
+
+//! Root mean square of every entry of a residual matrix.
+[[nodiscard]] double rms(const Eigen::Ref<const Eigen::MatrixXd>& residuals) noexcept;
+
+}  // namespace lspbd

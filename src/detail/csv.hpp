@@ -1,0 +1,23 @@
+#pragma once
+// A strict numeric CSV reader shared by the demonstration and matrix loaders.
+#include <Eigen/Core>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace lspbd::detail {
+
+struct NumericCsv {
+  std::vector<std::string> header;
+  Eigen::MatrixXd values;   // rows x header.size()
+  std::vector<long> lines;  // 1-based line number of each row, for messages
+};
+
+// Header row of names, then rows of numbers. Blank lines and lines starting with '#' are skipped.
+// Throws InputError "<file> line L: column 'c' ..." on anything else.
+NumericCsv parse_numeric_csv(std::string_view text, const std::string& file);
+
+// Shortest text that reads back as exactly v.
+std::string format_double(double v);
+
+}  // namespace lspbd::detail

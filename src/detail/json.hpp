@@ -1,0 +1,21 @@
+#pragma once
+// Typed access to JSON values with messages that name the file and key.
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace lspbd::detail {
+
+nlohmann::json matrix_to_json(const Eigen::Ref<const Eigen::MatrixXd>& m);  // array of rows
+nlohmann::json vector_to_json(const Eigen::Ref<const Eigen::VectorXd>& v);
+
+const nlohmann::json& get_key(const nlohmann::json& j, const char* key, const std::string& where);
+double get_number(const nlohmann::json& j, const char* key, const std::string& where);
+int get_int(const nlohmann::json& j, const char* key, const std::string& where);
+std::string get_string(const nlohmann::json& j, const char* key, const std::string& where);
+std::vector<std::string> get_strings(const nlohmann::json& j, const char* key, const std::string& where);
+Eigen::VectorXd get_vector(const nlohmann::json& j, const char* key, const std::string& where);
+Eigen::MatrixXd get_matrix(const nlohmann::json& j, const char* key, const std::string& where);
+
+}  // namespace lspbd::detail

@@ -1,0 +1,219 @@
+#include "lspbd/lssvm.hpp"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <map>
+
+#include "detail/format.hpp"
+#include "lspbd/error.hpp"
+
+namespace lspbd {
+namespace {
+
+using detail::cat;
+using Eigen::Index;
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+void check_params(const LssvmParams& p) {
+  if (!(std::isfinite(p.sigma) && p.sigma > 0))
+    throw InvalidArgument(cat("LS-SVM: sigma must be a finite number > 0, got ", p.sigma));
+  if (!(std::isfinite(p.C) && p.C > 0))
+    throw InvalidArgument(cat("LS-SVM: C must be a finite number > 0, got ", p.C));
+}
+
+void check_data(const Eigen::Ref<const MatrixXd>& X, const Eigen::Ref<const MatrixXd>& Y) {
+  if (X.rows() != Y.rows())
+    throw InvalidArgument(cat("LS-SVM: X has ", X.rows(), " rows but Y has ", Y.rows(), " (one row per sample)"));
+  if (X.rows() < 2) throw InvalidArgument(cat("LS-SVM: needs at least 2 samples, got ", X.rows()));
+  if (X.cols() < 1 || Y.cols() < 1)
+    throw InvalidArgument(cat("LS-SVM: X and Y need at least one column, got ", X.cols(), " and ", Y.cols()));
+  for (Index i = 0; i < X.rows(); ++i) {
+    if (!X.row(i).allFinite()) throw InvalidArgument(cat("LS-SVM: X row ", i, " has a NaN or infinite value"));
+    if (!Y.row(i).allFinite()) throw InvalidArgument(cat("LS-SVM: Y row ", i, " has a NaN or infinite value"));
+  }
+}
+
+// H = K + I/C, factorised in place. The matrix is symmetric positive definite in exact arithmetic;
+// failure means 1/C is below round-off of K's spectrum (near-duplicate samples with a huge C).
+MatrixXd regularised_kernel(const Eigen::Ref<const MatrixXd>& X, const LssvmParams& p) {
+  MatrixXd H = kernel_matrix(X, GaussianKernel{p.sigma});
+  H.diagonal().array() += 1.0 / p.C;
+  return H;
+}
+
+struct Factorised {
+  MatrixXd H;                            // overwritten by its Cholesky factor
+  Eigen::LLT<Eigen::Ref<MatrixXd>> llt;  // in place: no second N x N matrix
+  explicit Factorised(const Eigen::Ref<const MatrixXd>& X, const LssvmParams& p)
+      : H(regularised_kernel(X, p)), llt(H) {
+    if (llt.info() != Eigen::Success)
+      throw NumericalError(cat("LS-SVM: K + I/C is not positive definite for sigma=", p.sigma, ", C=", p.C,
+                               " (N=", X.rows(),
+                               "); try a smaller C or a smaller sigma, or remove duplicate samples"));
+  }
+};
+
+// The dual solution of eq. 5 for every output column at once: Z = H^-1 [Y 1], then
+// b = 1^T H^-1 Y / 1^T H^-1 1 and alpha = H^-1 (Y - 1 b^T).
+struct Dual {
+  MatrixXd alpha;  // N x m
+  VectorXd bias;   // m
+  VectorXd u;      // H^-1 1
+  double s = 0;    // 1^T H^-1 1
+};
+
+Dual solve_dual(const Factorised& f, const Eigen::Ref<const MatrixXd>& Y) {
+  const Index n = Y.rows(), m = Y.cols();
+  MatrixXd rhs(n, m + 1);
+  rhs.leftCols(m) = Y;
+  rhs.col(m).setOnes();
+  MatrixXd Z = f.llt.solve(rhs);
+  Dual d;
+  d.u = Z.col(m);
+  d.s = d.u.sum();
+  d.bias = Z.leftCols(m).colwise().sum().transpose() / d.s;  // eq. 5, b
+  d.alpha = Z.leftCols(m) - d.u * d.bias.transpose();        // eq. 5, alpha
+  return d;
+}
+
+}  // namespace
+
+Lssvm Lssvm::fit(const Eigen::Ref<const MatrixXd>& X, const Eigen::Ref<const MatrixXd>& Y, const LssvmParams& params) {
+  check_params(params);
+  check_data(X, Y);
+  const Factorised f(X, params);
+  Dual d = solve_dual(f, Y);
+  Lssvm model;
+  model.params_ = params;
+  model.info_.rcond = f.llt.rcond();
+  model.support_ = X.transpose();
+  model.alpha_t_ = d.alpha.transpose();
+  model.bias_ = std::move(d.bias);
+  return model;
+}
+
+Lssvm Lssvm::from_parts(const LssvmParams& params, MatrixXd support, MatrixXd alpha, VectorXd bias) {
+  check_params(params);
+  if (support.rows() < 1 || support.cols() < 1) throw InvalidArgument("LS-SVM: the support set is empty");
+  if (alpha.rows() != support.rows())
+    throw InvalidArgument(cat("LS-SVM: alpha has ", alpha.rows(), " rows but there are ", support.rows(),
+                              " support samples"));
+  if (alpha.cols() != bias.size() || bias.size() < 1)
+    throw InvalidArgument(cat("LS-SVM: alpha has ", alpha.cols(), " columns but bias has ", bias.size(), " entries"));
+  if (!support.allFinite() || !alpha.allFinite() || !bias.allFinite())
+    throw InvalidArgument("LS-SVM: the model has a NaN or infinite value");
+  Lssvm model;
+  model.params_ = params;
+  model.support_ = support.transpose();
+  model.alpha_t_ = alpha.transpose();
+  model.bias_ = std::move(bias);
+  return model;
+}
+
+void Lssvm::predict(const Eigen::Ref<const VectorXd>& x, Eigen::Ref<VectorXd> out) const noexcept {
+  assert(x.size() == input_dim() && out.size() == output_dim());
+  // Eq. 4 in chunks: a kernel row of B samples on the stack, then one matrix-vector product.
+  // No heap, no shared scratch: thread-safe and real-time safe.
+  constexpr Index kChunk = 128;
+  alignas(64) double buffer[kChunk];
+  const double g = 1.0 / (params_.sigma * params_.sigma);
+  const Index n = size();
+  out = bias_;
+  for (Index j = 0; j < n; j += kChunk) {
+    const Index b = std::min(kChunk, n - j);
+    Eigen::Map<VectorXd, Eigen::Aligned64> k(buffer, b);
+    k.noalias() = (support_.middleCols(j, b).colwise() - x).colwise().squaredNorm().transpose();
+    k.array() = (-g * k.array()).exp();
+    out.noalias() += alpha_t_.middleCols(j, b) * k;
+  }
+}
+
+MatrixXd Lssvm::predict(const Eigen::Ref<const MatrixXd>& X) const {
+  if (empty()) throw InvalidArgument("LS-SVM: predict on a model that was never fitted");
+  if (X.cols() != input_dim())
+    throw InvalidArgument(cat("LS-SVM: query has ", X.cols(), " columns but the model has ", input_dim(), " inputs"));
+  MatrixXd Yt(output_dim(), X.rows());
+  VectorXd x(input_dim());
+  for (Index i = 0; i < X.rows(); ++i) {
+    x = X.row(i).transpose();
+    predict(x, Yt.col(i));
+  }
+  return Yt.transpose();
+}
+
+namespace {
+
+// Lower-right block of A^-1 for A = [[0, 1^T], [1, H]] (Schur complement of H):
+// H^-1 - u u^T / s with u = H^-1 1 and s = 1^T u. Its rows/cols `idx` are returned.
+// H^-1 restricted to idx is Linv(:, idx)^T Linv(:, idx) with H = L L^T.
+MatrixXd inverse_kkt_block(const MatrixXd& Linv, const Dual& d, const std::vector<Index>& idx) {
+  const Index b = static_cast<Index>(idx.size());
+  MatrixXd cols(Linv.rows(), b);
+  VectorXd ub(b);
+  for (Index k = 0; k < b; ++k) {
+    cols.col(k) = Linv.col(idx[k]);
+    ub(k) = d.u(idx[k]);
+  }
+  MatrixXd M = cols.transpose() * cols;
+  M.noalias() -= ub * ub.transpose() / d.s;
+  return M;
+}
+
+MatrixXd lower_inverse(const Factorised& f) {
+  const Index n = f.H.rows();
+  MatrixXd Linv = MatrixXd::Identity(n, n);
+  f.llt.matrixL().solveInPlace(Linv);
+  return Linv;
+}
+
+}  // namespace
+
+MatrixXd loo_residuals(const Eigen::Ref<const MatrixXd>& X, const Eigen::Ref<const MatrixXd>& Y,
+                       const LssvmParams& params) {
+  check_params(params);
+  check_data(X, Y);
+  const Factorised f(X, params);
+  const Dual d = solve_dual(f, Y);
+  const MatrixXd Linv = lower_inverse(f);
+  // (A^-1)_ii for the alpha block: (H^-1)_ii - u_i^2 / s, and (H^-1)_ii = |Linv(:, i)|^2.
+  const VectorXd diag = Linv.colwise().squaredNorm().transpose().array() - d.u.array().square() / d.s;
+  return d.alpha.array().colwise() / diag.array();
+}
+
+MatrixXd block_residuals(const Eigen::Ref<const MatrixXd>& X, const Eigen::Ref<const MatrixXd>& Y,
+                         const std::vector<int>& block, const LssvmParams& params) {
+  check_params(params);
+  check_data(X, Y);
+  if (static_cast<Index>(block.size()) != X.rows())
+    throw InvalidArgument(cat("LS-SVM: ", block.size(), " block labels for ", X.rows(), " samples"));
+  std::map<int, std::vector<Index>> members;
+  for (Index i = 0; i < X.rows(); ++i) members[block[static_cast<size_t>(i)]].push_back(i);
+  if (members.size() < 2)
+    throw InvalidArgument("LS-SVM: leave-one-block-out needs at least 2 blocks (e.g. 2 demonstrations)");
+  const Factorised f(X, params);
+  const Dual d = solve_dual(f, Y);
+  const MatrixXd Linv = lower_inverse(f);
+  MatrixXd R(Y.rows(), Y.cols());
+  for (const auto& [label, idx] : members) {
+    const MatrixXd M = inverse_kkt_block(Linv, d, idx);
+    MatrixXd aB(static_cast<Index>(idx.size()), Y.cols());
+    for (size_t k = 0; k < idx.size(); ++k) aB.row(static_cast<Index>(k)) = d.alpha.row(idx[k]);
+    Eigen::LDLT<MatrixXd> ldlt(M);
+    if (ldlt.info() != Eigen::Success)
+      throw NumericalError(cat("LS-SVM: leave-one-block-out failed for block ", label, " at sigma=", params.sigma,
+                               ", C=", params.C));
+    const MatrixXd rB = ldlt.solve(aB);
+    for (size_t k = 0; k < idx.size(); ++k) R.row(idx[k]) = rB.row(static_cast<Index>(k));
+  }
+  return R;
+}
+
+double rms(const Eigen::Ref<const MatrixXd>& residuals) noexcept {
+  if (residuals.size() == 0) return 0.0;
+  return std::sqrt(residuals.squaredNorm() / static_cast<double>(residuals.size()));
+}
+
+}  // namespace lspbd

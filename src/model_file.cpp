@@ -1,0 +1,87 @@
+#include "lspbd/model_file.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include "detail/format.hpp"
+#include "detail/json.hpp"
+#include "lspbd/error.hpp"
+#include "lspbd/io.hpp"
+
+namespace lspbd {
+using detail::cat;
+using nlohmann::json;
+
+json lssvm_to_json(const Lssvm& model) {
+  return json{{"sigma", model.params().sigma},
+              {"C", model.params().C},
+              {"rcond", model.fit_info().rcond},
+              {"support", detail::matrix_to_json(model.support())},
+              {"alpha", detail::matrix_to_json(model.alpha())},
+              {"bias", detail::vector_to_json(model.bias())}};
+}
+
+Lssvm lssvm_from_json(const json& j, const std::string& where) {
+  if (!j.is_object()) throw InputError(cat(where, ": expected an object"));
+  LssvmParams p;
+  p.sigma = detail::get_number(j, "sigma", where);
+  p.C = detail::get_number(j, "C", where);
+  auto support = detail::get_matrix(j, "support", where);
+  auto alpha = detail::get_matrix(j, "alpha", where);
+  auto bias = detail::get_vector(j, "bias", where);
+  try {
+    return Lssvm::from_parts(p, std::move(support), std::move(alpha), std::move(bias));
+  } catch (const InvalidArgument& e) {
+    throw InputError(cat(where, ": ", e.what()));
+  }
+}
+
+json read_versioned_json(const std::filesystem::path& path, const std::string& format, int max_version) {
+  const std::string file = path.string();
+  json j;
+  try {
+    j = json::parse(read_file(path));
+  } catch (const json::parse_error& e) {
+    throw InputError(cat(file, ": not valid JSON (truncated or edited?): ", e.what()));
+  }
+  if (!j.is_object() || !j.contains("format") || !j["format"].is_string())
+    throw InputError(cat(file, ": not an lspbd model file (no \"format\" key)"));
+  const auto f = j["format"].get<std::string>();
+  if (f != format) throw InputError(cat(file, ": is a '", f, "' file, expected '", format, "'"));
+  if (!j.contains("version") || !j["version"].is_number_integer())
+    throw InputError(cat(file, ": key 'version' is missing or not an integer"));
+  const int v = j["version"].get<int>();
+  if (v < 1 || v > max_version)
+    throw InputError(cat(file, ": version ", v, " of '", format, "' is not supported (this lspbd reads 1 to ",
+                         max_version, ")"));
+  return j;
+}
+
+void save_lssvm(const std::filesystem::path& path, const LssvmFile& file) {
+  if (static_cast<Eigen::Index>(file.input_names.size()) != file.model.input_dim() ||
+      static_cast<Eigen::Index>(file.output_names.size()) != file.model.output_dim())
+    throw InvalidArgument(cat(path.string(), ": names do not match the model's input and output sizes"));
+  const json j{{"format", kLssvmFormat},
+               {"version", kLssvmVersion},
+               {"input_names", file.input_names},
+               {"output_names", file.output_names},
+               {"lssvm", lssvm_to_json(file.model)}};
+  write_file_atomic(path, j.dump() + "\n");
+}
+
+LssvmFile load_lssvm(const std::filesystem::path& path) {
+  const std::string fname = path.string();
+  const json j = read_versioned_json(path, kLssvmFormat, kLssvmVersion);
+  LssvmFile f;
+  f.input_names = detail::get_strings(j, "input_names", fname);
+  f.output_names = detail::get_strings(j, "output_names", fname);
+  if (!j.contains("lssvm")) throw InputError(cat(fname, ": key 'lssvm' is missing"));
+  f.model = lssvm_from_json(j["lssvm"], cat(fname, ": key 'lssvm'"));
+  if (static_cast<Eigen::Index>(f.input_names.size()) != f.model.input_dim() ||
+      static_cast<Eigen::Index>(f.output_names.size()) != f.model.output_dim())
+    throw InputError(cat(fname, ": ", f.input_names.size(), " input names and ", f.output_names.size(),
+                         " output names for a model of ", f.model.input_dim(), " inputs and ", f.model.output_dim(),
+                         " outputs"));
+  return f;
+}
+
+}  // namespace lspbd
