@@ -1,1 +1,29 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+add_library(lspbd_test_support STATIC support/alloc_counter.cpp)
+target_include_directories(lspbd_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(lspbd_test_support PUBLIC lspbd::lspbd GTest::gtest GTest::gtest_main)
+
+pkg_check_modules(MATIO_T REQUIRED IMPORTED_TARGET matio)
+add_executable(lspbd_tests
+  test_lssvm.cpp
+  test_demonstrations.cpp
+  test_io.cpp
+  test_model_file.cpp
+)
+target_link_libraries(lspbd_tests PRIVATE lspbd_test_support PkgConfig::MATIO_T)
+target_compile_options(lspbd_tests PRIVATE ${LSPBD_ARCH_FLAGS} -Wno-restrict)
+target_compile_definitions(lspbd_tests PRIVATE
+  LSPBD_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  LSPBD_DEFAULT_LASA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/lasa")
+gtest_discover_tests(lspbd_tests DISCOVERY_TIMEOUT 60)
+
+# The command-line contract: exit codes, messages, nothing written on error.
+add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:lspbd_cli>
+  ${CMAKE_CURRENT_SOURCE_DIR}/data)
+
+# find_package(lspbd) from another project, against the installed package.
+add_test(NAME consumer_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh
+  ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${CMAKE_COMMAND})
+set_tests_properties(consumer_package PROPERTIES RUN_SERIAL TRUE)
