@@ -28,6 +28,9 @@ add_library(lspbd
   src/lasa_mat.cpp
   src/lssvm.cpp
   src/model_file.cpp
+  src/motion_model.cpp
+  src/reproduction.cpp
+  src/velocity_field.cpp
   src/detail/json.cpp
 )
 add_library(lspbd::lspbd ALIAS lspbd)

@@ -2,6 +2,9 @@ find_package(CLI11 2.1 REQUIRED)
 add_executable(lspbd_cli
   main.cpp
   cmd_lssvm.cpp
+  cmd_predict.cpp
+  cmd_reproduce.cpp
+  cmd_train.cpp
 )
 set_target_properties(lspbd_cli PROPERTIES OUTPUT_NAME lspbd)
 target_link_libraries(lspbd_cli PRIVATE lspbd::lspbd CLI11::CLI11)

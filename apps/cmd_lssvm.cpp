@@ -1,6 +1,5 @@
 // `lspbd lssvm fit` and `lspbd lssvm predict`: the bare regressor on matrix CSV files.
 #include <iostream>
-#include <map>
 #include <memory>
 
 #include "commands.hpp"
@@ -40,15 +39,7 @@ void run_predict(const PredictArgs& a) {
   const LssvmFile file = load_lssvm(a.model);
   const NamedMatrix X = read_matrix_csv(a.x);
   // Columns are matched by name, so their order in the file does not matter.
-  std::map<std::string, Eigen::Index> col;
-  for (size_t c = 0; c < X.names.size(); ++c) col[X.names[c]] = static_cast<Eigen::Index>(c);
-  Eigen::MatrixXd Q(X.values.rows(), file.model.input_dim());
-  for (size_t k = 0; k < file.input_names.size(); ++k) {
-    const auto it = col.find(file.input_names[k]);
-    if (it == col.end())
-      throw InputError(a.x + ": column '" + file.input_names[k] + "' (an input of the model) is missing");
-    Q.col(static_cast<Eigen::Index>(k)) = X.values.col(it->second);
-  }
+  const Eigen::MatrixXd Q = select_columns(X, file.input_names, a.x);
   write_matrix_csv(a.out, NamedMatrix{file.output_names, file.model.predict(Q)});
 }
 

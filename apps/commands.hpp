@@ -2,15 +2,24 @@
 // Each subcommand file registers itself on the root app. A subcommand's callback does the work; it throws
 // lspbd::Error for bad input (exit 3) and writes its outputs only once everything has succeeded.
 #include <CLI/CLI.hpp>
+#include <Eigen/Core>
 #include <string>
 #include <vector>
+
+#include "lspbd/io.hpp"
 
 namespace lspbd::cli {
 
 void add_lssvm_commands(CLI::App& app);
+void add_train_command(CLI::App& app);
+void add_predict_command(CLI::App& app);
+void add_reproduce_command(CLI::App& app);
 
 //! Parses "a,b,c" into doubles; throws InvalidArgument naming the option.
 std::vector<double> parse_numbers(const std::string& text, const std::string& option);
+//! The columns `names` of `table`, in that order, matched by name; throws InputError naming the missing one.
+Eigen::MatrixXd select_columns(const NamedMatrix& table, const std::vector<std::string>& names,
+                               const std::string& file);
 //! Splits "x,y,z" into names.
 std::vector<std::string> split_names(const std::string& text);
 

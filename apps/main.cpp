@@ -1,4 +1,5 @@
 // lspbd command-line tool. Exit codes: 0 ok, 2 usage, 3 bad input, 1 internal error.
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <iostream>
@@ -19,6 +20,17 @@ std::vector<double> parse_numbers(const std::string& text, const std::string& op
     if (field.empty() || r.ec != std::errc() || r.ptr != e || !std::isfinite(v))
       throw InvalidArgument(option + ": '" + field + "' is not a finite number (expected a,b,c...)");
     out.push_back(v);
+  }
+  return out;
+}
+
+Eigen::MatrixXd select_columns(const NamedMatrix& table, const std::vector<std::string>& names,
+                               const std::string& file) {
+  Eigen::MatrixXd out(table.values.rows(), static_cast<Eigen::Index>(names.size()));
+  for (size_t k = 0; k < names.size(); ++k) {
+    const auto it = std::find(table.names.begin(), table.names.end(), names[k]);
+    if (it == table.names.end()) throw InputError(file + ": column '" + names[k] + "' (an input of the model) is missing");
+    out.col(static_cast<Eigen::Index>(k)) = table.values.col(it - table.names.begin());
   }
   return out;
 }
@@ -44,6 +56,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "lspbd 0.1.0");
   lspbd::cli::add_lssvm_commands(app);
+  lspbd::cli::add_train_command(app);
+  lspbd::cli::add_predict_command(app);
+  lspbd::cli::add_reproduce_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -89,8 +89,8 @@ Lssvm Lssvm::fit(const Eigen::Ref<const MatrixXd>& X, const Eigen::Ref<const Mat
   Lssvm model;
   model.params_ = params;
   model.info_.rcond = f.llt.rcond();
-  model.support_ = X.transpose();
-  model.alpha_t_ = d.alpha.transpose();
+  model.support_ = X;
+  model.alpha_ = std::move(d.alpha);
   model.bias_ = std::move(d.bias);
   return model;
 }
@@ -107,27 +107,29 @@ Lssvm Lssvm::from_parts(const LssvmParams& params, MatrixXd support, MatrixXd al
     throw InvalidArgument("LS-SVM: the model has a NaN or infinite value");
   Lssvm model;
   model.params_ = params;
-  model.support_ = support.transpose();
-  model.alpha_t_ = alpha.transpose();
+  model.support_ = std::move(support);
+  model.alpha_ = std::move(alpha);
   model.bias_ = std::move(bias);
   return model;
 }
 
 void Lssvm::predict(const Eigen::Ref<const VectorXd>& x, Eigen::Ref<VectorXd> out) const noexcept {
   assert(x.size() == input_dim() && out.size() == output_dim());
-  // Eq. 4 in chunks: a kernel row of B samples on the stack, then one matrix-vector product.
+  // Eq. 4 in chunks of B samples: the squared distances and the kernel row live on the stack, and
+  // every loop runs along samples (columns of contiguous memory), so it vectorises whatever d and m are.
   // No heap, no shared scratch: thread-safe and real-time safe.
-  constexpr Index kChunk = 128;
+  constexpr Index kChunk = 256;
   alignas(64) double buffer[kChunk];
   const double g = 1.0 / (params_.sigma * params_.sigma);
-  const Index n = size();
+  const Index n = size(), d = input_dim(), m = output_dim();
   out = bias_;
   for (Index j = 0; j < n; j += kChunk) {
     const Index b = std::min(kChunk, n - j);
     Eigen::Map<VectorXd, Eigen::Aligned64> k(buffer, b);
-    k.noalias() = (support_.middleCols(j, b).colwise() - x).colwise().squaredNorm().transpose();
+    k.array() = (support_.col(0).segment(j, b).array() - x(0)).square();
+    for (Index r = 1; r < d; ++r) k.array() += (support_.col(r).segment(j, b).array() - x(r)).square();
     k.array() = (-g * k.array()).exp();
-    out.noalias() += alpha_t_.middleCols(j, b) * k;
+    for (Index c = 0; c < m; ++c) out(c) += alpha_.col(c).segment(j, b).dot(k);
   }
 }
 

@@ -41,25 +41,25 @@ class Lssvm {
   //! f at every row of X (M x d); returns M x m. Throws InvalidArgument on a size mismatch.
   [[nodiscard]] Eigen::MatrixXd predict(const Eigen::Ref<const Eigen::MatrixXd>& X) const;
 
-  [[nodiscard]] Eigen::Index input_dim() const noexcept { return support_.rows(); }
-  [[nodiscard]] Eigen::Index output_dim() const noexcept { return alpha_t_.rows(); }
-  [[nodiscard]] Eigen::Index size() const noexcept { return support_.cols(); }  //!< N, training samples
-  [[nodiscard]] bool empty() const noexcept { return support_.cols() == 0; }
+  [[nodiscard]] Eigen::Index input_dim() const noexcept { return support_.cols(); }
+  [[nodiscard]] Eigen::Index output_dim() const noexcept { return alpha_.cols(); }
+  [[nodiscard]] Eigen::Index size() const noexcept { return support_.rows(); }  //!< N, training samples
+  [[nodiscard]] bool empty() const noexcept { return support_.rows() == 0; }
   [[nodiscard]] const LssvmParams& params() const noexcept { return params_; }
   [[nodiscard]] const LssvmFitInfo& fit_info() const noexcept { return info_; }
 
   //! Training inputs, N x d (one row a sample).
-  [[nodiscard]] Eigen::MatrixXd support() const { return support_.transpose(); }
+  [[nodiscard]] const Eigen::MatrixXd& support() const noexcept { return support_; }
   //! Dual coefficients, N x m (eq. 5).
-  [[nodiscard]] Eigen::MatrixXd alpha() const { return alpha_t_.transpose(); }
+  [[nodiscard]] const Eigen::MatrixXd& alpha() const noexcept { return alpha_; }
   //! Bias per output, m (eq. 5).
   [[nodiscard]] const Eigen::VectorXd& bias() const noexcept { return bias_; }
 
  private:
   LssvmParams params_;
   LssvmFitInfo info_;
-  Eigen::MatrixXd support_;  // d x N: a column per sample, so a query streams through memory once
-  Eigen::MatrixXd alpha_t_;  // m x N: a column per sample, for the same reason
+  Eigen::MatrixXd support_;  // N x d, column-major: each input dimension contiguous along the samples
+  Eigen::MatrixXd alpha_;    // N x m, column-major: each output's coefficients contiguous
   Eigen::VectorXd bias_;     // m
 };
 

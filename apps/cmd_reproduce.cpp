@@ -1,0 +1,123 @@
+// `lspbd reproduce`: run a motion model from one or more starts; write the trajectories and a summary.
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "lspbd/error.hpp"
+#include "lspbd/io.hpp"
+#include "lspbd/reproduction.hpp"
+
+namespace lspbd::cli {
+namespace {
+
+struct ReproduceArgs {
+  std::string model, start, starts, out, summary, field_mode = "radial", integrator = "euler",
+                                                  ds2_integration = "model-velocity", goal;
+  std::optional<double> dt, t_max;
+  double tol = 1.0, field_radius = 0.0, time_scale = 1.0;
+};
+
+void run_reproduce(const ReproduceArgs& a) {
+  const auto model = load_motion_model(a.model);
+  Eigen::MatrixXd starts;
+  if (!a.start.empty()) {
+    const auto s = parse_numbers(a.start, "--start");
+    starts = Eigen::Map<const Eigen::RowVectorXd>(s.data(), static_cast<Eigen::Index>(s.size()));
+  } else {
+    starts = select_columns(read_matrix_csv(a.starts), model->names(), a.starts);
+  }
+  if (starts.cols() != model->dim())
+    throw InvalidArgument("--start has " + std::to_string(starts.cols()) + " entries, the model has " +
+                          std::to_string(model->dim()) + " dimensions");
+  ReproductionOptions opt;
+  opt.dt = a.dt;
+  opt.t_max = a.t_max;
+  opt.tol = a.tol;
+  opt.velocity_field.radius = a.field_radius;
+  opt.velocity_field.mode = velocity_field_mode_from_string(a.field_mode.c_str());
+  opt.time_scale = a.time_scale;
+  opt.integrator = a.integrator == "rk4" ? Integrator::Rk4 : Integrator::Euler;
+  opt.ds2_integration =
+      a.ds2_integration == "state-velocity" ? Ds2Integration::StateVelocity : Ds2Integration::ModelVelocity;
+  if (!a.goal.empty()) {
+    const auto g = parse_numbers(a.goal, "--goal");
+    opt.goal = Eigen::Map<const Eigen::VectorXd>(g.data(), static_cast<Eigen::Index>(g.size()));
+  }
+  (void)resolve(*model, opt);  // every option checked before any work
+
+  const auto& names = model->names();
+  NamedMatrix table;
+  table.names = {"start", "t"};
+  for (const char* prefix : {"", "d_", "dd_"})
+    for (const auto& n : names) table.names.push_back(prefix + n);
+  std::vector<Reproduction> runs;
+  Eigen::Index rows = 0;
+  for (Eigen::Index i = 0; i < starts.rows(); ++i) {
+    runs.push_back(reproduce(*model, starts.row(i).transpose(), opt));
+    rows += runs.back().trajectory.t.size();
+  }
+  const Eigen::Index n = model->dim();
+  table.values.resize(rows, 2 + 3 * n);
+  nlohmann::json summary = nlohmann::json::array();
+  Eigen::Index r = 0;
+  int converged = 0;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const Trajectory& tr = runs[i].trajectory;
+    const Eigen::Index m = tr.t.size();
+    table.values.block(r, 0, m, 1).setConstant(static_cast<double>(i));
+    table.values.block(r, 1, m, 1) = tr.t;
+    table.values.block(r, 2, m, n) = tr.x;
+    table.values.block(r, 2 + n, m, n) = tr.xdot;
+    table.values.block(r, 2 + 2 * n, m, n) = tr.xddot;
+    r += m;
+    const Reproduction& rep = runs[i];
+    converged += rep.status == Status::Converged;
+    std::vector<double> start(static_cast<size_t>(n));
+    for (Eigen::Index k = 0; k < n; ++k) start[static_cast<size_t>(k)] = starts(static_cast<Eigen::Index>(i), k);
+    summary.push_back({{"start_index", i},
+                       {"start", start},
+                       {"status", to_string(rep.status)},
+                       {"final_error", rep.final_error},
+                       {"steps", rep.steps},
+                       {"duration", tr.t(m - 1)},
+                       {"max_speed", rep.max_speed},
+                       {"max_acceleration", rep.max_acceleration},
+                       {"entered_velocity_field", rep.entered_velocity_field}});
+  }
+  write_matrix_csv(a.out, table);
+  if (!a.summary.empty()) write_file_atomic(a.summary, summary.dump(1) + "\n");
+  std::cerr << "reproduce: " << converged << " of " << runs.size() << " converged -> " << a.out << "\n";
+}
+
+}  // namespace
+
+void add_reproduce_command(CLI::App& app) {
+  auto a = std::make_shared<ReproduceArgs>();
+  auto* cmd = app.add_subcommand("reproduce", "Reproduce the learned motion from new starts");
+  cmd->add_option("--model", a->model, "model file written by `lspbd train`")->required();
+  auto* start = cmd->add_option("--start", a->start, "one start a,b,... (absolute coordinates)");
+  auto* starts = cmd->add_option("--starts", a->starts, "CSV of starts, header = the model's position names");
+  start->excludes(starts);
+  cmd->add_option("--dt", a->dt, "step, s (default: the demos' mean sampling period)");
+  cmd->add_option("--t-max", a->t_max, "time limit, s (default: 3 x the longest demo)");
+  cmd->add_option("--tol", a->tol, "convergence tolerance, position units (default 1)");
+  cmd->add_option("--velocity-field", a->field_radius, "velocity field radius R around the goal (0 = off)");
+  cmd->add_option("--velocity-field-mode", a->field_mode, "radial | per-axis (default radial)")
+      ->check(CLI::IsMember({"radial", "per-axis"}));
+  cmd->add_option("--time-scale", a->time_scale, "> 1 faster, < 1 slower (DS models; default 1)");
+  cmd->add_option("--integrator", a->integrator, "euler | rk4 (first-order DS; default euler)")
+      ->check(CLI::IsMember({"euler", "rk4"}));
+  cmd->add_option("--ds2-integration", a->ds2_integration,
+                  "model-velocity (eq. 8 with f_xdot, default) | state-velocity")
+      ->check(CLI::IsMember({"model-velocity", "state-velocity"}));
+  cmd->add_option("--goal", a->goal, "goal g1,g2,... (default: the model's)");
+  cmd->add_option("-o,--output", a->out, "trajectories CSV: start,t,<names>,d_<names>,dd_<names>")->required();
+  cmd->add_option("--summary", a->summary, "summary JSON: one record per start");
+  cmd->callback([a, start, starts] {
+    if (start->count() == 0 && starts->count() == 0) throw CLI::RequiredError("--start or --starts");
+    run_reproduce(*a);
+  });
+}
+
+}  // namespace lspbd::cli

@@ -1,0 +1,67 @@
+// LS-SVM fit time, single-query latency (p50/p99 from per-call timing) and batch prediction.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <vector>
+
+#include "bench_data.hpp"
+#include "lspbd/lssvm.hpp"
+
+namespace {
+using lspbd::Lssvm;
+using lspbd::LssvmParams;
+
+constexpr LssvmParams kParams{300.0, 16.0};  // the paper's DS setting (sigma = 300 mm, C = 16)
+
+void BM_Fit(benchmark::State& state) {
+  const auto data = lspbd::bench::smooth_curves(state.range(0));
+  for (auto _ : state) {
+    Lssvm m = Lssvm::fit(data.X, data.Y, kParams);
+    benchmark::DoNotOptimize(m);
+  }
+  state.counters["N"] = static_cast<double>(state.range(0));
+}
+BENCHMARK(BM_Fit)->Arg(500)->Arg(1000)->Arg(2000)->Arg(4000)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+
+// Per-call wall time of predict(x, out), reported as percentiles (Google Benchmark gives means only).
+void BM_Query(benchmark::State& state) {
+  const auto data = lspbd::bench::smooth_curves(state.range(0));
+  const Lssvm m = Lssvm::fit(data.X, data.Y, kParams);
+  Eigen::VectorXd out(6);
+  std::vector<double> ns;
+  ns.reserve(1 << 20);
+  Eigen::Index i = 0;
+  for (auto _ : state) {
+    const Eigen::VectorXd& x = data.X.row(i % data.X.rows()).transpose();
+    const auto t0 = std::chrono::steady_clock::now();
+    m.predict(x, out);
+    const auto t1 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(out.data());
+    if (ns.size() < ns.capacity()) ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count());
+    ++i;
+  }
+  std::sort(ns.begin(), ns.end());
+  auto pct = [&](double q) { return ns.empty() ? 0.0 : ns[static_cast<size_t>(q * static_cast<double>(ns.size() - 1))]; };
+  state.counters["p50_us"] = pct(0.50) / 1e3;
+  state.counters["p99_us"] = pct(0.99) / 1e3;
+  state.counters["N"] = static_cast<double>(state.range(0));
+}
+BENCHMARK(BM_Query)->Arg(500)->Arg(2000)->Arg(8000)->Unit(benchmark::kMicrosecond);
+
+void BM_BatchPredict(benchmark::State& state) {
+  const auto data = lspbd::bench::smooth_curves(state.range(0));
+  const Lssvm m = Lssvm::fit(data.X, data.Y, kParams);
+  const auto queries = lspbd::bench::smooth_curves(1000, 3);
+  for (auto _ : state) {
+    Eigen::MatrixXd P = m.predict(queries.X);
+    benchmark::DoNotOptimize(P.data());
+  }
+  state.SetItemsProcessed(state.iterations() * queries.X.rows());
+  state.counters["N"] = static_cast<double>(state.range(0));
+}
+BENCHMARK(BM_BatchPredict)->Arg(2000)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
