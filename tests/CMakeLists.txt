@@ -11,6 +11,9 @@ add_executable(lspbd_tests
   test_demonstrations.cpp
   test_io.cpp
   test_model_file.cpp
+  test_motion_model.cpp
+  test_reproduction.cpp
+  test_velocity_field.cpp
 )
 target_link_libraries(lspbd_tests PRIVATE lspbd_test_support PkgConfig::MATIO_T)
 target_compile_options(lspbd_tests PRIVATE ${LSPBD_ARCH_FLAGS} -Wno-restrict)
@@ -27,3 +30,7 @@ add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TAR
 add_test(NAME consumer_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh
   ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${CMAKE_COMMAND})
 set_tests_properties(consumer_package PROPERTIES RUN_SERIAL TRUE)
+
+# End to end on the bundled synthetic demonstrations: train, predict, reproduce.
+add_test(NAME cli_models COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_models.sh $<TARGET_FILE:lspbd_cli>
+  ${PROJECT_SOURCE_DIR}/examples)

@@ -2,7 +2,7 @@
 # The CLI contract of `lspbd lssvm fit|predict`: exit codes 0 ok, 2 usage, 3 bad input; nothing written
 # on error; an existing output is left as it was.
 set -uo pipefail
-lspbd=$1
+lspbd=$(realpath "$1")
 here=$(cd "$(dirname "$0")" && pwd)
 source "$here/lib.sh"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT

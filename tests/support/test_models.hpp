@@ -1,0 +1,80 @@
+#pragma once
+// Hand-written motion models with known solutions, to test integration apart from learning.
+#include <ostream>
+
+#include "lspbd/motion_model.hpp"
+#include "lspbd/reproduction.hpp"
+
+namespace lspbd::test {
+
+inline DemoSummary test_summary(double period = 0.01, double duration = 10.0) {
+  DemoSummary s;
+  s.sample_period = period;
+  s.longest_duration = duration;
+  s.mean_speed = 1.0;
+  s.extent = 100.0;
+  return s;
+}
+
+inline std::vector<std::string> axis_names(Eigen::Index n) {
+  std::vector<std::string> names;
+  for (Eigen::Index i = 0; i < n; ++i) names.push_back("x" + std::to_string(i + 1));
+  return names;
+}
+
+//! ds1: xdot = A (x - goal).
+class LinearDs final : public MotionModel {
+ public:
+  LinearDs(Eigen::MatrixXd A, Eigen::VectorXd goal, DemoSummary s = test_summary())
+      : MotionModel(ModelType::FirstOrderDs, axis_names(A.rows()), std::move(goal), s), A_(std::move(A)) {}
+
+ protected:
+  void compute(const Eigen::Ref<const Eigen::VectorXd>& s_G, Eigen::Ref<Eigen::VectorXd> out) const noexcept override {
+    out.noalias() = A_ * s_G;
+  }
+
+ private:
+  Eigen::MatrixXd A_;
+};
+
+//! ds1: a constant velocity c.
+class ConstantVelocityDs final : public MotionModel {
+ public:
+  ConstantVelocityDs(Eigen::VectorXd c, Eigen::VectorXd goal, DemoSummary s = test_summary())
+      : MotionModel(ModelType::FirstOrderDs, axis_names(c.size()), std::move(goal), s), c_(std::move(c)) {}
+
+ protected:
+  void compute(const Eigen::Ref<const Eigen::VectorXd>&, Eigen::Ref<Eigen::VectorXd> out) const noexcept override {
+    out = c_;
+  }
+
+ private:
+  Eigen::VectorXd c_;
+};
+
+//! ds2: [xdot, xddot] = [v, -K (x - goal) - D v]; K = 0, D = 0 with a constant acceleration a gives
+//! uniformly accelerated motion.
+class LinearDs2 final : public MotionModel {
+ public:
+  LinearDs2(double K, double D, Eigen::VectorXd a, Eigen::VectorXd goal, DemoSummary s = test_summary())
+      : MotionModel(ModelType::SecondOrderDs, axis_names(a.size()), std::move(goal), s), K_(K), D_(D),
+        a_(std::move(a)) {}
+
+ protected:
+  void compute(const Eigen::Ref<const Eigen::VectorXd>& s_G, Eigen::Ref<Eigen::VectorXd> out) const noexcept override {
+    const Eigen::Index n = a_.size();
+    out.head(n) = s_G.tail(n);
+    out.tail(n) = a_ - K_ * s_G.head(n) - D_ * s_G.tail(n);
+  }
+
+ private:
+  double K_, D_;
+  Eigen::VectorXd a_;
+};
+
+}  // namespace lspbd::test
+
+namespace lspbd {
+// Readable statuses in gtest messages.
+inline void PrintTo(Status s, std::ostream* os) { *os << to_string(s); }
+}  // namespace lspbd
