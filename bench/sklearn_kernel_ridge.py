@@ -41,8 +41,8 @@ def main():
             sk = best_of(lambda: model.fit(X, Y), repeats)
             # lspbd through its CLI includes CSV parsing; time the library through the benchmark instead.
             out = subprocess.run(
-                [os.path.join(bin_dir, "lspbd_bench_lssvm"), f"--benchmark_filter=BM_Fit/{n}$",
-                 "--benchmark_format=json", "--benchmark_min_time=1"],
+                [os.path.join(bin_dir, "lspbd_bench_lssvm"), f"--benchmark_filter=BM_Fit/{n}/",
+                 "--benchmark_format=json"],
                 check=True, capture_output=True, text=True).stdout
             ours = json.loads(out)["benchmarks"][0]["real_time"] / 1e3  # ms -> s
             rows.append((n, ours, sk))

@@ -1,0 +1,68 @@
+// One reproduction step (model query + integration + velocity field check) at N = 2000 training pairs,
+// per formalism, with p50/p99 from per-call timing.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <vector>
+
+#include "bench_data.hpp"
+#include "lspbd/reproduction.hpp"
+
+namespace {
+using namespace lspbd;
+
+// 4 demos of 500 samples at 100 Hz along smooth 3-D curves ending at rest near the origin: ds1 and ds2
+// then have about 2000 training pairs.
+Demonstrations bench_demos() {
+  Demonstrations d;
+  d.names = {"x", "y", "z"};
+  for (int c = 0; c < 4; ++c) {
+    Demonstration demo;
+    demo.id = c;
+    demo.t = Eigen::VectorXd::LinSpaced(502, 0.0, 5.01);
+    demo.x.resize(502, 3);
+    for (int i = 0; i < 502; ++i) {
+      const double s = 1.0 - demo.t(i) / 5.01, a = 300.0 + 40.0 * c;
+      demo.x.row(i) << a * s * std::cos(2.0 * s + 0.7 * c), a * s * std::sin(2.0 * s + 0.7 * c), 200.0 * s * s;
+    }
+    d.demos.push_back(demo);
+  }
+  return d;
+}
+
+void BM_Step(benchmark::State& state) {
+  const auto type = static_cast<ModelType>(state.range(0));
+  const Demonstrations demos = bench_demos();
+  const auto model = train(demos, {type, {300.0, 16.0}, std::nullopt, 1});
+  ReproductionOptions o;
+  if (type != ModelType::PositionRecursion) o.dt = 0.001;  // a 1 kHz loop; the recursion steps at its own period
+  o.velocity_field.radius = 10.0;
+  MotionGenerator gen(*model, o);
+  const Eigen::VectorXd start = demos.demos[0].x.row(0).transpose();
+  gen.reset(start);
+  std::vector<double> ns;
+  ns.reserve(1 << 20);
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const Status s = gen.step();
+    const auto t1 = std::chrono::steady_clock::now();
+    if (s != Status::Running) gen.reset(start);
+    if (ns.size() < ns.capacity()) ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count());
+  }
+  std::sort(ns.begin(), ns.end());
+  auto pct = [&](double q) { return ns.empty() ? 0.0 : ns[static_cast<size_t>(q * static_cast<double>(ns.size() - 1))]; };
+  state.counters["p50_us"] = pct(0.50) / 1e3;
+  state.counters["p99_us"] = pct(0.99) / 1e3;
+  state.counters["N"] = static_cast<double>(model->regressor().size());
+  state.SetLabel(to_string(type));
+}
+BENCHMARK(BM_Step)
+    ->Arg(static_cast<int>(ModelType::PositionRecursion))
+    ->Arg(static_cast<int>(ModelType::FirstOrderDs))
+    ->Arg(static_cast<int>(ModelType::SecondOrderDs))
+    ->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
