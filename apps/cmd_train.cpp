@@ -31,8 +31,8 @@ void run_train(const TrainArgs& a) {
   }
   const auto model = train(demos, opt);
   std::cerr << "train: " << to_string(opt.type) << " model of " << model->dim() << " dimensions from "
-            << demos.demos.size() << " demos, " << model->regressor().size() << " training pairs; rcond(K + I/C) = "
-            << model->regressor().fit_info().rcond << "\n";
+            << demos.demos.size() << " demos, " << model->regressor().size()
+            << " training pairs; rcond(K + I/C) = " << model->regressor().fit_info().rcond << "\n";
   if (a.cv) {
     // Leave-one-demonstration-out: the honest error for densely sampled demos (see docs/design.md).
     const TrainingPairs p = training_pairs(demos, opt.type, model->goal(), opt.stride);

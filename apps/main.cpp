@@ -29,7 +29,8 @@ Eigen::MatrixXd select_columns(const NamedMatrix& table, const std::vector<std::
   Eigen::MatrixXd out(table.values.rows(), static_cast<Eigen::Index>(names.size()));
   for (size_t k = 0; k < names.size(); ++k) {
     const auto it = std::find(table.names.begin(), table.names.end(), names[k]);
-    if (it == table.names.end()) throw InputError(file + ": column '" + names[k] + "' (an input of the model) is missing");
+    if (it == table.names.end())
+      throw InputError(file + ": column '" + names[k] + "' (an input of the model) is missing");
     out.col(static_cast<Eigen::Index>(k)) = table.values.col(it - table.names.begin());
   }
   return out;

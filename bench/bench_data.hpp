@@ -17,7 +17,7 @@ inline Pairs smooth_curves(Eigen::Index n, int curves = 4) {
   for (Eigen::Index i = 0; i < n; ++i) {
     const int c = static_cast<int>(i / per);
     const double t = 10.0 * static_cast<double>(i % per) / static_cast<double>(per);  // s
-    const double w = 0.3 + 0.05 * c, ph = 0.7 * c, a = 300.0 + 40.0 * c;            // mm
+    const double w = 0.3 + 0.05 * c, ph = 0.7 * c, a = 300.0 + 40.0 * c;              // mm
     const Eigen::Vector3d x(a * std::cos(w * t + ph), a * std::sin(w * t + ph), 50.0 * t - 250.0);
     const Eigen::Vector3d v(-a * w * std::sin(w * t + ph), a * w * std::cos(w * t + ph), 50.0);
     const Eigen::Vector3d acc(-a * w * w * std::cos(w * t + ph), -a * w * w * std::sin(w * t + ph), 0.0);

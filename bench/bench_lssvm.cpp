@@ -42,7 +42,9 @@ void BM_Query(benchmark::State& state) {
     ++i;
   }
   std::sort(ns.begin(), ns.end());
-  auto pct = [&](double q) { return ns.empty() ? 0.0 : ns[static_cast<size_t>(q * static_cast<double>(ns.size() - 1))]; };
+  auto pct = [&](double q) {
+    return ns.empty() ? 0.0 : ns[static_cast<size_t>(q * static_cast<double>(ns.size() - 1))];
+  };
   state.counters["p50_us"] = pct(0.50) / 1e3;
   state.counters["p99_us"] = pct(0.99) / 1e3;
   state.counters["N"] = static_cast<double>(state.range(0));

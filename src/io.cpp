@@ -110,8 +110,8 @@ NumericCsv parse_numeric_csv(std::string_view text, const std::string& file) {
   if (csv.lines.empty()) throw InputError(cat(file, ": there is a header but no data rows"));
   const auto rows = static_cast<Index>(csv.lines.size());
   const auto cols = static_cast<Index>(csv.header.size());
-  csv.values = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-      data.data(), rows, cols);
+  csv.values =
+      Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(data.data(), rows, cols);
   return csv;
 }
 
@@ -137,7 +137,8 @@ void write_file_atomic(const fs::path& path, std::string_view contents) {
   const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
   std::string tmpl = (dir / ("." + path.filename().string() + ".tmp-XXXXXX")).string();
   const int fd = ::mkstemp(tmpl.data());
-  if (fd < 0) throw InputError(cat(path.string(), ": cannot write in '", dir.string(), "' (", std::strerror(errno), ")"));
+  if (fd < 0)
+    throw InputError(cat(path.string(), ": cannot write in '", dir.string(), "' (", std::strerror(errno), ")"));
   const char* p = contents.data();
   size_t left = contents.size();
   while (left > 0) {

@@ -20,8 +20,7 @@ using Eigen::VectorXd;
 void check_params(const LssvmParams& p) {
   if (!(std::isfinite(p.sigma) && p.sigma > 0))
     throw InvalidArgument(cat("LS-SVM: sigma must be a finite number > 0, got ", p.sigma));
-  if (!(std::isfinite(p.C) && p.C > 0))
-    throw InvalidArgument(cat("LS-SVM: C must be a finite number > 0, got ", p.C));
+  if (!(std::isfinite(p.C) && p.C > 0)) throw InvalidArgument(cat("LS-SVM: C must be a finite number > 0, got ", p.C));
 }
 
 void check_data(const Eigen::Ref<const MatrixXd>& X, const Eigen::Ref<const MatrixXd>& Y) {
@@ -47,12 +46,10 @@ MatrixXd regularised_kernel(const Eigen::Ref<const MatrixXd>& X, const LssvmPara
 struct Factorised {
   MatrixXd H;                            // overwritten by its Cholesky factor
   Eigen::LLT<Eigen::Ref<MatrixXd>> llt;  // in place: no second N x N matrix
-  explicit Factorised(const Eigen::Ref<const MatrixXd>& X, const LssvmParams& p)
-      : H(regularised_kernel(X, p)), llt(H) {
+  explicit Factorised(const Eigen::Ref<const MatrixXd>& X, const LssvmParams& p) : H(regularised_kernel(X, p)), llt(H) {
     if (llt.info() != Eigen::Success)
       throw NumericalError(cat("LS-SVM: K + I/C is not positive definite for sigma=", p.sigma, ", C=", p.C,
-                               " (N=", X.rows(),
-                               "); try a smaller C or a smaller sigma, or remove duplicate samples"));
+                               " (N=", X.rows(), "); try a smaller C or a smaller sigma, or remove duplicate samples"));
   }
 };
 
@@ -99,8 +96,8 @@ Lssvm Lssvm::from_parts(const LssvmParams& params, MatrixXd support, MatrixXd al
   check_params(params);
   if (support.rows() < 1 || support.cols() < 1) throw InvalidArgument("LS-SVM: the support set is empty");
   if (alpha.rows() != support.rows())
-    throw InvalidArgument(cat("LS-SVM: alpha has ", alpha.rows(), " rows but there are ", support.rows(),
-                              " support samples"));
+    throw InvalidArgument(
+        cat("LS-SVM: alpha has ", alpha.rows(), " rows but there are ", support.rows(), " support samples"));
   if (alpha.cols() != bias.size() || bias.size() < 1)
     throw InvalidArgument(cat("LS-SVM: alpha has ", alpha.cols(), " columns but bias has ", bias.size(), " entries"));
   if (!support.allFinite() || !alpha.allFinite() || !bias.allFinite())
@@ -205,8 +202,8 @@ MatrixXd block_residuals(const Eigen::Ref<const MatrixXd>& X, const Eigen::Ref<c
     for (size_t k = 0; k < idx.size(); ++k) aB.row(static_cast<Index>(k)) = d.alpha.row(idx[k]);
     Eigen::LDLT<MatrixXd> ldlt(M);
     if (ldlt.info() != Eigen::Success)
-      throw NumericalError(cat("LS-SVM: leave-one-block-out failed for block ", label, " at sigma=", params.sigma,
-                               ", C=", params.C));
+      throw NumericalError(
+          cat("LS-SVM: leave-one-block-out failed for block ", label, " at sigma=", params.sigma, ", C=", params.C));
     const MatrixXd rB = ldlt.solve(aB);
     for (size_t k = 0; k < idx.size(); ++k) R.row(idx[k]) = rB.row(static_cast<Index>(k));
   }

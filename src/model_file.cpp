@@ -51,8 +51,8 @@ json read_versioned_json(const std::filesystem::path& path, const std::string& f
     throw InputError(cat(file, ": key 'version' is missing or not an integer"));
   const int v = j["version"].get<int>();
   if (v < 1 || v > max_version)
-    throw InputError(cat(file, ": version ", v, " of '", format, "' is not supported (this lspbd reads 1 to ",
-                         max_version, ")"));
+    throw InputError(
+        cat(file, ": version ", v, " of '", format, "' is not supported (this lspbd reads 1 to ", max_version, ")"));
   return j;
 }
 

@@ -19,9 +19,12 @@ using nlohmann::json;
 
 const char* to_string(ModelType type) noexcept {
   switch (type) {
-    case ModelType::PositionRecursion: return "position";
-    case ModelType::FirstOrderDs: return "ds1";
-    case ModelType::SecondOrderDs: return "ds2";
+    case ModelType::PositionRecursion:
+      return "position";
+    case ModelType::FirstOrderDs:
+      return "ds1";
+    case ModelType::SecondOrderDs:
+      return "ds2";
   }
   return "?";
 }
@@ -38,8 +41,8 @@ MotionModel::MotionModel(ModelType type, std::vector<std::string> names, VectorX
   if (goal_.size() != dim())
     throw InvalidArgument(cat("motion model: the goal has ", goal_.size(), " entries for ", dim(), " dimensions"));
   if (state_dim() > kMaxStateDim)
-    throw InvalidArgument(cat("motion model: a state of ", state_dim(), " entries is more than the supported ",
-                              kMaxStateDim));
+    throw InvalidArgument(
+        cat("motion model: a state of ", state_dim(), " entries is more than the supported ", kMaxStateDim));
 }
 
 Index MotionModel::state_dim() const noexcept { return type_ == ModelType::SecondOrderDs ? 2 * dim() : dim(); }
@@ -75,8 +78,8 @@ void MotionModel::evaluate(const Eigen::Ref<const VectorXd>& state, const Eigen:
 
 MatrixXd MotionModel::evaluate_rows(const Eigen::Ref<const MatrixXd>& X) const {
   if (X.cols() != state_dim())
-    throw InvalidArgument(cat("motion model: ", X.cols(), " input columns, the ", to_string(type_), " model takes ",
-                              state_dim()));
+    throw InvalidArgument(
+        cat("motion model: ", X.cols(), " input columns, the ", to_string(type_), " model takes ", state_dim()));
   MatrixXd out(output_dim(), X.rows());
   VectorXd s(state_dim());
   for (Index i = 0; i < X.rows(); ++i) {
@@ -98,13 +101,13 @@ json MotionModel::to_json() const {
                 {"extent", summary_.extent}}}};
 }
 
-LssvmMotionModel::LssvmMotionModel(ModelType type, std::vector<std::string> names, VectorXd goal,
-                                   DemoSummary summary, Lssvm regressor)
+LssvmMotionModel::LssvmMotionModel(ModelType type, std::vector<std::string> names, VectorXd goal, DemoSummary summary,
+                                   Lssvm regressor)
     : MotionModel(type, std::move(names), std::move(goal), summary), regressor_(std::move(regressor)) {
   if (regressor_.input_dim() != state_dim() || regressor_.output_dim() != output_dim())
-    throw InvalidArgument(cat("motion model: the LS-SVM maps ", regressor_.input_dim(), " -> ",
-                              regressor_.output_dim(), " but a ", to_string(type), " model of ", dim(),
-                              " dimensions needs ", state_dim(), " -> ", output_dim()));
+    throw InvalidArgument(cat("motion model: the LS-SVM maps ", regressor_.input_dim(), " -> ", regressor_.output_dim(),
+                              " but a ", to_string(type), " model of ", dim(), " dimensions needs ", state_dim(),
+                              " -> ", output_dim()));
 }
 
 void LssvmMotionModel::compute(const Eigen::Ref<const VectorXd>& s_G, Eigen::Ref<VectorXd> out) const noexcept {
@@ -122,8 +125,8 @@ TrainingPairs training_pairs(const Demonstrations& demos, ModelType type, const 
                              int stride) {
   demos.validate();
   if (goal.size() != demos.dim())
-    throw InvalidArgument(cat("goal has ", goal.size(), " entries, the demonstrations have ", demos.dim(),
-                              " dimensions"));
+    throw InvalidArgument(
+        cat("goal has ", goal.size(), " entries, the demonstrations have ", demos.dim(), " dimensions"));
   const Index n = demos.dim();
   const int order = type == ModelType::PositionRecursion ? 0 : type == ModelType::FirstOrderDs ? 1 : 2;
   std::vector<Kinematics> ks;

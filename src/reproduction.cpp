@@ -21,11 +21,16 @@ void require(bool ok, const std::string& what) {
 
 const char* to_string(Status status) noexcept {
   switch (status) {
-    case Status::Running: return "running";
-    case Status::Converged: return "converged";
-    case Status::Stalled: return "stalled";
-    case Status::Diverged: return "diverged";
-    case Status::Timeout: return "timeout";
+    case Status::Running:
+      return "running";
+    case Status::Converged:
+      return "converged";
+    case Status::Stalled:
+      return "stalled";
+    case Status::Diverged:
+      return "diverged";
+    case Status::Timeout:
+      return "timeout";
   }
   return "?";
 }
@@ -34,13 +39,15 @@ ResolvedOptions resolve(const MotionModel& model, const ReproductionOptions& o) 
   const DemoSummary& d = model.demos();
   const bool position = model.type() == ModelType::PositionRecursion;
   ResolvedOptions r{};
-  require(std::isfinite(o.time_scale) && o.time_scale > 0, cat("time scale must be a finite number > 0, got ", o.time_scale));
+  require(std::isfinite(o.time_scale) && o.time_scale > 0,
+          cat("time scale must be a finite number > 0, got ", o.time_scale));
   if (position) {
     const double step = model.recursion_step();
     require(!o.dt || std::abs(*o.dt - step) <= 1e-9 * step,
             cat("dt: the position recursion steps by its training sampling period (", step, " s); dt cannot be ",
                 o.dt.value_or(0.0)));
-    require(o.time_scale == 1.0, "time scale: the position recursion's timing is fixed by its teaching; use a DS model");
+    require(o.time_scale == 1.0,
+            "time scale: the position recursion's timing is fixed by its teaching; use a DS model");
     r.dt = step;
   } else {
     r.dt = o.dt.value_or(d.sample_period);
@@ -48,8 +55,8 @@ ResolvedOptions resolve(const MotionModel& model, const ReproductionOptions& o) 
   require(std::isfinite(r.dt) && r.dt > 0, cat("dt must be a finite number > 0, got ", r.dt));
   r.t_max = o.t_max.value_or(3.0 * d.longest_duration);
   require(std::isfinite(r.t_max) && r.t_max > 0, cat("t_max must be a finite number > 0, got ", r.t_max));
-  require(r.t_max / r.dt <= kMaxSteps,
-          cat("t_max / dt = ", r.t_max / r.dt, " steps, more than the limit of ", kMaxSteps, "; raise dt or lower t_max"));
+  require(r.t_max / r.dt <= kMaxSteps, cat("t_max / dt = ", r.t_max / r.dt, " steps, more than the limit of ",
+                                           kMaxSteps, "; raise dt or lower t_max"));
   r.tol = o.tol;
   require(std::isfinite(r.tol) && r.tol > 0, cat("tol must be a finite number > 0, got ", r.tol));
   r.time_scale = o.time_scale;
@@ -141,7 +148,7 @@ void MotionGenerator::advance_model() noexcept {
       // The model sees the unscaled velocity; its outputs scale by s and s^2 (time scaling).
       state_.head(n) = x_;
       state_.tail(n) = vs_ / s;
-      m.evaluate(state_, g, f_);  // eq. 7: [f_xdot, f_xddot]
+      m.evaluate(state_, g, f_);   // eq. 7: [f_xdot, f_xddot]
       k1_ = s * f_.head(n);        // velocity
       k2_ = (s * s) * f_.tail(n);  // acceleration
       const bool model_velocity = opt_.ds2_integration == Ds2Integration::ModelVelocity;

@@ -88,7 +88,8 @@ TEST(DemoCsv, BadInputMessagesNameFileLineAndColumn) {
   TempDir dir;
   EXPECT_EQ(demo_error(dir, ""), "demos.csv: the file is empty (expected a header row and data rows)");
   EXPECT_EQ(demo_error(dir, "demo,t,x\n"), "demos.csv: there is a header but no data rows");
-  EXPECT_EQ(demo_error(dir, "demo,t,x,y\n0,0,1,2\n0,1,2,abc\n"), "demos.csv line 3: column 'y' is not a number ('abc')");
+  EXPECT_EQ(demo_error(dir, "demo,t,x,y\n0,0,1,2\n0,1,2,abc\n"),
+            "demos.csv line 3: column 'y' is not a number ('abc')");
   EXPECT_EQ(demo_error(dir, "demo,t,x\n0,0,1\n0,1,nan\n"), "demos.csv line 3: column 'x' is not finite ('nan')");
   EXPECT_EQ(demo_error(dir, "demo,t,x\n0,0,1\n0,1,-inf\n"), "demos.csv line 3: column 'x' is not finite ('-inf')");
   EXPECT_EQ(demo_error(dir, "demo,t,x\n0,0,1\n0,1\n"), "demos.csv line 3: 2 fields, but the header has 3 columns");
@@ -167,8 +168,8 @@ TEST(LasaMat, ReadsAngleAsItIs) {
   for (const auto& demo : d.demos) {
     ASSERT_EQ(demo.samples(), 1000);
     // Properties of the dataset documented in shared/data/lasa/README.md, checked independently here:
-    EXPECT_EQ(demo.x.row(999).norm(), 0.0);         // every demo ends at the target
-    EXPECT_EQ(demo.xdot.row(999).norm(), 0.0);      // recorded vel is 0 at the last sample
+    EXPECT_EQ(demo.x.row(999).norm(), 0.0);     // every demo ends at the target
+    EXPECT_EQ(demo.xdot.row(999).norm(), 0.0);  // recorded vel is 0 at the last sample
     const double dt = demo.t(1) - demo.t(0);
     const Eigen::RowVectorXd fwd = (demo.x.row(11) - demo.x.row(10)) / dt;  // vel is a forward difference
     EXPECT_TRUE(near(demo.xdot.row(10), fwd, 1e-6, 1e-6));

@@ -82,7 +82,8 @@ TEST(Reproduction, TimeScaleTwoHalvesTheDuration) {
     const Reproduction fast = reproduce(*m, x0, o);
     ASSERT_EQ(slow.status, Status::Converged);
     ASSERT_EQ(fast.status, Status::Converged);
-    const double t1 = slow.trajectory.t(slow.trajectory.t.size() - 1), t2 = fast.trajectory.t(fast.trajectory.t.size() - 1);
+    const double t1 = slow.trajectory.t(slow.trajectory.t.size() - 1),
+                 t2 = fast.trajectory.t(fast.trajectory.t.size() - 1);
     EXPECT_NEAR(t2, t1 / 2, 2 * 0.0005) << to_string(m->type());
     // The same path: the fast run at t is the slow run at 2t.
     const Eigen::Index k = fast.trajectory.t.size() / 2;
@@ -190,7 +191,8 @@ TEST(MotionGenerator, StepAllocatesNothing) {
     Demonstration demo;
     demo.t = VectorXd::LinSpaced(300, 0, 3.0);
     demo.x.resize(300, 3);
-    for (int i = 0; i < 300; ++i) demo.x.row(i) << (299 - i) * 0.3, std::sin(i * 0.02 + k) * 10, k * 2.0 * (299 - i) / 299.0;
+    for (int i = 0; i < 300; ++i)
+      demo.x.row(i) << (299 - i) * 0.3, std::sin(i * 0.02 + k) * 10, k * 2.0 * (299 - i) / 299.0;
     d.demos.push_back(demo);
   }
   for (ModelType type : {ModelType::PositionRecursion, ModelType::FirstOrderDs, ModelType::SecondOrderDs}) {

@@ -34,8 +34,7 @@ struct DemoCsvOptions {
 [[nodiscard]] Demonstrations read_lasa_mat(const std::filesystem::path& path);
 
 //! Reads demonstrations by file extension: `.mat` (LASA) or anything else as CSV.
-[[nodiscard]] Demonstrations read_demonstrations(const std::filesystem::path& path,
-                                                 const DemoCsvOptions& options = {});
+[[nodiscard]] Demonstrations read_demonstrations(const std::filesystem::path& path, const DemoCsvOptions& options = {});
 
 //! Writes demonstrations as CSV in the format read_demonstrations_csv reads.
 void write_demonstrations_csv(const std::filesystem::path& path, const Demonstrations& demos);

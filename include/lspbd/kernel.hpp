@@ -17,12 +17,10 @@ struct GaussianKernel {
 };
 
 //! The N x N kernel matrix of the rows of X (N x d), eq. 6.
-[[nodiscard]] Eigen::MatrixXd kernel_matrix(const Eigen::Ref<const Eigen::MatrixXd>& X,
-                                            const GaussianKernel& kernel);
+[[nodiscard]] Eigen::MatrixXd kernel_matrix(const Eigen::Ref<const Eigen::MatrixXd>& X, const GaussianKernel& kernel);
 
 //! The M x N cross-kernel matrix between the rows of A (M x d) and B (N x d).
 [[nodiscard]] Eigen::MatrixXd kernel_matrix(const Eigen::Ref<const Eigen::MatrixXd>& A,
-                                            const Eigen::Ref<const Eigen::MatrixXd>& B,
-                                            const GaussianKernel& kernel);
+                                            const Eigen::Ref<const Eigen::MatrixXd>& B, const GaussianKernel& kernel);
 
 }  // namespace lspbd

@@ -27,12 +27,12 @@ class Lssvm {
 
   //! Fits to the rows of X (N x d inputs) and Y (N x m outputs). Throws InvalidArgument on bad
   //! parameters or data, NumericalError when K + I/C cannot be factorised.
-  [[nodiscard]] static Lssvm fit(const Eigen::Ref<const Eigen::MatrixXd>& X,
-                                 const Eigen::Ref<const Eigen::MatrixXd>& Y, const LssvmParams& params);
+  [[nodiscard]] static Lssvm fit(const Eigen::Ref<const Eigen::MatrixXd>& X, const Eigen::Ref<const Eigen::MatrixXd>& Y,
+                                 const LssvmParams& params);
 
   //! Builds a model from its parts (as read from a file). Validates sizes and values.
-  [[nodiscard]] static Lssvm from_parts(const LssvmParams& params, Eigen::MatrixXd support,
-                                        Eigen::MatrixXd alpha, Eigen::VectorXd bias);
+  [[nodiscard]] static Lssvm from_parts(const LssvmParams& params, Eigen::MatrixXd support, Eigen::MatrixXd alpha,
+                                        Eigen::VectorXd bias);
 
   //! f(x) for one input x (size input_dim()) into out (size output_dim()). Allocates nothing and
   //! throws nothing: the real-time path. Sizes are the caller's responsibility (asserted in debug).
@@ -67,15 +67,14 @@ class Lssvm {
 //! with A the bordered KKT matrix [[0, 1^T], [1, K + I/C]]. Misleading on densely sampled demonstrations
 //! (neighbours are near-duplicates): prefer block_residuals with a block per demonstration.
 [[nodiscard]] Eigen::MatrixXd loo_residuals(const Eigen::Ref<const Eigen::MatrixXd>& X,
-                                            const Eigen::Ref<const Eigen::MatrixXd>& Y,
-                                            const LssvmParams& params);
+                                            const Eigen::Ref<const Eigen::MatrixXd>& Y, const LssvmParams& params);
 
 //! Closed-form leave-one-block-out residuals, N x m: the residuals of block B are ((A^-1)_BB)^-1 alpha_B,
 //! equal to y_B - f^(-B)(x_B) of the model refitted without B. block[i] names the block of sample i
 //! (any integers; blocks need not be contiguous). At least two blocks are needed.
 [[nodiscard]] Eigen::MatrixXd block_residuals(const Eigen::Ref<const Eigen::MatrixXd>& X,
-                                              const Eigen::Ref<const Eigen::MatrixXd>& Y,
-                                              const std::vector<int>& block, const LssvmParams& params);
+                                              const Eigen::Ref<const Eigen::MatrixXd>& Y, const std::vector<int>& block,
+                                              const LssvmParams& params);
 
 //! Root mean square of every entry of a residual matrix.
 [[nodiscard]] double rms(const Eigen::Ref<const Eigen::MatrixXd>& residuals) noexcept;

@@ -36,18 +36,18 @@ inline constexpr Eigen::Index kMaxStateDim = 64;
 //! How a model is trained.
 struct TrainOptions {
   ModelType type = ModelType::SecondOrderDs;
-  LssvmParams lssvm{};                 //!< sigma (position units; for ds2 it spans [x, xdot] alike) and C
+  LssvmParams lssvm{};                  //!< sigma (position units; for ds2 it spans [x, xdot] alike) and C
   std::optional<Eigen::VectorXd> goal;  //!< default: the mean of the demos' last positions
   int stride = 1;                       //!< keep every stride-th sample after differencing
 };
 
 //! What the demonstrations said about scale and timing, kept with the model for reproduction defaults.
 struct DemoSummary {
-  double sample_period = 0;    //!< mean sampling period of the demos, s (before the stride)
-  int stride = 1;              //!< training stride
-  double longest_duration = 0; //!< longest demo, s
-  double mean_speed = 0;       //!< mean speed along the demos, units/s
-  double extent = 0;           //!< largest distance of a demo sample from the goal, units
+  double sample_period = 0;     //!< mean sampling period of the demos, s (before the stride)
+  int stride = 1;               //!< training stride
+  double longest_duration = 0;  //!< longest demo, s
+  double mean_speed = 0;        //!< mean speed along the demos, units/s
+  double extent = 0;            //!< largest distance of a demo sample from the goal, units
 };
 
 //! A trained motion model. Immutable; const members are thread-safe.
@@ -91,7 +91,8 @@ class MotionModel {
  protected:
   MotionModel(ModelType type, std::vector<std::string> names, Eigen::VectorXd goal, DemoSummary summary);
   //! f in the goal frame: s_G is the state with the goal subtracted from its positions.
-  virtual void compute(const Eigen::Ref<const Eigen::VectorXd>& s_G, Eigen::Ref<Eigen::VectorXd> out) const noexcept = 0;
+  virtual void compute(const Eigen::Ref<const Eigen::VectorXd>& s_G,
+                       Eigen::Ref<Eigen::VectorXd> out) const noexcept = 0;
 
  private:
   ModelType type_;

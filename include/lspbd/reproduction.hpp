@@ -25,7 +25,8 @@ enum class Integrator { Euler, Rk4 };
 
 //! Which velocity eq. 8 integrates with, for the second-order DS.
 enum class Ds2Integration {
-  ModelVelocity,  //!< x += f_xdot dt + f_xddot dt^2 / 2, xdot = f_xdot + f_xddot dt (eq. 8 "in the light of the output equations")
+  ModelVelocity,  //!< x += f_xdot dt + f_xddot dt^2 / 2, xdot = f_xdot + f_xddot dt (eq. 8 "in the light of the output
+                  //!< equations")
   StateVelocity,  //!< x += xdot dt + f_xddot dt^2 / 2, xdot += f_xddot dt (the state's own velocity)
 };
 
@@ -97,9 +98,9 @@ class MotionGenerator {
   Status status_ = Status::Running;
   double t_ = 0, slow_for_ = 0;
   long steps_ = 0;
-  Eigen::VectorXd x_, v_, a_;     // executed position, velocity, acceleration
-  Eigen::VectorXd xp_, vs_;       // previous position; the DS state velocity (ds2)
-  Eigen::VectorXd state_, f_;     // model input and output
+  Eigen::VectorXd x_, v_, a_;                // executed position, velocity, acceleration
+  Eigen::VectorXd xp_, vs_;                  // previous position; the DS state velocity (ds2)
+  Eigen::VectorXd state_, f_;                // model input and output
   Eigen::VectorXd k1_, k2_, k3_, k4_, tmp_;  // RK4 stages
 };
 
@@ -113,7 +114,7 @@ struct Trajectory {
 struct Reproduction {
   Trajectory trajectory;
   Status status = Status::Running;
-  double final_error = 0;       //!< |x - goal| at the end, units
+  double final_error = 0;  //!< |x - goal| at the end, units
   long steps = 0;
   double max_speed = 0;         //!< units/s
   double max_acceleration = 0;  //!< units/s^2

@@ -41,7 +41,10 @@ class VelocityField {
   [[nodiscard]] const Eigen::VectorXd& gains() const noexcept { return k_; }
   [[nodiscard]] const VelocityFieldParams& params() const noexcept { return params_; }
 
-  void reset() noexcept { active_ = false; fell_back_ = false; }
+  void reset() noexcept {
+    active_ = false;
+    fell_back_ = false;
+  }
 
   //! If not yet active and |x - goal| < R, enters: fixes k from the entry state (eq. 10). Returns active().
   bool update(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& v_in,

@@ -12,8 +12,8 @@ namespace lspbd::test {
 inline ::testing::AssertionResult near(const Eigen::Ref<const Eigen::MatrixXd>& a,
                                        const Eigen::Ref<const Eigen::MatrixXd>& b, double atol, double rtol = 0) {
   if (a.rows() != b.rows() || a.cols() != b.cols())
-    return ::testing::AssertionFailure() << "sizes differ: " << a.rows() << "x" << a.cols() << " vs " << b.rows()
-                                         << "x" << b.cols();
+    return ::testing::AssertionFailure() << "sizes differ: " << a.rows() << "x" << a.cols() << " vs " << b.rows() << "x"
+                                         << b.cols();
   double worst = -INFINITY;
   Eigen::Index wr = 0, wc = 0;
   for (Eigen::Index c = 0; c < a.cols(); ++c)

@@ -57,7 +57,9 @@ class ConstantVelocityDs final : public MotionModel {
 class LinearDs2 final : public MotionModel {
  public:
   LinearDs2(double K, double D, Eigen::VectorXd a, Eigen::VectorXd goal, DemoSummary s = test_summary())
-      : MotionModel(ModelType::SecondOrderDs, axis_names(a.size()), std::move(goal), s), K_(K), D_(D),
+      : MotionModel(ModelType::SecondOrderDs, axis_names(a.size()), std::move(goal), s),
+        K_(K),
+        D_(D),
         a_(std::move(a)) {}
 
  protected:

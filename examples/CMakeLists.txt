@@ -1,0 +1,5 @@
+add_executable(example_01_reproduce 01_reproduce.cpp)
+target_link_libraries(example_01_reproduce PRIVATE lspbd::lspbd)
+if(LSPBD_BUILD_TESTS)
+  add_test(NAME example_01_reproduce COMMAND example_01_reproduce ${CMAKE_CURRENT_SOURCE_DIR}/demos_2d.csv)
+endif()
