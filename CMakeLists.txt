@@ -18,11 +18,17 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 include(GNUInstallDirs)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
+find_package(yaml-cpp 0.7 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 
 add_library(lspbd
   src/demonstrations.cpp
+  src/experiment.cpp
+  src/geometry.cpp
+  src/kinesthetic.cpp
+  src/metrics.cpp
+  src/task.cpp
   src/io.cpp
   src/kernel.cpp
   src/lasa_mat.cpp
@@ -38,7 +44,7 @@ target_compile_features(lspbd PUBLIC cxx_std_20)
 target_include_directories(lspbd
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(lspbd PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE PkgConfig::MATIO)
+target_link_libraries(lspbd PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE PkgConfig::MATIO yaml-cpp)
 # Eigen assumes this alignment of its heap blocks; the library is built with AVX (32 bytes), so a consumer
 # built without it must agree, or a matrix allocated there and used here would be misaligned.
 target_compile_definitions(lspbd PUBLIC EIGEN_MAX_ALIGN_BYTES=32)

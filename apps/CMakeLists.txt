@@ -1,7 +1,10 @@
 find_package(CLI11 2.1 REQUIRED)
 add_executable(lspbd_cli
   main.cpp
+  cmd_experiment.cpp
+  cmd_generate_demos.cpp
   cmd_lssvm.cpp
+  cmd_tune.cpp
   cmd_predict.cpp
   cmd_reproduce.cpp
   cmd_train.cpp

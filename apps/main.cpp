@@ -60,6 +60,9 @@ int main(int argc, char** argv) {
   lspbd::cli::add_train_command(app);
   lspbd::cli::add_predict_command(app);
   lspbd::cli::add_reproduce_command(app);
+  lspbd::cli::add_generate_demos_command(app);
+  lspbd::cli::add_experiment_command(app);
+  lspbd::cli::add_tune_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

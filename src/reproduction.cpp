@@ -71,6 +71,12 @@ ResolvedOptions resolve(const MotionModel& model, const ReproductionOptions& o) 
   r.divergence_radius = o.divergence_radius.value_or(10.0 * std::max(d.extent, r.tol));
   require(std::isfinite(r.divergence_radius) && r.divergence_radius > r.tol,
           cat("divergence radius must be finite and > tol, got ", r.divergence_radius));
+  r.max_acceleration = o.max_acceleration;
+  require(std::isfinite(r.max_acceleration) && r.max_acceleration >= 0,
+          cat("max acceleration must be a finite number >= 0, got ", r.max_acceleration));
+  r.acceleration_limit_duration = o.acceleration_limit_duration;
+  require(r.acceleration_limit_duration > 0,
+          cat("acceleration limit duration must be > 0, got ", r.acceleration_limit_duration));
   r.velocity_field = o.velocity_field;
   r.integrator = o.integrator;
   require(r.integrator == Integrator::Euler || model.type() == ModelType::FirstOrderDs,
@@ -199,6 +205,17 @@ Status MotionGenerator::step() noexcept {
   const double dt = opt_.dt;
   tmp_ = (x_ - xp_) / dt;  // the executed velocity: backward difference, as for the demonstrations
   a_ = (tmp_ - v_) / dt;
+  if (opt_.max_acceleration > 0 && t_ < opt_.acceleration_limit_duration) {
+    // Acceleration limit (soft start): shorten the velocity change to a_max dt, keep its direction, and
+    // move by the limited velocity. The DS state follows the executed motion.
+    const double a = a_.norm();
+    if (a > opt_.max_acceleration) {
+      a_ *= opt_.max_acceleration / a;
+      tmp_ = v_ + dt * a_;
+      x_ = xp_ + dt * tmp_;
+      if (model_->type() == ModelType::SecondOrderDs) vs_ = tmp_;
+    }
+  }
   v_ = tmp_;
   t_ += dt;
   ++steps_;

@@ -42,14 +42,19 @@ struct ReproductionOptions {
   std::optional<Eigen::VectorXd> goal;  //!< default: the model's trained goal
   Integrator integrator = Integrator::Euler;
   Ds2Integration ds2_integration = Ds2Integration::ModelVelocity;
-  std::optional<double> stall_speed;        //!< units/s; default 1% of the demos' mean speed
-  double stall_time = 1.0;                  //!< s
-  std::optional<double> divergence_radius;  //!< units; default 10 x the demos' largest distance from the goal
+  //! Acceleration limit, units/s^2 (0 = off): the executed velocity changes by at most this times dt per
+  //! step. Applied for the first acceleration_limit_duration seconds: a short one is a soft start.
+  double max_acceleration = 0.0;
+  double acceleration_limit_duration = 1e300;  //!< s
+  std::optional<double> stall_speed;           //!< units/s; default 1% of the demos' mean speed
+  double stall_time = 1.0;                     //!< s
+  std::optional<double> divergence_radius;     //!< units; default 10 x the demos' largest distance from the goal
 };
 
 //! Options with every default resolved and checked.
 struct ResolvedOptions {
-  double dt, t_max, tol, time_scale, stall_speed, stall_time, divergence_radius;
+  double dt, t_max, tol, time_scale, stall_speed, stall_time, divergence_radius, max_acceleration,
+      acceleration_limit_duration;
   Eigen::VectorXd goal;
   VelocityFieldParams velocity_field;
   Integrator integrator;

@@ -1,0 +1,91 @@
+// `lspbd experiment`: the paper's comparisons on a task, over K demonstration draws.
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "lspbd/error.hpp"
+#include "lspbd/experiment.hpp"
+#include "lspbd/io.hpp"
+#include "progress.hpp"
+
+namespace lspbd::cli {
+namespace {
+struct Args {
+  std::string task, out, configs;
+  std::optional<int> draws;
+  int threads = 0;
+};
+
+void write_trajectories(const std::filesystem::path& file, const DrawResult& d, const std::vector<std::string>& names) {
+  NamedMatrix table;
+  table.names = {"start", "t"};
+  for (const char* prefix : {"", "d_", "dd_"})
+    for (const auto& n : names) table.names.push_back(prefix + n);
+  Eigen::Index rows = 0;
+  for (const auto& r : d.reproductions) rows += r.trajectory.t.size();
+  table.values.resize(rows, 2 + 3 * static_cast<Eigen::Index>(names.size()));
+  Eigen::Index row = 0;
+  const auto n = static_cast<Eigen::Index>(names.size());
+  for (size_t i = 0; i < d.reproductions.size(); ++i) {
+    const Trajectory& tr = d.reproductions[i].trajectory;
+    const Eigen::Index m = tr.t.size();
+    table.values.block(row, 0, m, 1).setConstant(static_cast<double>(i));
+    table.values.block(row, 1, m, 1) = tr.t;
+    table.values.block(row, 2, m, n) = tr.x;
+    table.values.block(row, 2 + n, m, n) = tr.xdot;
+    table.values.block(row, 2 + 2 * n, m, n) = tr.xddot;
+    row += m;
+  }
+  write_matrix_csv(file, table);
+}
+
+void run(const Args& a) {
+  const Task task = load_task(a.task);
+  std::vector<ExperimentConfig> configs = paper_configs(task);
+  if (!a.configs.empty()) {
+    std::vector<ExperimentConfig> chosen;
+    for (const auto& name : split_names(a.configs)) {
+      const auto it = std::find_if(configs.begin(), configs.end(), [&](const auto& c) { return c.name == name; });
+      if (it == configs.end())
+        throw InvalidArgument("--configs: '" + name + "' is not a configuration of the experiment");
+      chosen.push_back(*it);
+    }
+    configs = chosen;
+  }
+  ExperimentOptions opt;
+  opt.draws = a.draws.value_or(task.draws);
+  opt.threads = a.threads;
+  opt.progress = progress_bar("experiment");
+  const ExperimentResult r = run_experiment(task, configs, opt);
+
+  const std::filesystem::path out(a.out);
+  std::filesystem::create_directories(out / "trajectories");
+  for (const auto& c : r.configs)
+    write_trajectories(out / "trajectories" / (c.config.name + ".csv"), c.draws[0], r.demos[0].names);
+  write_demonstrations_csv(out / "training_demos.csv", r.demos[0]);
+  nlohmann::json j = to_json(r, task);
+  j["demonstrations_file"] = std::filesystem::absolute(task.demos.file).string();
+  write_file_atomic(out / "results.json", j.dump(1) + "\n");
+  const std::string md = summary_markdown(r, task);
+  write_file_atomic(out / "summary.md", md);
+  std::cout << md << "\nresults: " << (out / "results.json").string() << ", " << (out / "summary.md").string()
+            << ", trajectories in " << (out / "trajectories").string() << "\n";
+}
+}  // namespace
+
+void add_experiment_command(CLI::App& app) {
+  auto a = std::make_shared<Args>();
+  auto* cmd =
+      app.add_subcommand("experiment", "Run the paper's comparisons (formalism, sigma, C, velocity field) on a task");
+  cmd->add_option("--task", a->task, "task file (YAML), e.g. examples/paper_task.yaml")->required();
+  cmd->add_option("--out", a->out, "output directory: results.json, summary.md, trajectories/")->required();
+  cmd->add_option("--draws", a->draws, "demonstration draws K (default: the task's experiment.draws)")
+      ->check(CLI::Range(1, 1000));
+  cmd->add_option("--threads", a->threads, "worker threads (default: every core)")->check(CLI::Range(0, 256));
+  cmd->add_option("--configs", a->configs, "only these configurations, e.g. ds2,position");
+  cmd->callback([a] { run(*a); });
+}
+
+}  // namespace lspbd::cli
