@@ -57,8 +57,8 @@ Demonstrations generate_demonstrations(const KinestheticGenerator& g, unsigned s
                                        const std::vector<std::string>& names) {
   if (names.size() != 3) throw InvalidArgument("demonstration generator: three axis names are needed");
   if (g.paths.empty()) throw InvalidArgument("demonstration generator: no paths");
-  if (!(g.rate > 0 && g.speed > 0 && g.ramp >= 0 && g.noise >= 0 && g.via_jitter >= 0 && g.tremble_duration > 0 &&
-        g.hold >= 0 && g.speed_variation >= 0 && g.speed_variation <= 0.7))
+  if (!(g.rate > 0 && g.speed > 0 && g.ramp >= 0 && g.noise >= 0 && g.via_jitter.minCoeff() >= 0 &&
+        g.tremble_duration > 0 && g.hold >= 0 && g.speed_variation >= 0 && g.speed_variation <= 0.7))
     throw InvalidArgument(
         "demonstration generator: rate, speed, tremble_duration > 0; ramp, noise, via_jitter, hold >= 0; "
         "speed_variation in [0, 0.7]");
@@ -75,7 +75,7 @@ Demonstrations generate_demonstrations(const KinestheticGenerator& g, unsigned s
     const Vector3d target = via.back();
     std::vector<Vector3d> pts = via;
     for (size_t i = 1; i + 1 < pts.size(); ++i)
-      pts[i] += g.via_jitter * Vector3d(normal(rng), normal(rng), normal(rng));
+      pts[i] += g.via_jitter.cwiseProduct(Vector3d(normal(rng), normal(rng), normal(rng)));
     // The hand overshoots the target first, then re-aims back and forth with shrinking amplitude.
     const Vector3d approach = (target - pts[pts.size() - 2]).normalized();
     if (!g.tremble.empty()) pts.back() = target + g.tremble[0] * approach;

@@ -183,7 +183,10 @@ KinestheticGenerator read_generator(const Reader& rd, const YAML::Node& n) {
   g.speed_variation = rd.non_negative(n, p, "speed_variation", g.speed_variation);
   if (g.speed_variation > 0.7) rd.fail(n["speed_variation"], p + ".speed_variation", "must be <= 0.7");
   g.ramp = rd.non_negative(n, p, "ramp", g.ramp);
-  g.via_jitter = rd.non_negative(n, p, "via_jitter", g.via_jitter);
+  if (const auto j = n["via_jitter"]) {
+    g.via_jitter = j.IsSequence() ? rd.vec3(j, p + ".via_jitter") : Vector3d::Constant(rd.number(n, p, "via_jitter"));
+    if (!(g.via_jitter.minCoeff() >= 0)) rd.fail(j, p + ".via_jitter", "must be >= 0");
+  }
   g.noise = rd.non_negative(n, p, "noise", g.noise);
   g.tremble_duration = rd.positive(n, p, "tremble_duration", g.tremble_duration);
   g.hold = rd.non_negative(n, p, "hold", g.hold);

@@ -14,11 +14,15 @@ add_executable(lspbd_tests
   test_motion_model.cpp
   test_reproduction.cpp
   test_velocity_field.cpp
+  test_geometry.cpp
+  test_metrics.cpp
+  test_task.cpp
 )
 target_link_libraries(lspbd_tests PRIVATE lspbd_test_support PkgConfig::MATIO_T)
 target_compile_options(lspbd_tests PRIVATE ${LSPBD_ARCH_FLAGS} -Wno-restrict)
 target_compile_definitions(lspbd_tests PRIVATE
   LSPBD_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  LSPBD_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
   LSPBD_DEFAULT_LASA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/lasa")
 gtest_discover_tests(lspbd_tests DISCOVERY_TIMEOUT 60)
 
@@ -33,4 +37,8 @@ set_tests_properties(consumer_package PROPERTIES RUN_SERIAL TRUE)
 
 # End to end on the bundled synthetic demonstrations: train, predict, reproduce.
 add_test(NAME cli_models COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_models.sh $<TARGET_FILE:lspbd_cli>
+  ${PROJECT_SOURCE_DIR}/examples)
+
+# The experiment, tuning and task-file errors through the CLI, on the bundled replica task.
+add_test(NAME cli_task COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_task.sh $<TARGET_FILE:lspbd_cli>
   ${PROJECT_SOURCE_DIR}/examples)

@@ -17,12 +17,13 @@ struct KinestheticGenerator {
   double speed = 30.0;                              //!< mean speed along the path, units/s
   double speed_variation = 0.3;                     //!< relative amplitude of the smooth speed changes (0..0.7)
   double ramp = 2.0;                                //!< s to start from rest and to come to rest
-  double via_jitter = 5.0;                          //!< sd of each inner via point's displacement per draw, units
-  double noise = 0.2;                               //!< sensor noise sd, units
-  std::vector<double> tremble{15.0, 8.0, 4.0};      //!< amplitudes of the re-aims at the target (overshoot first)
-  double tremble_duration = 1.2;                    //!< s per re-aim
-  double hold = 0.5;                                //!< s held at the target at the end
-  unsigned seed = 1;                                //!< the draw written to the task's demonstration file
+  //! sd of each inner via point's displacement per draw, per axis, units (a hand varies less in height)
+  Eigen::Vector3d via_jitter = Eigen::Vector3d(1.0, 5.0, 5.0);
+  double noise = 0.2;                           //!< sensor noise sd, units
+  std::vector<double> tremble{15.0, 8.0, 4.0};  //!< amplitudes of the re-aims at the target (overshoot first)
+  double tremble_duration = 1.2;                //!< s per re-aim
+  double hold = 0.5;                            //!< s held at the target at the end
+  unsigned seed = 1;                            //!< the draw written to the task's demonstration file
 };
 
 //! Demonstrations drawn with `seed`; columns named `names` (3). Deterministic for a given seed.
