@@ -141,7 +141,8 @@ std::vector<Vector3d> read_starts(const Reader& rd, const YAML::Node& n) {
     const double len = (b - a).norm();
     const int count = static_cast<int>(std::floor(len / step + 1e-9)) + 1;
     if (count > 100000) rd.fail(l, "starts.line", cat(count, " starts: more than 100000"));
-    for (int i = 0; i < count; ++i) out.push_back(len > 0 ? Vector3d(a + (b - a) * (i * step / len)) : a);
+    const Vector3d unit = len > 0 ? Vector3d((b - a) / len) : Vector3d::Zero();
+    for (int i = 0; i < count; ++i) out.push_back(a + (i * step) * unit);  // exact on axis-aligned lines
   } else if (const auto gr = n["grid"]) {
     rd.keys(gr, "starts.grid", {"min", "max", "step"});
     const Vector3d lo = rd.vec3(gr["min"], "starts.grid.min"), hi = rd.vec3(gr["max"], "starts.grid.max");

@@ -1,0 +1,5 @@
+import sys
+
+from lspbd.plot import main
+
+sys.exit(main(sys.argv))

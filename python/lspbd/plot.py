@@ -1,0 +1,223 @@
+"""Figures of lspbd's result files, headless (matplotlib's Agg backend). Every function returns the Figure.
+
+    /usr/bin/python3 -m lspbd.plot experiment OUT   # OUT = the directory of `lspbd experiment --out OUT`
+    /usr/bin/python3 -m lspbd.plot tune OUT         # OUT = the directory of `lspbd tune --out OUT`
+
+writes PNG files under OUT/figures/. Run with PYTHONPATH=python from the repository.
+"""
+import csv
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.patches as patches  # noqa: E402
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+OK, FAIL, DEMO = "#2b8cbe", "#e34a33", "#111111"
+
+
+def read_csv(path):
+    """A CSV with a header as a dict of numpy columns."""
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    header, data = rows[0], np.array(rows[1:], dtype=float)
+    return {name: data[:, i] for i, name in enumerate(header)}
+
+
+def split_by(table, key):
+    """Rows grouped by the integer column `key`, in order of appearance."""
+    ids = table[key].astype(int)
+    out = []
+    for value in dict.fromkeys(ids.tolist()):
+        mask = ids == value
+        out.append({k: v[mask] for k, v in table.items()})
+    return out
+
+
+def draw_obstacles(ax, geometry, plane=(1, 2)):
+    """Obstacles (filled), their inflation by the tool radius (dashed) and the boundary, in a plane of the
+    goal frame given by two axis indices (default y', z')."""
+    i, j = plane
+    r_tool = 0.5 * geometry["tool_diameter"]
+    for o in geometry["obstacles"]:
+        c = o["center"]
+        if o["type"] in ("cylinder", "sphere"):
+            ax.add_patch(patches.Circle((c[i], c[j]), o["radius"], color="0.45", zorder=3))
+            ax.add_patch(patches.Circle((c[i], c[j]), o["radius"] + r_tool, fill=False, ls="--", color="0.45", zorder=3))
+        else:
+            rot = np.array(o["rotation"])
+            w, h = o["size"][i], o["size"][j]
+            angle = np.degrees(np.arctan2(rot[j, i], rot[i, i]))
+            ax.add_patch(patches.Rectangle((c[i] - w / 2, c[j] - h / 2), w, h, angle=angle, rotation_point="center",
+                                           color="0.45", zorder=3))
+            ax.add_patch(patches.FancyBboxPatch((c[i] - w / 2, c[j] - h / 2), w, h,
+                                                boxstyle=patches.BoxStyle("Round", pad=r_tool), fill=False, ls="--",
+                                                color="0.45", zorder=3))
+        ax.annotate(o["name"], (c[i], c[j]), ha="center", va="center", fontsize=7, color="white", zorder=4)
+    b = geometry["boundary"]
+    ax.add_patch(patches.Rectangle((b["min"][i], b["min"][j]), b["max"][i] - b["min"][i], b["max"][j] - b["min"][j],
+                                   fill=False, color="k", lw=0.8))
+    ax.plot([0], [0], marker="*", color="gold", markersize=14, markeredgecolor="k", zorder=5)
+
+
+def plane_axes(ax, geometry, plane=(1, 2)):
+    names = [a + "'" for a in ("x", "y", "z")]
+    ax.set_xlabel(f"{names[plane[0]]} (mm)")
+    ax.set_ylabel(f"{names[plane[1]]} (mm)")
+    ax.set_aspect("equal")
+
+
+def trajectories_in_plane(ax, out, config, results, title=None, plane=(1, 2)):
+    """Reproductions of one configuration (draw 0) in a plane, successes and failures in two colours, over
+    the obstacles and the demonstrations."""
+    geometry = results["geometry"]
+    axes = geometry["axes"]
+    cfg = next(c for c in results["configs"] if c["name"] == config)
+    starts = cfg["draws"][0]["starts"]
+    runs = split_by(read_csv(os.path.join(out, "trajectories", config + ".csv")), "start")
+    draw_obstacles(ax, geometry, plane)
+    for run, s in zip(runs, starts):
+        ax.plot(run[axes[plane[0]]], run[axes[plane[1]]], color=OK if s["success"] else FAIL, lw=0.7, alpha=0.8)
+    for demo in split_by(read_csv(os.path.join(out, "training_demos.csv")), "demo"):
+        ax.plot(demo[axes[plane[0]]], demo[axes[plane[1]]], color=DEMO, lw=2.0, label="demonstration")
+    n_s = sum(s["success"] for s in starts)
+    n_c = sum(s["status"] == "converged" for s in starts)
+    ax.set_title(title or config, fontsize=9)
+    ax.text(0.02, 0.02, f"con {100 * n_c / len(starts):.0f}%, suc {100 * n_s / len(starts):.0f}%",
+            transform=ax.transAxes, fontsize=8)
+    plane_axes(ax, geometry, plane)
+
+
+def fig_plane(out, results, configs, titles):
+    fig, axs = plt.subplots(1, len(configs), figsize=(4.6 * len(configs), 5.2), squeeze=False)
+    for ax, c, t in zip(axs[0], configs, titles):
+        trajectories_in_plane(ax, out, c, results, t)
+    handles = [plt.Line2D([], [], color=OK, label="success"), plt.Line2D([], [], color=FAIL, label="failure"),
+               plt.Line2D([], [], color=DEMO, lw=2, label="demonstration"),
+               patches.Patch(fill=False, ls="--", label="inflated by the tool radius")]
+    fig.legend(handles=handles, loc="lower center", ncol=4, fontsize=8)
+    fig.tight_layout(rect=(0, 0.06, 1, 1))
+    return fig
+
+
+def fig_tremble(out, results, axis_index=None):
+    """The paper's Fig. 3/4: one coordinate over time, without and with the velocity field. By default the
+    axis along which the runs without the field stop farthest from the target (the paper's was z)."""
+    axes = results["geometry"]["axes"]
+    if axis_index is None:
+        runs = split_by(read_csv(os.path.join(out, "trajectories", "ds2-no-vf.csv")), "start")
+        ends = np.array([[abs(r[a][-1]) for a in axes] for r in runs])
+        axis_index = int(np.argmax(np.median(ends, axis=0)))
+    fig, axs = plt.subplots(1, 2, figsize=(10, 3.8), sharey=True)
+    for ax, config, title in zip(axs, ("ds2-no-vf", "ds2"), ("without the velocity field (Fig. 3)",
+                                                           "with the velocity field (Fig. 4)")):
+        runs = split_by(read_csv(os.path.join(out, "trajectories", config + ".csv")), "start")
+        for run in runs[-12:]:  # the starts nearest the demonstrations
+            ax.plot(run["t"], run[axes[axis_index]], lw=0.8)
+        ax.axhline(0, color="k", lw=0.6)
+        ax.set_ylim(-80, 40)
+        ax.set_title(title, fontsize=9)
+        ax.set_xlabel("t (s)")
+    axs[0].set_ylabel(f"{'xyz'[axis_index]}' (mm)")
+    fig.tight_layout()
+    return fig
+
+
+def fig_velocity(out, results, axis_index=1):
+    """The paper's Fig. 8-11: velocity and acceleration along y' over time, position recursion vs the DS,
+    with the velocity-characteristic limits."""
+    axes = results["geometry"]["axes"]
+    lim = results["limits"]
+    name = axes[axis_index]
+    fig, axs = plt.subplots(2, 2, figsize=(10, 6.5), sharex="col")
+    for col, (config, title) in enumerate((("position", "position recursion"), ("ds2", "second-order DS"))):
+        runs = split_by(read_csv(os.path.join(out, "trajectories", config + ".csv")), "start")
+        for run in runs:
+            axs[0, col].plot(run["t"], run["d_" + name], lw=0.5, alpha=0.7)
+            axs[1, col].plot(run["t"], run["dd_" + name], lw=0.5, alpha=0.7)
+        for row, key in ((0, "speed"), (1, "acceleration")):
+            for sign in (1, -1):
+                axs[row, col].axhline(sign * lim[key], color="k", ls="--", lw=0.8)
+        axs[0, col].set_title(title, fontsize=9)
+        axs[1, col].set_xlabel("t (s)")
+        axs[1, col].set_yscale("symlog", linthresh=lim["acceleration"])
+    axs[0, 0].set_ylabel(f"v along {name}' (mm/s)")
+    axs[1, 0].set_ylabel(f"a along {name}' (mm/s$^2$)")
+    fig.tight_layout()
+    return fig
+
+
+def experiment_figures(out):
+    """Every figure of an experiment directory; returns the paths written."""
+    results = json.load(open(os.path.join(out, "results.json")))
+    names = {c["name"] for c in results["configs"]}
+    figdir = os.path.join(out, "figures")
+    os.makedirs(figdir, exist_ok=True)
+    made = []
+
+    def save(fig, name):
+        path = os.path.join(figdir, name)
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        made.append(path)
+
+    if {"position", "ds2"} <= names:
+        save(fig_plane(out, results, ["position", "ds2"], ["position recursion (Fig. 6)", "second-order DS (Fig. 7)"]),
+             "fig06_07_formalism.png")
+        save(fig_velocity(out, results), "fig08_11_velocity_acceleration.png")
+    if {"ds2", "ds2-no-vf"} <= names:
+        save(fig_tremble(out, results), "fig03_04_velocity_field.png")
+    if {"ds2-sigma210", "ds2", "ds2-sigma1166"} <= names:
+        save(fig_plane(out, results, ["ds2-sigma210", "ds2", "ds2-sigma1166"],
+                       ["sigma = 210", "sigma = 300", "sigma = 1166"]), "fig12_14_sigma.png")
+    if {"ds2-C0.2", "ds2", "ds2-C50"} <= names:
+        save(fig_plane(out, results, ["ds2-C0.2", "ds2", "ds2-C50"], ["C = 0.2", "C = 16", "C = 50"]),
+             "fig15_17_C.png")
+    return made
+
+
+def tune_figure(out):
+    """Success and convergence rates over the sigma x C grid as heat maps."""
+    t = json.load(open(os.path.join(out, "tune.json")))
+    sig, cs = t["sigmas"], t["Cs"]
+    suc = np.array([c["suc"] for c in t["cells"]]).reshape(len(sig), len(cs))
+    con = np.array([c["con"] for c in t["cells"]]).reshape(len(sig), len(cs))
+    fig, axs = plt.subplots(1, 2, figsize=(10, 4.2))
+    for ax, data, title in zip(axs, (suc, con), ("success rate", "convergence rate")):
+        im = ax.imshow(100 * data, origin="lower", cmap="viridis", vmin=0, vmax=100, aspect="auto")
+        ax.set_xticks(range(len(cs)), [f"{c:g}" for c in cs])
+        ax.set_yticks(range(len(sig)), [f"{s:g}" for s in sig])
+        ax.set_xlabel("C")
+        ax.set_ylabel("sigma (mm)")
+        ax.set_title(title + " (%)", fontsize=9)
+        for i in range(len(sig)):
+            for j in range(len(cs)):
+                ax.text(j, i, f"{100 * data[i, j]:.0f}", ha="center", va="center", fontsize=7,
+                        color="w" if data[i, j] < 0.6 else "k")
+        fig.colorbar(im, ax=ax)
+    best = t["best"]
+    fig.suptitle(f"{t['task']}: best sigma = {best['sigma']:g}, C = {best['C']:g}", fontsize=10)
+    fig.tight_layout()
+    os.makedirs(os.path.join(out, "figures"), exist_ok=True)
+    path = os.path.join(out, "figures", "tune_heatmaps.png")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return [path]
+
+
+def main(argv):
+    if len(argv) != 3 or argv[1] not in ("experiment", "tune"):
+        print(__doc__, file=sys.stderr)
+        return 2
+    made = experiment_figures(argv[2]) if argv[1] == "experiment" else tune_figure(argv[2])
+    for p in made:
+        print(p)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
