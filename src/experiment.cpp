@@ -49,6 +49,13 @@ std::vector<ExperimentConfig> paper_configs(const Task& task) {
                    ModelType::SecondOrderDs, 300, 16, {});
   soft->reproduction.max_acceleration = task.limits.acceleration;
   soft->reproduction.acceleration_limit_duration = task.start_window;
+  auto* axis = add("ds2-per-axis-vf", "velocity field read per axis (eq. 10 per coordinate)", ModelType::SecondOrderDs,
+                   300, 16, {});
+  axis->reproduction.velocity_field.mode = VelocityFieldMode::PerAxis;
+  auto* smooth = add("ds2-smooth", "per-axis field and the acceleration limit over the whole run",
+                     ModelType::SecondOrderDs, 300, 16, {});
+  smooth->reproduction.velocity_field.mode = VelocityFieldMode::PerAxis;
+  smooth->reproduction.max_acceleration = task.limits.acceleration;
   return out;
 }
 

@@ -55,9 +55,10 @@ TrajectoryMetrics evaluate(const Reproduction& r, const TaskSpace& s) {
   for (double c : m.clearance) m.collided = m.collided || c < 0;
   m.left_boundary = m.boundary_margin < 0;
   m.success = m.converged && !m.collided && !m.left_boundary;
-  m.within_limits = m.max_speed < s.speed_limit && m.max_acceleration < s.acceleration_limit;
-  m.within_limits_after_start =
-      m.max_speed_after_start < s.speed_limit && m.max_acceleration_after_start < s.acceleration_limit;
+  // A limit is kept when it is not exceeded (a clamp to it lands on it, up to round-off).
+  const double vmax = s.speed_limit * (1 + 1e-9), amax = s.acceleration_limit * (1 + 1e-9);
+  m.within_limits = m.max_speed <= vmax && m.max_acceleration <= amax;
+  m.within_limits_after_start = m.max_speed_after_start <= vmax && m.max_acceleration_after_start <= amax;
   return m;
 }
 
