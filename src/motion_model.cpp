@@ -208,8 +208,11 @@ void save_motion_model(const std::filesystem::path& path, const MotionModel& mod
 std::unique_ptr<MotionModel> load_motion_model(const std::filesystem::path& path) {
   const std::string file = path.string();
   const json j = read_versioned_json(path, kMotionModelFormat, kMotionModelVersion);
-  const std::string where = cat(file, ": key 'model'");
-  const json& m = detail::get_key(j, "model", file);
+  return motion_model_from_json(detail::get_key(j, "model", file), cat(file, ": key 'model'"));
+}
+
+std::unique_ptr<MotionModel> motion_model_from_json(const json& m, const std::string& where) {
+  if (!m.is_object()) throw InputError(cat(where, ": expected an object"));
   const std::string type_name = detail::get_string(m, "model_type", where);
   ModelType type{};
   try {

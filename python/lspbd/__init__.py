@@ -1,2 +1,13 @@
-"""lspbd: programming by demonstration with LS-SVM. This package holds the plotting module (`lspbd.plot`);
-the C++ core is used through the `lspbd` command-line tool."""
+"""lspbd: programming by demonstration with LS-SVM, from Python.
+
+The C++ core (`lspbd._lspbd`) does the work; this package re-exports it and adds `lspbd.plot`.
+
+    import lspbd
+    demos = lspbd.read_demonstrations("examples/demos_2d.csv")
+    model = lspbd.train(demos, type="ds2", sigma=60, C=1000)
+    run = lspbd.reproduce(model, [-120, 60], lspbd.ReproductionOptions(velocity_field=10))
+"""
+from ._lspbd import *  # noqa: F401,F403
+from ._lspbd import Error, InputError, InvalidArgument, NumericalError  # noqa: F401
+
+__version__ = "0.1.0"

@@ -151,6 +151,47 @@ def fig_velocity(out, results, axis_index=1):
     return fig
 
 
+def streamlines(model, demos=None, bounds=None, plane=(0, 1), resolution=60, ax=None):
+    """The learned vector field as streamlines, with the demonstrations over it (the standard figure of the
+    field). `model` is an lspbd motion model of any dimension: for more than two, the slice through the goal
+    in the axes `plane`; for the second-order DS, its velocity output f_xdot at rest (xdot = 0); for the
+    position recursion, its step (f(x) - x) / T. `bounds` = (xmin, xmax, ymin, ymax), default: the demos
+    with a margin."""
+    i, j = plane
+    goal = np.asarray(model.goal)
+    if bounds is None:
+        pts = np.vstack([d.x for d in demos.demos]) if demos is not None else np.array([goal - 1, goal + 1])
+        lo, hi = pts.min(axis=0), pts.max(axis=0)
+        pad = 0.25 * (hi - lo) + 1e-9
+        bounds = (lo[i] - pad[i], hi[i] + pad[i], lo[j] - pad[j], hi[j] + pad[j])
+    gx, gy = np.meshgrid(np.linspace(bounds[0], bounds[1], resolution), np.linspace(bounds[2], bounds[3], resolution))
+    X = np.tile(goal, (gx.size, 1)).astype(float)
+    X[:, i], X[:, j] = gx.ravel(), gy.ravel()
+    kind = str(model.type).split(".")[-1]
+    if kind == "SecondOrderDs":
+        X = np.hstack([X, np.zeros_like(X)])
+    F = np.asarray(model.evaluate_rows(X))
+    if kind == "PositionRecursion":
+        F = (F - X) / model.recursion_step
+    U, V = F[:, i].reshape(gx.shape), F[:, j].reshape(gx.shape)
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(6, 5))
+    else:
+        fig = ax.figure
+    ax.streamplot(gx, gy, U, V, color="0.45", density=1.3, linewidth=0.7, arrowsize=0.8)
+    if demos is not None:
+        for d in demos.demos:
+            ax.plot(d.x[:, i], d.x[:, j], color="#e34a33", lw=1.8)
+    ax.plot(goal[i], goal[j], marker="*", color="gold", markersize=14, markeredgecolor="k")
+    names = list(model.names)
+    ax.set_xlabel(names[i])
+    ax.set_ylabel(names[j])
+    ax.set_title({"FirstOrderDs": "first-order DS: f(x)", "SecondOrderDs": "second-order DS: f_xdot(x, 0)",
+                  "PositionRecursion": "position recursion: (f(x) - x) / T"}[kind], fontsize=9)
+    ax.set_aspect("equal")
+    return fig
+
+
 def experiment_figures(out):
     """Every figure of an experiment directory; returns the paths written."""
     results = json.load(open(os.path.join(out, "results.json")))

@@ -1,0 +1,24 @@
+# The `lspbd` Python package: the compiled module `_lspbd` beside the pure-Python files, laid out in
+# <build>/python/lspbd so that PYTHONPATH=<build>/python works without installing.
+find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 2.10 CONFIG REQUIRED)
+pybind11_add_module(lspbd_python MODULE
+  module.cpp demonstrations.cpp lssvm.cpp motion_model.cpp velocity_field.cpp reproduction.cpp geometry.cpp
+  task.cpp metrics.cpp experiment.cpp)
+target_link_libraries(lspbd_python PRIVATE lspbd::lspbd)
+target_compile_options(lspbd_python PRIVATE ${LSPBD_ARCH_FLAGS} -Wno-restrict)
+set(LSPBD_PYTHON_DIR ${PROJECT_BINARY_DIR}/python/lspbd)
+set_target_properties(lspbd_python PROPERTIES OUTPUT_NAME _lspbd LIBRARY_OUTPUT_DIRECTORY ${LSPBD_PYTHON_DIR})
+set(copied)
+foreach(f __init__.py __main__.py plot.py)
+  add_custom_command(OUTPUT ${LSPBD_PYTHON_DIR}/${f}
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${PROJECT_SOURCE_DIR}/python/lspbd/${f} ${LSPBD_PYTHON_DIR}/${f}
+    DEPENDS ${PROJECT_SOURCE_DIR}/python/lspbd/${f})
+  list(APPEND copied ${LSPBD_PYTHON_DIR}/${f})
+endforeach()
+add_custom_target(lspbd_python_files ALL DEPENDS ${copied})
+if(LSPBD_PYTHON_INSTALL_DIR)
+  install(TARGETS lspbd_python LIBRARY DESTINATION ${LSPBD_PYTHON_INSTALL_DIR}/lspbd)
+  install(FILES ${PROJECT_SOURCE_DIR}/python/lspbd/__init__.py ${PROJECT_SOURCE_DIR}/python/lspbd/__main__.py
+                ${PROJECT_SOURCE_DIR}/python/lspbd/plot.py DESTINATION ${LSPBD_PYTHON_INSTALL_DIR}/lspbd)
+endif()

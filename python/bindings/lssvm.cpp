@@ -1,0 +1,77 @@
+#include "bindings.hpp"
+#include "lspbd/lssvm.hpp"
+#include "lspbd/model_file.hpp"
+
+namespace lspbd::python {
+
+void bind_lssvm(py::module_& m) {
+  py::class_<LssvmParams>(m, "LssvmParams", "sigma: Gaussian kernel width (eq. 6); C: penalty (eq. 3).")
+      .def(py::init<double, double>(), py::arg("sigma") = 1.0, py::arg("C") = 1.0)
+      .def_readwrite("sigma", &LssvmParams::sigma)
+      .def_readwrite("C", &LssvmParams::C)
+      .def("__repr__", [](const LssvmParams& p) {
+        return "LssvmParams(sigma=" + py::repr(py::float_(p.sigma)).cast<std::string>() +
+               ", C=" + py::repr(py::float_(p.C)).cast<std::string>() + ")";
+      });
+
+  py::class_<LssvmFitInfo>(m, "LssvmFitInfo").def_readonly("rcond", &LssvmFitInfo::rcond);
+
+  py::class_<Lssvm>(m, "Lssvm", "A trained LS-SVM regressor (eq. 4-6), immutable.")
+      .def_static(
+          "fit",
+          [](const Eigen::Ref<const Eigen::MatrixXd>& X, const Eigen::Ref<const Eigen::MatrixXd>& Y, double sigma,
+             double C) {
+            py::gil_scoped_release release;
+            return Lssvm::fit(X, Y, {sigma, C});
+          },
+          py::arg("X"), py::arg("Y"), py::kw_only(), py::arg("sigma"), py::arg("C"),
+          "Fit to X (N x d) and Y (N x m, or N). One Cholesky factorisation serves every output.")
+      .def("predict", py::overload_cast<const Eigen::Ref<const Eigen::MatrixXd>&>(&Lssvm::predict, py::const_),
+           py::arg("X"), "f at every row of X (M x d) -> M x m.")
+      .def(
+          "predict_into",
+          [](const Lssvm& s, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> out) {
+            if (x.size() != s.input_dim() || out.size() != s.output_dim())
+              throw py::value_error("predict_into: x must have input_dim and out output_dim entries");
+            s.predict(x, out);
+          },
+          py::arg("x"), py::arg("out").noconvert(),
+          "f(x) into the float64 array `out` in place (no copy, no allocation in C++).")
+      .def_property_readonly("support", &Lssvm::support, py::return_value_policy::reference_internal,
+                             "training inputs N x d (a read-only view)")
+      .def_property_readonly("alpha", &Lssvm::alpha, py::return_value_policy::reference_internal,
+                             "dual coefficients N x m (a read-only view)")
+      .def_property_readonly("bias", &Lssvm::bias, py::return_value_policy::reference_internal)
+      .def_property_readonly("params", &Lssvm::params)
+      .def_property_readonly("fit_info", &Lssvm::fit_info)
+      .def_property_readonly("input_dim", &Lssvm::input_dim)
+      .def_property_readonly("output_dim", &Lssvm::output_dim)
+      .def_property_readonly("size", &Lssvm::size)
+      .def("to_json", [](const Lssvm& s) { return to_python(lssvm_to_json(s)); })
+      .def_static(
+          "from_json", [](const py::object& o) { return lssvm_from_json(from_python(o), "Lssvm.from_json"); },
+          py::arg("data"))
+      .def(py::pickle([](const Lssvm& s) { return lssvm_to_json(s).dump(); },
+                      [](const std::string& j) { return lssvm_from_json(nlohmann::json::parse(j), "pickle"); }));
+
+  m.def("loo_residuals", &loo_residuals, py::arg("X"), py::arg("Y"), py::arg("params"),
+        "Closed-form leave-one-out residuals y_i - f^(-i)(x_i).");
+  m.def("block_residuals", &block_residuals, py::arg("X"), py::arg("Y"), py::arg("block"), py::arg("params"),
+        "Closed-form leave-one-block-out residuals (a block = a demonstration).");
+  m.def("rms", &rms, py::arg("residuals"));
+  m.def(
+      "save_lssvm",
+      [](const std::filesystem::path& p, const Lssvm& s, std::vector<std::string> in, std::vector<std::string> out) {
+        save_lssvm(p, LssvmFile{s, std::move(in), std::move(out)});
+      },
+      py::arg("path"), py::arg("model"), py::arg("input_names"), py::arg("output_names"));
+  m.def(
+      "load_lssvm",
+      [](const std::filesystem::path& p) {
+        LssvmFile f = load_lssvm(p);
+        return py::make_tuple(f.model, f.input_names, f.output_names);
+      },
+      py::arg("path"), "(model, input_names, output_names) of a file written by `lspbd lssvm fit`.");
+}
+
+}  // namespace lspbd::python

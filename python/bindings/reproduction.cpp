@@ -1,0 +1,100 @@
+#include "bindings.hpp"
+#include "lspbd/reproduction.hpp"
+
+namespace lspbd::python {
+
+void bind_reproduction(py::module_& m) {
+  py::enum_<Status> status(m, "Status");
+  status.value("Running", Status::Running)
+      .value("Converged", Status::Converged)
+      .value("Stalled", Status::Stalled)
+      .value("Diverged", Status::Diverged)
+      .value("Timeout", Status::Timeout);
+  // str(status) is the CLI's and the result files' spelling ("converged").
+  status.attr("__str__") =
+      py::cpp_function([](Status s) { return std::string(to_string(s)); }, py::name("__str__"), py::is_method(status));
+  py::enum_<Integrator>(m, "Integrator").value("Euler", Integrator::Euler).value("Rk4", Integrator::Rk4);
+  py::enum_<Ds2Integration>(m, "Ds2Integration")
+      .value("ModelVelocity", Ds2Integration::ModelVelocity)
+      .value("StateVelocity", Ds2Integration::StateVelocity);
+
+  py::class_<ReproductionOptions>(m, "ReproductionOptions", "Unset values take defaults from the model's demos.")
+      .def(py::init([](std::optional<double> dt, std::optional<double> t_max, double tol, double velocity_field,
+                       VelocityFieldMode mode, double time_scale, std::optional<Eigen::VectorXd> goal,
+                       Integrator integrator, Ds2Integration ds2, double max_acceleration) {
+             ReproductionOptions o;
+             o.dt = dt;
+             o.t_max = t_max;
+             o.tol = tol;
+             o.velocity_field.radius = velocity_field;
+             o.velocity_field.mode = mode;
+             o.time_scale = time_scale;
+             o.goal = std::move(goal);
+             o.integrator = integrator;
+             o.ds2_integration = ds2;
+             o.max_acceleration = max_acceleration;
+             return o;
+           }),
+           py::arg("dt") = py::none(), py::arg("t_max") = py::none(), py::arg("tol") = 1.0,
+           py::arg("velocity_field") = 0.0, py::arg("velocity_field_mode") = VelocityFieldMode::Radial,
+           py::arg("time_scale") = 1.0, py::arg("goal") = py::none(), py::arg("integrator") = Integrator::Euler,
+           py::arg("ds2_integration") = Ds2Integration::ModelVelocity, py::arg("max_acceleration") = 0.0)
+      .def_readwrite("dt", &ReproductionOptions::dt)
+      .def_readwrite("t_max", &ReproductionOptions::t_max)
+      .def_readwrite("tol", &ReproductionOptions::tol)
+      .def_readwrite("velocity_field", &ReproductionOptions::velocity_field)
+      .def_readwrite("time_scale", &ReproductionOptions::time_scale)
+      .def_readwrite("goal", &ReproductionOptions::goal)
+      .def_readwrite("integrator", &ReproductionOptions::integrator)
+      .def_readwrite("ds2_integration", &ReproductionOptions::ds2_integration)
+      .def_readwrite("max_acceleration", &ReproductionOptions::max_acceleration)
+      .def_readwrite("acceleration_limit_duration", &ReproductionOptions::acceleration_limit_duration)
+      .def_readwrite("stall_speed", &ReproductionOptions::stall_speed)
+      .def_readwrite("stall_time", &ReproductionOptions::stall_time)
+      .def_readwrite("divergence_radius", &ReproductionOptions::divergence_radius);
+
+  py::class_<Trajectory>(m, "Trajectory", "Row k is the state at t[k]; row 0 the start.")
+      .def_readonly("t", &Trajectory::t)
+      .def_readonly("x", &Trajectory::x)
+      .def_readonly("xdot", &Trajectory::xdot)
+      .def_readonly("xddot", &Trajectory::xddot);
+  py::class_<Reproduction>(m, "Reproduction")
+      .def_readonly("trajectory", &Reproduction::trajectory)
+      .def_readonly("status", &Reproduction::status)
+      .def_readonly("final_error", &Reproduction::final_error)
+      .def_readonly("steps", &Reproduction::steps)
+      .def_readonly("max_speed", &Reproduction::max_speed)
+      .def_readonly("max_acceleration", &Reproduction::max_acceleration)
+      .def_readonly("entered_velocity_field", &Reproduction::entered_velocity_field);
+
+  m.def(
+      "reproduce",
+      [](const MotionModel& model, const Eigen::VectorXd& start, const ReproductionOptions& options) {
+        py::gil_scoped_release release;
+        return reproduce(model, start, options);
+      },
+      py::arg("model"), py::arg("start"), py::arg("options") = ReproductionOptions{},
+      "Run a reproduction from `start` to its end (converged, stalled, diverged or timeout).");
+
+  py::class_<MotionGenerator>(m, "MotionGenerator", "A streaming reproduction: reset(start), then step().")
+      .def(py::init<const MotionModel&, const ReproductionOptions&>(), py::arg("model"),
+           py::arg("options") = ReproductionOptions{}, py::keep_alive<1, 2>())
+      .def("reset", py::overload_cast<const Eigen::Ref<const Eigen::VectorXd>&>(&MotionGenerator::reset),
+           py::arg("start"))
+      .def("reset",
+           py::overload_cast<const Eigen::Ref<const Eigen::VectorXd>&, const Eigen::Ref<const Eigen::VectorXd>&>(
+               &MotionGenerator::reset),
+           py::arg("start"), py::arg("start_velocity"))
+      .def("step", py::overload_cast<>(&MotionGenerator::step))
+      .def("step", py::overload_cast<const Eigen::Ref<const Eigen::VectorXd>&>(&MotionGenerator::step),
+           py::arg("measured_position"))
+      .def_property_readonly("status", &MotionGenerator::status)
+      .def_property_readonly("time", &MotionGenerator::time)
+      .def_property_readonly("steps", &MotionGenerator::steps)
+      .def_property_readonly("position", &MotionGenerator::position)
+      .def_property_readonly("velocity", &MotionGenerator::velocity)
+      .def_property_readonly("acceleration", &MotionGenerator::acceleration)
+      .def_property_readonly("error", &MotionGenerator::error);
+}
+
+}  // namespace lspbd::python

@@ -1,0 +1,50 @@
+#include "bindings.hpp"
+#include "lspbd/kinesthetic.hpp"
+#include "lspbd/task.hpp"
+
+namespace lspbd::python {
+
+void bind_task(py::module_& m) {
+  py::class_<KinestheticGenerator>(m, "KinestheticGenerator", "Seeded kinesthetic demonstrations (see docs).")
+      .def(py::init<>())
+      .def_readwrite("paths", &KinestheticGenerator::paths)
+      .def_readwrite("rate", &KinestheticGenerator::rate)
+      .def_readwrite("speed", &KinestheticGenerator::speed)
+      .def_readwrite("speed_variation", &KinestheticGenerator::speed_variation)
+      .def_readwrite("ramp", &KinestheticGenerator::ramp)
+      .def_readwrite("via_jitter", &KinestheticGenerator::via_jitter)
+      .def_readwrite("noise", &KinestheticGenerator::noise)
+      .def_readwrite("tremble", &KinestheticGenerator::tremble)
+      .def_readwrite("tremble_duration", &KinestheticGenerator::tremble_duration)
+      .def_readwrite("hold", &KinestheticGenerator::hold)
+      .def_readwrite("seed", &KinestheticGenerator::seed);
+  m.def("generate_demonstrations", &generate_demonstrations, py::arg("generator"), py::arg("seed"),
+        py::arg("names") = std::vector<std::string>{"x", "y", "z"});
+
+  py::class_<Limits>(m, "Limits").def_readwrite("speed", &Limits::speed).def_readwrite("acceleration", &Limits::acceleration);
+  py::class_<DemoSource>(m, "DemoSource")
+      .def_readonly("file", &DemoSource::file)
+      .def_readonly("columns", &DemoSource::columns)
+      .def_readonly("training_rate", &DemoSource::training_rate)
+      .def_readonly("generator", &DemoSource::generator);
+  py::class_<Task>(m, "Task", "A task file (YAML): obstacles, boundary, tool, limits, starts, demos, model.")
+      .def_readonly("name", &Task::name)
+      .def_readonly("path", &Task::path)
+      .def_property_readonly("X_BG", [](const Task& t) { return Eigen::Matrix4d(t.X_BG.matrix()); })
+      .def_readonly("obstacles", &Task::obstacles)
+      .def_readonly("boundary", &Task::boundary)
+      .def_readonly("tool_diameter", &Task::tool_diameter)
+      .def_readonly("limits", &Task::limits)
+      .def_readonly("starts", &Task::starts)
+      .def_readonly("demos", &Task::demos)
+      .def_readwrite("model", &Task::model)
+      .def_readwrite("reproduction", &Task::reproduction)
+      .def_readwrite("draws", &Task::draws)
+      .def_readwrite("start_window", &Task::start_window);
+  m.def("load_task", [](const std::filesystem::path& p) { return load_task(p); }, py::arg("path"));
+  m.def("task_demonstrations", &task_demonstrations, py::arg("task"), py::arg("seed") = py::none(),
+        "The task's demonstrations at the training rate (seed: a generated draw).");
+  m.def("downsample", &downsample, py::arg("demos"), py::arg("factor"));
+}
+
+}  // namespace lspbd::python

@@ -1,0 +1,139 @@
+"""The Python bindings against the C++ CLI on the same inputs, their errors, and their no-copy paths."""
+import csv
+import json
+import pickle
+import subprocess
+
+import numpy as np
+import pytest
+
+import lspbd
+
+
+def read_csv(path):
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    return rows[0], np.array(rows[1:], dtype=float)
+
+
+def test_train_and_reproduce_equal_the_cli_bit_for_bit(tmp_path, examples, cli):
+    demos_file = examples / "demos_2d.csv"
+    subprocess.run([cli, "train", "--demos", str(demos_file), "--model-type", "ds2", "--sigma", "60", "--C", "1000",
+                    "-o", str(tmp_path / "m.json")], check=True, capture_output=True)
+    subprocess.run([cli, "reproduce", "--model", str(tmp_path / "m.json"), "--start", "-120,60", "--velocity-field",
+                    "10", "-o", str(tmp_path / "traj.csv"), "--summary", str(tmp_path / "s.json")], check=True,
+                   capture_output=True)
+    header, table = read_csv(tmp_path / "traj.csv")
+    model = lspbd.train(lspbd.read_demonstrations(str(demos_file)), type="ds2", sigma=60, C=1000)
+    run = lspbd.reproduce(model, np.array([-120.0, 60.0]), lspbd.ReproductionOptions(velocity_field=10))
+    assert header == ["start", "t", "x", "y", "d_x", "d_y", "dd_x", "dd_y"]
+    # The CLI writes each double in its shortest round-trip form: the values compare exactly.
+    np.testing.assert_array_equal(table[:, 1], run.trajectory.t)
+    np.testing.assert_array_equal(table[:, 2:4], run.trajectory.x)
+    np.testing.assert_array_equal(table[:, 4:6], run.trajectory.xdot)
+    summary = json.load(open(tmp_path / "s.json"))[0]
+    assert summary["status"] == str(run.status) == "converged"
+    assert summary["final_error"] == run.final_error
+    # The model file of the CLI evaluates like the model trained here.
+    loaded = lspbd.load_motion_model(str(tmp_path / "m.json"))
+    X = np.random.default_rng(0).normal(size=(20, 4)) * 50
+    np.testing.assert_array_equal(loaded.evaluate_rows(X), model.evaluate_rows(X))
+
+
+def test_lssvm_fit_predict_equal_the_cli(tmp_path, cli):
+    rng = np.random.default_rng(1)
+    X, Y = rng.normal(size=(30, 3)), rng.normal(size=(30, 2))
+    lspbd.write_matrix_csv(str(tmp_path / "X.csv"), ["a", "b", "c"], X)
+    lspbd.write_matrix_csv(str(tmp_path / "Y.csv"), ["u", "v"], Y)
+    subprocess.run([cli, "lssvm", "fit", "--x", str(tmp_path / "X.csv"), "--y", str(tmp_path / "Y.csv"), "--sigma",
+                    "1.5", "--C", "20", "-o", str(tmp_path / "m.json")], check=True, capture_output=True)
+    subprocess.run([cli, "lssvm", "predict", "--model", str(tmp_path / "m.json"), "--x", str(tmp_path / "X.csv"),
+                    "-o", str(tmp_path / "P.csv")], check=True, capture_output=True)
+    _, P = read_csv(tmp_path / "P.csv")
+    np.testing.assert_array_equal(P, lspbd.Lssvm.fit(X, Y, sigma=1.5, C=20).predict(X))
+
+
+def test_lssvm_against_numpy_kkt_solve():
+    rng = np.random.default_rng(2)
+    X, y = rng.normal(size=(25, 2)), rng.normal(size=25)
+    sigma, C = 0.8, 30.0
+    K = np.exp(-((X[:, None, :] - X[None, :, :]) ** 2).sum(-1) / sigma**2)
+    A = np.zeros((26, 26))
+    A[0, 1:] = A[1:, 0] = 1
+    A[1:, 1:] = K + np.eye(25) / C
+    sol = np.linalg.solve(A, np.concatenate([[0.0], y]))
+    m = lspbd.Lssvm.fit(X, y, sigma=sigma, C=C)
+    np.testing.assert_allclose(m.bias[0], sol[0], atol=1e-10)
+    np.testing.assert_allclose(m.alpha[:, 0], sol[1:], atol=1e-9)
+
+
+def test_errors_are_the_documented_exceptions_with_the_cpp_messages(tmp_path):
+    with pytest.raises(lspbd.InputError, match="nope.csv: no such file"):
+        lspbd.read_demonstrations(str(tmp_path / "nope.csv"))
+    bad = tmp_path / "bad.csv"
+    bad.write_text("demo,t,x\n0,0,1\n0,1,abc\n")
+    with pytest.raises(lspbd.InputError, match="line 3: column 'x' is not a number"):
+        lspbd.read_demonstrations(str(bad))
+    with pytest.raises(lspbd.InvalidArgument, match="sigma must be a finite number > 0, got -1"):
+        lspbd.Lssvm.fit(np.zeros((3, 1)), np.zeros(3), sigma=-1, C=1)
+    with pytest.raises(lspbd.Error):  # the common base, itself a ValueError
+        lspbd.model_type_from_string("ds3")
+    assert issubclass(lspbd.Error, ValueError)
+    with pytest.raises(TypeError):
+        lspbd.Lssvm.fit("not an array", np.zeros(3), sigma=1, C=1)
+
+
+def test_no_copy_paths_share_memory():
+    rng = np.random.default_rng(3)
+    m = lspbd.Lssvm.fit(rng.normal(size=(40, 3)), rng.normal(size=(40, 2)), sigma=1.0, C=10.0)
+    # Views into the model, not copies: the same memory on every access, read-only.
+    assert np.shares_memory(m.alpha, m.alpha)
+    assert not m.alpha.flags.writeable
+    # predict_into writes into the caller's array in place.
+    out = np.zeros(2)
+    address = out.__array_interface__["data"][0]
+    m.predict_into(np.array([0.1, 0.2, 0.3]), out)
+    assert out.__array_interface__["data"][0] == address
+    np.testing.assert_array_equal(out, m.predict(np.array([[0.1, 0.2, 0.3]]))[0])
+    with pytest.raises(TypeError):  # a float32 `out` cannot be written in place: rejected, not copied
+        m.predict_into(np.array([0.1, 0.2, 0.3]), np.zeros(2, dtype=np.float32))
+    # C and Fortran order, and integer input (converted), give the same predictions.
+    Q = rng.normal(size=(5, 3))
+    np.testing.assert_array_equal(m.predict(np.ascontiguousarray(Q)), m.predict(np.asfortranarray(Q)))
+    np.testing.assert_array_equal(m.predict(np.ones((2, 3), dtype=np.int64)), m.predict(np.ones((2, 3))))
+
+
+def test_models_pickle_through_their_json(examples):
+    model = lspbd.train(lspbd.read_demonstrations(str(examples / "demos_3d.csv")), type="ds1", sigma=60, C=1000)
+    back = pickle.loads(pickle.dumps(model))
+    X = np.random.default_rng(4).normal(size=(10, 3)) * 40
+    np.testing.assert_array_equal(back.evaluate_rows(X), model.evaluate_rows(X))
+    reg = pickle.loads(pickle.dumps(model.regressor))
+    np.testing.assert_array_equal(reg.predict(X), model.regressor.predict(X))
+
+
+def test_motion_generator_streams_like_reproduce(examples):
+    model = lspbd.train(lspbd.read_demonstrations(str(examples / "demos_2d.csv")), type="ds1", sigma=60, C=1000)
+    opt = lspbd.ReproductionOptions(velocity_field=10)
+    run = lspbd.reproduce(model, np.array([-100.0, 40.0]), opt)
+    gen = lspbd.MotionGenerator(model, opt)
+    gen.reset(np.array([-100.0, 40.0]))
+    xs = [gen.position.copy()]
+    while gen.step() == lspbd.Status.Running:
+        xs.append(gen.position.copy())
+    xs.append(gen.position.copy())
+    np.testing.assert_array_equal(np.array(xs), run.trajectory.x)
+
+
+def test_task_and_experiment(examples):
+    task = lspbd.load_task(str(examples / "paper_task.yaml"))
+    assert len(task.starts) == 50
+    configs = [c for c in lspbd.paper_configs(task) if c.name in ("ds2", "ds2-no-vf")]
+    out = lspbd.run_experiment(task, configs, draws=1)
+    names = [c["name"] for c in out["results"]["configs"]]
+    assert names == ["ds2", "ds2-no-vf"]
+    by = {c["name"]: c for c in out["results"]["configs"]}
+    assert by["ds2"]["con"]["median"] > by["ds2-no-vf"]["con"]["median"]
+    assert "| ds2 |" in out["summary"]
+    cyl = task.obstacles[0]
+    assert lspbd.signed_distance(cyl, np.array([0.0, -400.0, -300.0])) == pytest.approx(-20.0)
