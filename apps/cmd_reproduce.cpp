@@ -15,7 +15,8 @@ struct ReproduceArgs {
   std::string model, start, starts, out, summary, field_mode = "radial", integrator = "euler",
                                                   ds2_integration = "model-velocity", goal;
   std::optional<double> dt, t_max;
-  double tol = 1.0, field_radius = 0.0, time_scale = 1.0;
+  double tol = 1.0, field_radius = 0.0, time_scale = 1.0, max_speed = 0.0, max_acceleration = 0.0;
+  std::string workspace_min, workspace_max;
 };
 
 void run_reproduce(const ReproduceArgs& a) {
@@ -43,6 +44,16 @@ void run_reproduce(const ReproduceArgs& a) {
   if (!a.goal.empty()) {
     const auto g = parse_numbers(a.goal, "--goal");
     opt.goal = Eigen::Map<const Eigen::VectorXd>(g.data(), static_cast<Eigen::Index>(g.size()));
+  }
+  opt.max_speed = a.max_speed;
+  opt.max_acceleration = a.max_acceleration;
+  if (!a.workspace_min.empty() || !a.workspace_max.empty()) {
+    if (a.workspace_min.empty() || a.workspace_max.empty())
+      throw InvalidArgument("--workspace-min and --workspace-max go together");
+    const auto lo = parse_numbers(a.workspace_min, "--workspace-min"),
+               hi = parse_numbers(a.workspace_max, "--workspace-max");
+    opt.workspace_min = Eigen::Map<const Eigen::VectorXd>(lo.data(), static_cast<Eigen::Index>(lo.size()));
+    opt.workspace_max = Eigen::Map<const Eigen::VectorXd>(hi.data(), static_cast<Eigen::Index>(hi.size()));
   }
   (void)resolve(*model, opt);  // every option checked before any work
 
@@ -83,7 +94,8 @@ void run_reproduce(const ReproduceArgs& a) {
                        {"duration", tr.t(m - 1)},
                        {"max_speed", rep.max_speed},
                        {"max_acceleration", rep.max_acceleration},
-                       {"entered_velocity_field", rep.entered_velocity_field}});
+                       {"entered_velocity_field", rep.entered_velocity_field},
+                       {"fault_reason", rep.fault_reason}});
   }
   write_matrix_csv(a.out, table);
   if (!a.summary.empty()) write_file_atomic(a.summary, summary.dump(1) + "\n");
@@ -112,6 +124,10 @@ void add_reproduce_command(CLI::App& app) {
                   "model-velocity (eq. 8 with f_xdot, default) | state-velocity")
       ->check(CLI::IsMember({"model-velocity", "state-velocity"}));
   cmd->add_option("--goal", a->goal, "goal g1,g2,... (default: the model's)");
+  cmd->add_option("--max-speed", a->max_speed, "speed limit, units/s (0 = off)");
+  cmd->add_option("--max-acceleration", a->max_acceleration, "acceleration limit, units/s^2 (0 = off)");
+  cmd->add_option("--workspace-min", a->workspace_min, "workspace box: lower corner a,b,... (with --workspace-max)");
+  cmd->add_option("--workspace-max", a->workspace_max, "workspace box: upper corner a,b,...");
   cmd->add_option("-o,--output", a->out, "trajectories CSV: start,t,<names>,d_<names>,dd_<names>")->required();
   cmd->add_option("--summary", a->summary, "summary JSON: one record per start");
   cmd->callback([a, start, starts] {

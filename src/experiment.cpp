@@ -296,7 +296,10 @@ json to_json(const ExperimentResult& r, const Task& task) {
   for (const auto& o : task.obstacles) {
     json j{{"name", o.name}};
     if (const auto* c = std::get_if<Cylinder>(&o.shape)) {
-      j.update({{"type", "cylinder"}, {"center", v3(c->center)}, {"axis", v3(c->axis)}, {"radius", c->radius},
+      j.update({{"type", "cylinder"},
+                {"center", v3(c->center)},
+                {"axis", v3(c->axis)},
+                {"radius", c->radius},
                 {"height", c->height}});
     } else if (const auto* b = std::get_if<Cuboid>(&o.shape)) {
       json rot = json::array();

@@ -37,6 +37,8 @@ void check_data(const Eigen::Ref<const MatrixXd>& X, const Eigen::Ref<const Matr
 
 // H = K + I/C, factorised in place. The matrix is symmetric positive definite in exact arithmetic;
 // failure means 1/C is below round-off of K's spectrum (near-duplicate samples with a huge C).
+constexpr double kMinRcond = 1e-13;  // below it a double-precision solve keeps no digit worth having
+
 MatrixXd regularised_kernel(const Eigen::Ref<const MatrixXd>& X, const LssvmParams& p) {
   MatrixXd H = kernel_matrix(X, GaussianKernel{p.sigma});
   H.diagonal().array() += 1.0 / p.C;
@@ -50,6 +52,13 @@ struct Factorised {
     if (llt.info() != Eigen::Success)
       throw NumericalError(cat("LS-SVM: K + I/C is not positive definite for sigma=", p.sigma, ", C=", p.C,
                                " (N=", X.rows(), "); try a smaller C or a smaller sigma, or remove duplicate samples"));
+    // Its smallest eigenvalue is at least 1/C, so this only trips for an extreme C: then the solution would
+    // be round-off, not a model.
+    const double rcond = llt.rcond();
+    if (!(rcond > kMinRcond))
+      throw NumericalError(cat("LS-SVM: K + I/C is numerically singular for sigma=", p.sigma, ", C=", p.C,
+                               " (N=", X.rows(), ", reciprocal condition ", rcond,
+                               "); try a smaller C or a smaller sigma, or remove duplicate samples"));
   }
 };
 

@@ -77,6 +77,22 @@ ResolvedOptions resolve(const MotionModel& model, const ReproductionOptions& o) 
   r.acceleration_limit_duration = o.acceleration_limit_duration;
   require(r.acceleration_limit_duration > 0,
           cat("acceleration limit duration must be > 0, got ", r.acceleration_limit_duration));
+  r.max_speed = o.max_speed;
+  require(std::isfinite(r.max_speed) && r.max_speed >= 0,
+          cat("max speed must be a finite number >= 0, got ", r.max_speed));
+  require(o.workspace_min.has_value() == o.workspace_max.has_value(), "workspace: give both its min and its max");
+  if (o.workspace_min) {
+    r.workspace = true;
+    r.workspace_min = *o.workspace_min;
+    r.workspace_max = *o.workspace_max;
+    require(r.workspace_min.size() == model.dim() && r.workspace_max.size() == model.dim(),
+            cat("workspace: min and max need ", model.dim(), " entries each"));
+    require(r.workspace_min.allFinite() && r.workspace_max.allFinite() &&
+                (r.workspace_max.array() > r.workspace_min.array()).all(),
+            "workspace: max must be > min on every axis, both finite");
+    require(((r.goal.array() >= r.workspace_min.array()) && (r.goal.array() <= r.workspace_max.array())).all(),
+            "workspace: the goal is outside it");
+  }
   r.velocity_field = o.velocity_field;
   r.integrator = o.integrator;
   require(r.integrator == Integrator::Euler || model.type() == ModelType::FirstOrderDs,
@@ -102,6 +118,12 @@ void MotionGenerator::reset(const Eigen::Ref<const VectorXd>& start, const Eigen
           cat("start velocity has ", start_velocity.size(), " entries, the model has ", model_->dim(), " dimensions"));
   require(start.allFinite() && start_velocity.allFinite(), "start has a NaN or infinite entry");
   x_ = start;
+  start_clamped_ = false;
+  fault_reason_ = "";
+  if (opt_.workspace) {
+    x_ = x_.cwiseMax(opt_.workspace_min).cwiseMin(opt_.workspace_max);
+    start_clamped_ = x_ != start;
+  }
   v_ = start_velocity;
   vs_ = start_velocity;
   a_.setZero();
@@ -194,6 +216,71 @@ void MotionGenerator::classify() noexcept {
   }
 }
 
+bool MotionGenerator::limit_motion() noexcept {
+  // tmp_ holds the velocity the model asks for over this step; shorten it to the limits: the speed, the
+  // approach to each workspace wall, then the change of velocity (acceleration), keeping its direction.
+  // Walls are braked for with a_max / sqrt(n) per axis, so that braking toward every wall at once still
+  // fits the acceleration budget; a final pass restores any wall cap the direction-keeping clamp broke and
+  // shrinks the other axes' change to stay within a_max. Each step thus keeps all three limits.
+  const double dt = opt_.dt;
+  const Index n = tmp_.size();
+  bool changed = false;
+  if (opt_.max_speed > 0) {
+    const double v = tmp_.norm();
+    if (v > opt_.max_speed) {
+      tmp_ *= opt_.max_speed / v;
+      changed = true;
+    }
+  }
+  const bool limit_acc = opt_.max_acceleration > 0 && t_ < opt_.acceleration_limit_duration;
+  const double a_wall = limit_acc ? opt_.max_acceleration / std::sqrt(static_cast<double>(n)) : 0.0;
+  // The fastest approach that can still brake to rest at a wall d away, at a_wall per step. Braking from v
+  // in steps of a_wall dt covers at most v^2 / (2 a) + v dt / 2 + a dt^2 / 8 (this step included), whose
+  // inverse is sqrt(2 a d) - a dt / 2; if v takes it, the next step's cap is at least v - a dt: the bound holds
+  // step after step, and no step crosses the wall. Without an acceleration limit: reach it in one step.
+  auto cap = [&](double d) {
+    d = std::max(d, 0.0);
+    return a_wall > 0 ? std::max(0.0, std::sqrt(2.0 * a_wall * d) - 0.5 * a_wall * dt) : d / dt;
+  };
+  auto wall_caps = [&](bool mark) {
+    for (Index j = 0; j < n; ++j) {
+      const double before = tmp_(j);
+      if (tmp_(j) > 0) tmp_(j) = std::min(tmp_(j), cap(opt_.workspace_max(j) - xp_(j)));
+      if (tmp_(j) < 0) tmp_(j) = std::max(tmp_(j), -cap(xp_(j) - opt_.workspace_min(j)));
+      if (tmp_(j) != before) {
+        changed = true;
+        if (mark) k4_(j) = 1.0;  // this axis is pinned to its cap
+      }
+    }
+  };
+  if (opt_.workspace) wall_caps(false);
+  if (limit_acc) {
+    a_ = (tmp_ - v_) / dt;
+    const double a = a_.norm();
+    if (a > opt_.max_acceleration) {
+      tmp_ = v_ + (dt * opt_.max_acceleration / a) * a_;
+      changed = true;
+    }
+    if (opt_.workspace) {
+      k4_.setZero();
+      wall_caps(true);
+      // Pinned axes take what they need (at most a_wall each); the free axes share what is left.
+      const double budget = dt * opt_.max_acceleration;
+      double pinned = 0, free = 0;
+      for (Index j = 0; j < n; ++j) (k4_(j) > 0 ? pinned : free) += (tmp_(j) - v_(j)) * (tmp_(j) - v_(j));
+      if (pinned + free > budget * budget && free > 0) {
+        const double f = std::sqrt(std::max(budget * budget - pinned, 0.0) / free);
+        for (Index j = 0; j < n; ++j)
+          if (k4_(j) == 0) tmp_(j) = v_(j) + f * (tmp_(j) - v_(j));
+      }
+    }
+  }
+  if (!changed) return false;  // the model's own step stands, bit for bit
+  x_ = xp_ + dt * tmp_;
+  if (opt_.workspace) x_ = x_.cwiseMax(opt_.workspace_min).cwiseMin(opt_.workspace_max);  // against round-off
+  return true;
+}
+
 Status MotionGenerator::step() noexcept {
   if (status_ != Status::Running) {
     v_.setZero();
@@ -202,20 +289,24 @@ Status MotionGenerator::step() noexcept {
   }
   xp_ = x_;
   advance_model();
+  if (!x_.allFinite() || !vs_.allFinite()) {
+    // A broken model (or one queried far outside what it can represent): stop here and hold, never emit it.
+    x_ = xp_;
+    vs_.setZero();
+    v_.setZero();
+    a_.setZero();
+    status_ = Status::Fault;
+    fault_reason_ = "the model returned a non-finite value; holding position";
+    return status_;
+  }
   const double dt = opt_.dt;
   tmp_ = (x_ - xp_) / dt;  // the executed velocity: backward difference, as for the demonstrations
-  a_ = (tmp_ - v_) / dt;
-  if (opt_.max_acceleration > 0 && t_ < opt_.acceleration_limit_duration) {
-    // Acceleration limit (soft start): shorten the velocity change to a_max dt, keep its direction, and
-    // move by the limited velocity. The DS state follows the executed motion.
-    const double a = a_.norm();
-    if (a > opt_.max_acceleration) {
-      a_ *= opt_.max_acceleration / a;
-      tmp_ = v_ + dt * a_;
-      x_ = xp_ + dt * tmp_;
-      if (model_->type() == ModelType::SecondOrderDs) vs_ = tmp_;
-    }
+  const bool limited = opt_.max_speed > 0 || opt_.workspace || opt_.max_acceleration > 0;
+  if (limited && limit_motion()) {
+    tmp_ = (x_ - xp_) / dt;
+    if (model_->type() == ModelType::SecondOrderDs) vs_ = tmp_;  // the DS state follows the executed motion
   }
+  a_ = (tmp_ - v_) / dt;
   v_ = tmp_;
   t_ += dt;
   ++steps_;
@@ -256,6 +347,7 @@ Reproduction reproduce(const MotionModel& model, const Eigen::Ref<const VectorXd
   r.trajectory.xdot = Eigen::Map<const RowMajor>(v.data(), rows, n);
   r.trajectory.xddot = Eigen::Map<const RowMajor>(a.data(), rows, n);
   r.status = gen.status();
+  r.fault_reason = gen.fault_reason();
   r.final_error = gen.error();
   r.steps = gen.steps();
   return r;

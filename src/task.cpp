@@ -298,7 +298,8 @@ Task load_task(const std::filesystem::path& path, TaskLoad mode) {
   if (const auto r = root["reproduction"]) {
     rd.keys(r, "reproduction",
             {"dt", "t_max", "tol", "velocity_field", "time_scale", "max_acceleration", "acceleration_limit_duration",
-             "stall_speed", "stall_time"});
+             "max_speed", "stall_speed", "stall_time"});
+    t.reproduction.max_speed = rd.non_negative(r, "reproduction", "max_speed", 0.0);
     if (r["dt"]) t.reproduction.dt = rd.positive(r, "reproduction", "dt");
     if (r["t_max"]) t.reproduction.t_max = rd.positive(r, "reproduction", "t_max");
     t.reproduction.tol = rd.positive(r, "reproduction", "tol", t.reproduction.tol);

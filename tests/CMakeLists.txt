@@ -17,6 +17,7 @@ add_executable(lspbd_tests
   test_geometry.cpp
   test_metrics.cpp
   test_task.cpp
+  test_safety.cpp
 )
 target_link_libraries(lspbd_tests PRIVATE lspbd_test_support PkgConfig::MATIO_T)
 target_compile_options(lspbd_tests PRIVATE ${LSPBD_ARCH_FLAGS} -Wno-restrict)

@@ -138,6 +138,7 @@ void save_motion_model(const std::filesystem::path& path, const MotionModel& mod
 //! Loads a file written by save_motion_model; throws InputError naming the file and key.
 [[nodiscard]] std::unique_ptr<MotionModel> load_motion_model(const std::filesystem::path& path);
 //! A model from its JSON object (MotionModel::to_json()); `where` prefixes error messages.
-[[nodiscard]] std::unique_ptr<MotionModel> motion_model_from_json(const nlohmann::json& model, const std::string& where);
+[[nodiscard]] std::unique_ptr<MotionModel> motion_model_from_json(const nlohmann::json& model,
+                                                                  const std::string& where);
 
 }  // namespace lspbd

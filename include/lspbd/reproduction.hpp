@@ -17,6 +17,7 @@ enum class Status {
   Stalled,    //!< speed below stall_speed for stall_time away from the goal (the paper's "local convergence")
   Diverged,   //!< a non-finite state, or |x - goal| beyond divergence_radius
   Timeout,    //!< t reached t_max
+  Fault,      //!< the model gave a non-finite value: the generator stopped and holds position (fault_reason())
 };
 [[nodiscard]] const char* to_string(Status status) noexcept;
 
@@ -46,15 +47,23 @@ struct ReproductionOptions {
   //! step. Applied for the first acceleration_limit_duration seconds: a short one is a soft start.
   double max_acceleration = 0.0;
   double acceleration_limit_duration = 1e300;  //!< s
-  std::optional<double> stall_speed;           //!< units/s; default 1% of the demos' mean speed
-  double stall_time = 1.0;                     //!< s
-  std::optional<double> divergence_radius;     //!< units; default 10 x the demos' largest distance from the goal
+  //! Speed limit, units/s (0 = off): the executed velocity is shortened to it.
+  double max_speed = 0.0;
+  //! Workspace box (both or neither, dim() entries): the reference never leaves it. The speed toward a wall
+  //! is capped so that, with max_acceleration set, the motion can brake to rest before it; a start outside
+  //! is moved onto the box.
+  std::optional<Eigen::VectorXd> workspace_min, workspace_max;
+  std::optional<double> stall_speed;        //!< units/s; default 1% of the demos' mean speed
+  double stall_time = 1.0;                  //!< s
+  std::optional<double> divergence_radius;  //!< units; default 10 x the demos' largest distance from the goal
 };
 
 //! Options with every default resolved and checked.
 struct ResolvedOptions {
   double dt, t_max, tol, time_scale, stall_speed, stall_time, divergence_radius, max_acceleration,
-      acceleration_limit_duration;
+      acceleration_limit_duration, max_speed;
+  bool workspace = false;
+  Eigen::VectorXd workspace_min, workspace_max;
   Eigen::VectorXd goal;
   VelocityFieldParams velocity_field;
   Integrator integrator;
@@ -92,10 +101,15 @@ class MotionGenerator {
   [[nodiscard]] const VelocityField& velocity_field() const noexcept { return field_; }
   [[nodiscard]] const ResolvedOptions& options() const noexcept { return opt_; }
   [[nodiscard]] const MotionModel& model() const noexcept { return *model_; }
+  //! Why the generator stopped with Status::Fault ("" otherwise). A static string.
+  [[nodiscard]] const char* fault_reason() const noexcept { return fault_reason_; }
+  //! True when reset() moved the start onto the workspace box.
+  [[nodiscard]] bool start_clamped() const noexcept { return start_clamped_; }
 
  private:
   void advance_model() noexcept;
   void classify() noexcept;
+  bool limit_motion() noexcept;  // true when it changed the step
 
   const MotionModel* model_;
   ResolvedOptions opt_;
@@ -103,6 +117,8 @@ class MotionGenerator {
   Status status_ = Status::Running;
   double t_ = 0, slow_for_ = 0;
   long steps_ = 0;
+  const char* fault_reason_ = "";
+  bool start_clamped_ = false;
   Eigen::VectorXd x_, v_, a_;                // executed position, velocity, acceleration
   Eigen::VectorXd xp_, vs_;                  // previous position; the DS state velocity (ds2)
   Eigen::VectorXd state_, f_;                // model input and output
@@ -124,6 +140,7 @@ struct Reproduction {
   double max_speed = 0;         //!< units/s
   double max_acceleration = 0;  //!< units/s^2
   bool entered_velocity_field = false;
+  std::string fault_reason;  //!< for Status::Fault
 };
 
 //! Runs a reproduction from `start` to its end (converged, stalled, diverged or timeout).

@@ -1,5 +1,6 @@
-#include "bindings.hpp"
 #include "lspbd/demonstrations.hpp"
+
+#include "bindings.hpp"
 #include "lspbd/io.hpp"
 
 namespace lspbd::python {

@@ -1,5 +1,6 @@
-#include "bindings.hpp"
 #include "lspbd/experiment.hpp"
+
+#include "bindings.hpp"
 
 namespace lspbd::python {
 

@@ -1,5 +1,6 @@
-#include "bindings.hpp"
 #include "lspbd/geometry.hpp"
+
+#include "bindings.hpp"
 
 namespace lspbd::python {
 
@@ -14,13 +15,18 @@ void bind_geometry(py::module_& m) {
       .def_readwrite("radius", &Cylinder::radius)
       .def_readwrite("height", &Cylinder::height);
   py::class_<Cuboid>(m, "Cuboid", "A box: centre, edge lengths along its axes, rotation (columns = its axes).")
-      .def(py::init([](Eigen::Vector3d c, Eigen::Vector3d size, Eigen::Matrix3d rot) { return Cuboid{c, size, rot}; }),
+      .def(py::init([](Eigen::Vector3d c, Eigen::Vector3d size, Eigen::Matrix3d rot) {
+             return Cuboid{c, size, rot};
+           }),
            py::arg("center"), py::arg("size"), py::arg("rotation") = Eigen::Matrix3d::Identity())
       .def_readwrite("center", &Cuboid::center)
       .def_readwrite("size", &Cuboid::size)
       .def_readwrite("rotation", &Cuboid::rotation);
   py::class_<Sphere>(m, "Sphere")
-      .def(py::init([](Eigen::Vector3d c, double r) { return Sphere{c, r}; }), py::arg("center"), py::arg("radius"))
+      .def(py::init([](Eigen::Vector3d c, double r) {
+             return Sphere{c, r};
+           }),
+           py::arg("center"), py::arg("radius"))
       .def_readwrite("center", &Sphere::center)
       .def_readwrite("radius", &Sphere::radius);
   py::class_<Obstacle>(m, "Obstacle")
@@ -34,13 +40,15 @@ void bind_geometry(py::module_& m) {
         py::arg("obstacle"), py::arg("p"), "Exact signed distance (< 0 inside).");
   m.def("signed_distance", py::overload_cast<const Cylinder&, const Eigen::Vector3d&>(&signed_distance),
         py::arg("shape"), py::arg("p"));
-  m.def("signed_distance", py::overload_cast<const Cuboid&, const Eigen::Vector3d&>(&signed_distance),
-        py::arg("shape"), py::arg("p"));
-  m.def("signed_distance", py::overload_cast<const Sphere&, const Eigen::Vector3d&>(&signed_distance),
-        py::arg("shape"), py::arg("p"));
+  m.def("signed_distance", py::overload_cast<const Cuboid&, const Eigen::Vector3d&>(&signed_distance), py::arg("shape"),
+        py::arg("p"));
+  m.def("signed_distance", py::overload_cast<const Sphere&, const Eigen::Vector3d&>(&signed_distance), py::arg("shape"),
+        py::arg("p"));
   py::class_<Boundary>(m, "Boundary")
-      .def(py::init([](Eigen::Vector3d lo, Eigen::Vector3d hi) { return Boundary{lo, hi}; }), py::arg("min"),
-           py::arg("max"))
+      .def(py::init([](Eigen::Vector3d lo, Eigen::Vector3d hi) {
+             return Boundary{lo, hi};
+           }),
+           py::arg("min"), py::arg("max"))
       .def_readwrite("min", &Boundary::min)
       .def_readwrite("max", &Boundary::max)
       .def("contains", &Boundary::contains, py::arg("p"));

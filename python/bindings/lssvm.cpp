@@ -1,5 +1,6 @@
-#include "bindings.hpp"
 #include "lspbd/lssvm.hpp"
+
+#include "bindings.hpp"
 #include "lspbd/model_file.hpp"
 
 namespace lspbd::python {

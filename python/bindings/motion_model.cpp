@@ -1,6 +1,7 @@
+#include "lspbd/motion_model.hpp"
+
 #include "bindings.hpp"
 #include "lspbd/error.hpp"
-#include "lspbd/motion_model.hpp"
 
 namespace lspbd::python {
 
@@ -30,7 +31,7 @@ void bind_motion_model(py::module_& m) {
       .def_readonly("extent", &DemoSummary::extent);
 
   py::class_<MotionModel, std::shared_ptr<MotionModel>>(m, "MotionModel",
-                                                         "A trained motion model in a goal frame (immutable).")
+                                                        "A trained motion model in a goal frame (immutable).")
       .def_property_readonly("type", &MotionModel::type)
       .def_property_readonly("dim", &MotionModel::dim)
       .def_property_readonly("state_dim", &MotionModel::state_dim)

@@ -1,5 +1,6 @@
-#include "bindings.hpp"
 #include "lspbd/reproduction.hpp"
+
+#include "bindings.hpp"
 
 namespace lspbd::python {
 
@@ -9,7 +10,8 @@ void bind_reproduction(py::module_& m) {
       .value("Converged", Status::Converged)
       .value("Stalled", Status::Stalled)
       .value("Diverged", Status::Diverged)
-      .value("Timeout", Status::Timeout);
+      .value("Timeout", Status::Timeout)
+      .value("Fault", Status::Fault);
   // str(status) is the CLI's and the result files' spelling ("converged").
   status.attr("__str__") =
       py::cpp_function([](Status s) { return std::string(to_string(s)); }, py::name("__str__"), py::is_method(status));
@@ -51,7 +53,10 @@ void bind_reproduction(py::module_& m) {
       .def_readwrite("acceleration_limit_duration", &ReproductionOptions::acceleration_limit_duration)
       .def_readwrite("stall_speed", &ReproductionOptions::stall_speed)
       .def_readwrite("stall_time", &ReproductionOptions::stall_time)
-      .def_readwrite("divergence_radius", &ReproductionOptions::divergence_radius);
+      .def_readwrite("divergence_radius", &ReproductionOptions::divergence_radius)
+      .def_readwrite("max_speed", &ReproductionOptions::max_speed)
+      .def_readwrite("workspace_min", &ReproductionOptions::workspace_min)
+      .def_readwrite("workspace_max", &ReproductionOptions::workspace_max);
 
   py::class_<Trajectory>(m, "Trajectory", "Row k is the state at t[k]; row 0 the start.")
       .def_readonly("t", &Trajectory::t)
@@ -65,7 +70,8 @@ void bind_reproduction(py::module_& m) {
       .def_readonly("steps", &Reproduction::steps)
       .def_readonly("max_speed", &Reproduction::max_speed)
       .def_readonly("max_acceleration", &Reproduction::max_acceleration)
-      .def_readonly("entered_velocity_field", &Reproduction::entered_velocity_field);
+      .def_readonly("entered_velocity_field", &Reproduction::entered_velocity_field)
+      .def_readonly("fault_reason", &Reproduction::fault_reason);
 
   m.def(
       "reproduce",
@@ -94,7 +100,9 @@ void bind_reproduction(py::module_& m) {
       .def_property_readonly("position", &MotionGenerator::position)
       .def_property_readonly("velocity", &MotionGenerator::velocity)
       .def_property_readonly("acceleration", &MotionGenerator::acceleration)
-      .def_property_readonly("error", &MotionGenerator::error);
+      .def_property_readonly("error", &MotionGenerator::error)
+      .def_property_readonly("fault_reason", &MotionGenerator::fault_reason)
+      .def_property_readonly("start_clamped", &MotionGenerator::start_clamped);
 }
 
 }  // namespace lspbd::python

@@ -1,6 +1,7 @@
+#include "lspbd/task.hpp"
+
 #include "bindings.hpp"
 #include "lspbd/kinesthetic.hpp"
-#include "lspbd/task.hpp"
 
 namespace lspbd::python {
 
@@ -21,7 +22,9 @@ void bind_task(py::module_& m) {
   m.def("generate_demonstrations", &generate_demonstrations, py::arg("generator"), py::arg("seed"),
         py::arg("names") = std::vector<std::string>{"x", "y", "z"});
 
-  py::class_<Limits>(m, "Limits").def_readwrite("speed", &Limits::speed).def_readwrite("acceleration", &Limits::acceleration);
+  py::class_<Limits>(m, "Limits")
+      .def_readwrite("speed", &Limits::speed)
+      .def_readwrite("acceleration", &Limits::acceleration);
   py::class_<DemoSource>(m, "DemoSource")
       .def_readonly("file", &DemoSource::file)
       .def_readonly("columns", &DemoSource::columns)
@@ -41,7 +44,8 @@ void bind_task(py::module_& m) {
       .def_readwrite("reproduction", &Task::reproduction)
       .def_readwrite("draws", &Task::draws)
       .def_readwrite("start_window", &Task::start_window);
-  m.def("load_task", [](const std::filesystem::path& p) { return load_task(p); }, py::arg("path"));
+  m.def(
+      "load_task", [](const std::filesystem::path& p) { return load_task(p); }, py::arg("path"));
   m.def("task_demonstrations", &task_demonstrations, py::arg("task"), py::arg("seed") = py::none(),
         "The task's demonstrations at the training rate (seed: a generated draw).");
   m.def("downsample", &downsample, py::arg("demos"), py::arg("factor"));

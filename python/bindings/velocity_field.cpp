@@ -1,5 +1,6 @@
-#include "bindings.hpp"
 #include "lspbd/velocity_field.hpp"
+
+#include "bindings.hpp"
 
 namespace lspbd::python {
 
