@@ -37,6 +37,7 @@ Demonstrations read_lasa_mat(const std::filesystem::path& path) {
   std::error_code ec;  // the same messages as the CSV reader's for a missing file or a directory
   if (!std::filesystem::exists(path, ec)) throw InputError(cat(file, ": no such file"));
   if (std::filesystem::is_directory(path, ec)) throw InputError(cat(file, ": is a directory, not a file"));
+  if (std::filesystem::file_size(path, ec) == 0 && !ec) throw InputError(cat(file, ": the file is empty (not a .mat file)"));
   std::unique_ptr<mat_t, MatCloser> mat(Mat_Open(file.c_str(), MAT_ACC_RDONLY));
   if (!mat) throw InputError(cat(file, ": not a MATLAB .mat file that libmatio can read"));
   std::unique_ptr<matvar_t, VarFreer> demos(Mat_VarRead(mat.get(), "demos"));

@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
 include(GoogleTest)
 
 add_library(lspbd_test_support STATIC support/alloc_counter.cpp)
@@ -18,6 +19,7 @@ add_executable(lspbd_tests
   test_metrics.cpp
   test_task.cpp
   test_safety.cpp
+  test_atomic_write.cpp
 )
 target_link_libraries(lspbd_tests PRIVATE lspbd_test_support PkgConfig::MATIO_T)
 target_compile_options(lspbd_tests PRIVATE ${LSPBD_ARCH_FLAGS} -Wno-restrict)
@@ -57,3 +59,9 @@ if(LSPBD_BUILD_PYTHON)
     ${CMAKE_CURRENT_BINARY_DIR}/tutorial_figures)
   set_tests_properties(example_tutorial_py PROPERTIES ENVIRONMENT "${LSPBD_PY_ENV}")
 endif()
+
+# The bad-input corpus through every reader; the error catalogue in sync with the code.
+add_test(NAME cli_bad_inputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_bad_inputs.sh $<TARGET_FILE:lspbd_cli>
+  ${CMAKE_CURRENT_SOURCE_DIR}/data/bad ${PROJECT_SOURCE_DIR}/examples)
+add_test(NAME error_catalogue COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/error-catalogue --check
+  ${PROJECT_SOURCE_DIR}/docs/errors.md)
