@@ -3,7 +3,7 @@ BUILD_DIR := build
 JOBS ?= 2
 CMAKE ?= cmake
 
-.PHONY: all deps configure build test demo bench clean
+.PHONY: all deps configure build test demo bench clean test-sanitize fuzz
 
 all: build
 
@@ -28,5 +28,13 @@ bench: build
 	@scripts/install-deps bench
 	bench/run $(BUILD_DIR)
 
+# The whole C++ suite under AddressSanitizer + UndefinedBehaviorSanitizer (the Python module is left out:
+# it would need the sanitizer runtime preloaded into the interpreter; the installed-package test too).
+test-sanitize: deps
+	$(CMAKE) --preset sanitize
+	$(CMAKE) --build build-sanitize -j $(JOBS)
+	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	  ctest --test-dir build-sanitize --output-on-failure -j $(JOBS) -E 'consumer_package|python|_py$$|error_catalogue'
+
 clean:
-	rm -rf $(BUILD_DIR)
+	rm -rf $(BUILD_DIR) build-sanitize build-fuzz build-python

@@ -55,11 +55,15 @@ TEST(Task, GeneratorIsSeeded) {
   const auto c = generate_demonstrations(*t.demos.generator, 8, t.demos.columns);
   EXPECT_EQ(a.demos[0].x, b.demos[0].x);
   EXPECT_NE(a.demos[0].x.rows() == c.demos[0].x.rows() ? (a.demos[0].x - c.demos[0].x).norm() : 1.0, 0.0);
-  // Seed 1 is the bundled file (which stores the same doubles in their shortest round-trip form).
+  // Seed 1 is the bundled file, up to round-off: another compiler or optimisation level may contract
+  // multiply-adds differently (FMA), which moves the last bits, never more.
   const auto file = task_demonstrations(t, std::nullopt);
   const auto one = downsample(generate_demonstrations(*t.demos.generator, 1, t.demos.columns), 50);
-  ASSERT_EQ(file.demos[0].x.rows(), one.demos[0].x.rows());
-  EXPECT_EQ(file.demos[0].x, one.demos[0].x);
+  ASSERT_EQ(file.demos.size(), one.demos.size());
+  for (size_t k = 0; k < file.demos.size(); ++k) {
+    ASSERT_EQ(file.demos[k].x.rows(), one.demos[k].x.rows());
+    EXPECT_LT((file.demos[k].x - one.demos[k].x).cwiseAbs().maxCoeff(), 1e-9);
+  }
 }
 
 TEST(Task, TheTrembleIsRealAndTheVelocityFieldRemovesIt) {
