@@ -45,9 +45,11 @@ target_include_directories(lspbd
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(lspbd PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE PkgConfig::MATIO yaml-cpp)
-# Eigen assumes this alignment of its heap blocks; the library is built with AVX (32 bytes), so a consumer
-# built without it must agree, or a matrix allocated there and used here would be misaligned.
-target_compile_definitions(lspbd PUBLIC EIGEN_MAX_ALIGN_BYTES=32)
+# ABI between lspbd (built with AVX) and code built without it: Eigen would align fixed-size members
+# (Isometry3d, Matrix4d) to 32 bytes with AVX and 16 without, so a struct such as lspbd::Task would have two
+# sizes (a fuzzer found the overflow). Static alignment is capped at 16 everywhere; heap blocks are aligned
+# to 32 everywhere, so a matrix allocated by either side suits both.
+target_compile_definitions(lspbd PUBLIC EIGEN_MAX_ALIGN_BYTES=32 EIGEN_MAX_STATIC_ALIGN_BYTES=16)
 # -Wno-restrict: g++ 12 false positive on std::string concatenation at -O3 (GCC bug 105329).
 target_compile_options(lspbd PRIVATE ${LSPBD_ARCH_FLAGS} -Wall -Wextra -Wpedantic -Wno-restrict)
 set_target_properties(lspbd PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -63,6 +65,10 @@ option(LSPBD_BUILD_PYTHON "Build the Python bindings (pybind11)" ON)
 set(LSPBD_PYTHON_INSTALL_DIR "" CACHE PATH "Where `cmake --install` puts the Python package (empty: not installed)")
 if(LSPBD_BUILD_PYTHON)
   add_subdirectory(python/bindings)
+endif()
+option(LSPBD_BUILD_FUZZ "Build the libFuzzer targets (clang; see the fuzz preset)" OFF)
+if(LSPBD_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 option(LSPBD_BUILD_EXAMPLES "Build the examples" ${PROJECT_IS_TOP_LEVEL})
 if(LSPBD_BUILD_EXAMPLES)

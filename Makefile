@@ -36,5 +36,13 @@ test-sanitize: deps
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	  ctest --test-dir build-sanitize --output-on-failure -j $(JOBS) -E 'consumer_package|python|_py$$|error_catalogue'
 
+# Every libFuzzer target for FUZZ_SECONDS each (default 60); corpus and crashes under fuzz/.
+FUZZ_SECONDS ?= 60
+fuzz: deps
+	@scripts/install-deps fuzz
+	$(CMAKE) --preset fuzz
+	$(CMAKE) --build build-fuzz -j $(JOBS) --target fuzz_targets
+	FUZZ_SECONDS=$(FUZZ_SECONDS) fuzz/run build-fuzz
+
 clean:
 	rm -rf $(BUILD_DIR) build-sanitize build-fuzz build-python

@@ -45,6 +45,15 @@ std::vector<std::string_view> split(std::string_view line) {
   return out;
 }
 
+// A column name is written as it is, so it must read back the same: no quotes, commas or control characters.
+bool is_plain_name(std::string_view name) {
+  for (const char ch : name) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c < 0x20 || c == 0x7f || c == '"' || c == ',') return false;
+  }
+  return !name.empty() && name.front() != ' ' && name.back() != ' ' && name.front() != '#';
+}
+
 bool is_skipped(std::string_view line) {
   line = trim(line);
   return line.empty() || line.front() == '#';
@@ -79,6 +88,9 @@ NumericCsv parse_numeric_csv(std::string_view text, const std::string& file) {
         std::string_view name = fields[c];
         if (name.size() >= 2 && name.front() == '"' && name.back() == '"') name = name.substr(1, name.size() - 2);
         if (name.empty()) throw InputError(cat(file, " line ", line_no, ": header column ", c + 1, " has no name"));
+        if (!is_plain_name(name))
+          throw InputError(cat(file, " line ", line_no, ": header column ", c + 1,
+                               " has a quote or a control character in its name"));
         if (!seen.insert(std::string(name)).second)
           throw InputError(cat(file, " line ", line_no, ": column '", name, "' appears twice in the header"));
         csv.header.emplace_back(name);
@@ -175,6 +187,11 @@ NamedMatrix read_matrix_csv(const fs::path& path) {
 }
 
 std::string format_matrix_csv(const NamedMatrix& table) {
+  for (const auto& n : table.names)
+    if (!is_plain_name(n))
+      throw InvalidArgument(cat("column name '", n,
+                                "' cannot be written to CSV (empty, or a quote, comma, "
+                                "control character or edge space in it)"));
   std::string out;
   for (size_t c = 0; c < table.names.size(); ++c) out += (c ? "," : "") + table.names[c];
   out += '\n';

@@ -37,7 +37,8 @@ Demonstrations read_lasa_mat(const std::filesystem::path& path) {
   std::error_code ec;  // the same messages as the CSV reader's for a missing file or a directory
   if (!std::filesystem::exists(path, ec)) throw InputError(cat(file, ": no such file"));
   if (std::filesystem::is_directory(path, ec)) throw InputError(cat(file, ": is a directory, not a file"));
-  if (std::filesystem::file_size(path, ec) == 0 && !ec) throw InputError(cat(file, ": the file is empty (not a .mat file)"));
+  if (std::filesystem::file_size(path, ec) == 0 && !ec)
+    throw InputError(cat(file, ": the file is empty (not a .mat file)"));
   std::unique_ptr<mat_t, MatCloser> mat(Mat_Open(file.c_str(), MAT_ACC_RDONLY));
   if (!mat) throw InputError(cat(file, ": not a MATLAB .mat file that libmatio can read"));
   std::unique_ptr<matvar_t, VarFreer> demos(Mat_VarRead(mat.get(), "demos"));
@@ -52,6 +53,15 @@ Demonstrations read_lasa_mat(const std::filesystem::path& path) {
     const std::string where = cat(file, ": demos{", i + 1, "}");
     matvar_t* s = Mat_VarGetCell(demos.get(), static_cast<int>(i));
     if (!s || s->class_type != MAT_C_STRUCT) throw InputError(cat(where, " is not a struct"));
+    // libmatio trusts the file: check the struct has its fields before asking for one (a fuzzer found a
+    // crafted file whose struct had none).
+    size_t members = 1;
+    for (int k = 0; k < s->rank; ++k) members *= s->dims[k];
+    const unsigned nfields = Mat_VarGetNumberOfFields(s);
+    char* const* names = Mat_VarGetStructFieldnames(s);
+    bool named = names != nullptr;
+    for (unsigned f = 0; named && f < nfields; ++f) named = names[f] != nullptr;
+    if (!s->data || members < 1 || nfields < 1 || !named) throw InputError(cat(where, " is a struct without fields"));
     const Eigen::MatrixXd pos = double_field(s, "pos", where);  // d x N
     const Eigen::MatrixXd t = double_field(s, "t", where);      // 1 x N
     const Eigen::MatrixXd vel = double_field(s, "vel", where);

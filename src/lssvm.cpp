@@ -17,10 +17,16 @@ using Eigen::Index;
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
+// Beyond these magnitudes sigma^2, 1/C or a squared distance overflows or underflows a double.
+constexpr double kMaxMagnitude = 1e150;
+
 void check_params(const LssvmParams& p) {
   if (!(std::isfinite(p.sigma) && p.sigma > 0))
     throw InvalidArgument(cat("LS-SVM: sigma must be a finite number > 0, got ", p.sigma));
   if (!(std::isfinite(p.C) && p.C > 0)) throw InvalidArgument(cat("LS-SVM: C must be a finite number > 0, got ", p.C));
+  if (p.sigma < 1 / kMaxMagnitude || p.sigma > kMaxMagnitude || p.C < 1 / kMaxMagnitude || p.C > kMaxMagnitude)
+    throw InvalidArgument(
+        cat("LS-SVM: sigma and C must lie between 1e-150 and 1e150, got sigma=", p.sigma, ", C=", p.C));
 }
 
 void check_data(const Eigen::Ref<const MatrixXd>& X, const Eigen::Ref<const MatrixXd>& Y) {
@@ -32,6 +38,8 @@ void check_data(const Eigen::Ref<const MatrixXd>& X, const Eigen::Ref<const Matr
   for (Index i = 0; i < X.rows(); ++i) {
     if (!X.row(i).allFinite()) throw InvalidArgument(cat("LS-SVM: X row ", i, " has a NaN or infinite value"));
     if (!Y.row(i).allFinite()) throw InvalidArgument(cat("LS-SVM: Y row ", i, " has a NaN or infinite value"));
+    if (X.row(i).cwiseAbs().maxCoeff() > kMaxMagnitude || Y.row(i).cwiseAbs().maxCoeff() > kMaxMagnitude)
+      throw InvalidArgument(cat("LS-SVM: row ", i, " has a value beyond 1e150 in magnitude (rescale the data)"));
   }
 }
 
@@ -92,6 +100,9 @@ Lssvm Lssvm::fit(const Eigen::Ref<const MatrixXd>& X, const Eigen::Ref<const Mat
   check_data(X, Y);
   const Factorised f(X, params);
   Dual d = solve_dual(f, Y);
+  if (!d.alpha.allFinite() || !d.bias.allFinite())
+    throw NumericalError(
+        cat("LS-SVM: the solution overflowed for sigma=", params.sigma, ", C=", params.C, " (rescale the data)"));
   Lssvm model;
   model.params_ = params;
   model.info_.rcond = f.llt.rcond();

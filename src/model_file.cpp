@@ -40,7 +40,7 @@ json read_versioned_json(const std::filesystem::path& path, const std::string& f
   json j;
   try {
     j = json::parse(read_file(path));
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse errors, and numbers beyond a double's range
     throw InputError(cat(file, ": not valid JSON (truncated or edited?): ", e.what()));
   }
   if (!j.is_object() || !j.contains("format") || !j["format"].is_string())

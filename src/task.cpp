@@ -29,6 +29,7 @@ class Reader {
   void keys(const YAML::Node& map, const std::string& path, const std::set<std::string>& allowed) const {
     if (!map.IsMap()) fail(map, path, "expected a mapping of keys");
     for (const auto& kv : map) {
+      if (!kv.first.IsScalar()) fail(kv.first, path, "a key must be a plain name");
       const auto k = kv.first.as<std::string>();
       if (!allowed.count(k)) {
         std::string list;
@@ -214,7 +215,20 @@ KinestheticGenerator read_generator(const Reader& rd, const YAML::Node& n) {
 
 }  // namespace
 
+namespace {
+Task read_task(const std::filesystem::path& path, TaskLoad mode);
+}
+
 Task load_task(const std::filesystem::path& path, TaskLoad mode) {
+  try {
+    return read_task(path, mode);
+  } catch (const YAML::Exception& e) {  // a conversion the checks above did not foresee: still the file's fault
+    throw InputError(cat(path.string(), " line ", e.mark.line + 1, ": ", e.msg));
+  }
+}
+
+namespace {
+Task read_task(const std::filesystem::path& path, TaskLoad mode) {
   const std::string file = path.string();
   const std::string text = read_file(path);
   YAML::Node root;
@@ -334,6 +348,8 @@ Task load_task(const std::filesystem::path& path, TaskLoad mode) {
   }
   return t;
 }
+
+}  // namespace
 
 Demonstrations downsample(const Demonstrations& demos, int factor) {
   if (factor < 1) throw InvalidArgument(cat("downsample: factor must be >= 1, got ", factor));

@@ -65,3 +65,11 @@ add_test(NAME cli_bad_inputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_c
   ${CMAKE_CURRENT_SOURCE_DIR}/data/bad ${PROJECT_SOURCE_DIR}/examples)
 add_test(NAME error_catalogue COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/error-catalogue --check
   ${PROJECT_SOURCE_DIR}/docs/errors.md)
+
+# The fuzz targets' seeds and past crashes, replayed by a plain driver (no libFuzzer needed).
+foreach(t fuzz_demo_csv fuzz_matrix_csv fuzz_task_yaml fuzz_model_json fuzz_lasa_mat fuzz_lssvm_fit)
+  add_executable(${t}_replay ${PROJECT_SOURCE_DIR}/fuzz/${t}.cpp ${PROJECT_SOURCE_DIR}/fuzz/replay_main.cpp)
+  target_link_libraries(${t}_replay PRIVATE lspbd::lspbd)
+  target_include_directories(${t}_replay PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  add_test(NAME ${t}_replay COMMAND ${t}_replay ${PROJECT_SOURCE_DIR}/fuzz/seeds/${t})
+endforeach()

@@ -7,6 +7,7 @@
 
 #include "lspbd/error.hpp"
 #include "lspbd/io.hpp"
+#include "support/lasa_like.hpp"
 #include "support/matrix_compare.hpp"
 #include "support/temp_dir.hpp"
 
@@ -174,6 +175,21 @@ TEST(LasaMat, ReadsAngleAsItIs) {
     const Eigen::RowVectorXd fwd = (demo.x.row(11) - demo.x.row(10)) / dt;  // vel is a forward difference
     EXPECT_TRUE(near(demo.xdot.row(10), fwd, 1e-6, 1e-6));
   }
+}
+
+TEST(LasaMat, ReadsAFileOfTheDatasetsStructure) {
+  // Runs without the dataset: a file of its structure with our own data.
+  TempDir dir;
+  const auto file = (dir.path() / "like.mat").string();
+  ASSERT_TRUE(lspbd::test::write_lasa_like(file, 3, 40));
+  const Demonstrations d = read_lasa_mat(file);
+  ASSERT_EQ(d.demos.size(), 3u);
+  EXPECT_EQ(d.names, (std::vector<std::string>{"x1", "x2"}));
+  EXPECT_EQ(d.demos[1].samples(), 40);
+  EXPECT_NEAR(d.demos[1].x(0, 0), -110.0, 1e-12);
+  EXPECT_EQ(d.demos[1].x.row(39).norm(), 0.0);
+  EXPECT_NEAR(d.demos[0].xdot(5, 0), (d.demos[0].x(6, 0) - d.demos[0].x(5, 0)) / 0.01, 1e-9);  // recorded, as is
+  EXPECT_EQ(d.demos[0].t(39), 0.39);
 }
 
 TEST(LasaMat, OtherStructuresAreRejected) {

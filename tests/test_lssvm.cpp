@@ -196,10 +196,23 @@ TEST(Lssvm, FailedFactorisationNamesSigmaAndC) {
   // Identical samples make K rank one; with 1/C below round-off, K + I/C is numerically singular.
   MatrixXd X = MatrixXd::Ones(50, 2), Y = MatrixXd::Random(50, 1);
   try {
-    (void)Lssvm::fit(X, Y, {1.0, 1e300});
+    (void)Lssvm::fit(X, Y, {1.0, 1e150});
     FAIL() << "expected NumericalError";
   } catch (const NumericalError& e) {
-    EXPECT_NE(std::string(e.what()).find("sigma=1, C=1e+300"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("sigma=1, C=1e+150"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Lssvm, ValuesThatWouldOverflowAreRefused) {
+  MatrixXd X = MatrixXd::Random(5, 2), Y = MatrixXd::Random(5, 1);
+  EXPECT_THROW((void)Lssvm::fit(X, Y, {1e-200, 1.0}), InvalidArgument);  // sigma^2 underflows
+  EXPECT_THROW((void)Lssvm::fit(X, Y, {1.0, 1e300}), InvalidArgument);   // 1/C underflows
+  X(2, 1) = 1e200;                                                       // |a - b|^2 overflows
+  try {
+    (void)Lssvm::fit(X, Y, {1.0, 1.0});
+    FAIL();
+  } catch (const InvalidArgument& e) {
+    EXPECT_STREQ(e.what(), "LS-SVM: row 2 has a value beyond 1e150 in magnitude (rescale the data)");
   }
 }
 

@@ -1,0 +1,10 @@
+# libFuzzer targets (clang): configure with the `fuzz` preset; `make fuzz` builds and runs them.
+set(LSPBD_FUZZ_TARGETS fuzz_demo_csv fuzz_matrix_csv fuzz_task_yaml fuzz_model_json fuzz_lasa_mat fuzz_lssvm_fit)
+foreach(t ${LSPBD_FUZZ_TARGETS})
+  add_executable(${t} ${t}.cpp)
+  target_link_libraries(${t} PRIVATE lspbd::lspbd)
+  target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_compile_options(${t} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${t} PRIVATE -fsanitize=fuzzer)
+endforeach()
+add_custom_target(fuzz_targets DEPENDS ${LSPBD_FUZZ_TARGETS})

@@ -1,0 +1,2 @@
+tool: {diameter: 120}
+starts: [1, 2
