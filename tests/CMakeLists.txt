@@ -73,3 +73,7 @@ foreach(t fuzz_demo_csv fuzz_matrix_csv fuzz_task_yaml fuzz_model_json fuzz_lasa
   target_include_directories(${t}_replay PRIVATE ${PROJECT_SOURCE_DIR}/src)
   add_test(NAME ${t}_replay COMMAND ${t}_replay ${PROJECT_SOURCE_DIR}/fuzz/seeds/${t})
 endforeach()
+
+# The CLI's main paths under valgrind memcheck.
+add_test(NAME cli_valgrind COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_valgrind.sh $<TARGET_FILE:lspbd_cli>
+  ${PROJECT_SOURCE_DIR}/examples)
