@@ -56,6 +56,20 @@ std::vector<ExperimentConfig> paper_configs(const Task& task) {
                      ModelType::SecondOrderDs, 300, 16, {});
   smooth->reproduction.velocity_field.mode = VelocityFieldMode::PerAxis;
   smooth->reproduction.max_acceleration = task.limits.acceleration;
+  // The training rate (the demonstrations are recorded fast and downsampled for training): with C fixed, more
+  // samples weaken the regularisation, and the position recursion's first step accelerates with v * f_s.
+  for (double rate : {1.0, 5.0, 10.0}) {
+    std::ostringstream name, about;
+    name << "ds2-rate" << rate;
+    about << "second-order DS trained at " << rate << " Hz";
+    add(name.str(), about.str(), ModelType::SecondOrderDs, 300, 16, {})->training_rate = rate;
+  }
+  for (double rate : {5.0, 10.0}) {
+    std::ostringstream name, about;
+    name << "position-rate" << rate;
+    about << "position recursion trained at " << rate << " Hz";
+    add(name.str(), about.str(), ModelType::PositionRecursion, 300, 16, {})->training_rate = rate;
+  }
   return out;
 }
 
@@ -102,14 +116,16 @@ ExperimentResult run_experiment(const Task& task, const std::vector<ExperimentCo
   if (options.draws < 1) throw InvalidArgument(cat("experiment: draws must be >= 1, got ", options.draws));
   ExperimentResult result;
   const unsigned base = task.demos.generator ? task.demos.generator->seed : 0;
-  for (int k = 0; k < options.draws; ++k)
-    result.demos.push_back(k == 0 ? task_demonstrations(task)
-                                  : task_demonstrations(task, base + static_cast<unsigned>(k)));
+  for (int k = 0; k < options.draws; ++k) {
+    result.recorded.push_back(k == 0 ? recorded_demonstrations(task)
+                                     : recorded_demonstrations(task, base + static_cast<unsigned>(k)));
+    result.demos.push_back(at_training_rate(result.recorded.back(), task.demos.training_rate));
+  }
   for (const auto& c : configs) {
     // Every reproduction option is checked before the run (a model of draw 0 gives the defaults).
     std::unique_ptr<LssvmMotionModel> probe;
     try {
-      probe = train(result.demos[0], c.model);
+      probe = train(c.training_rate ? at_training_rate(result.recorded[0], *c.training_rate) : result.demos[0], c.model);
     } catch (const NumericalError&) {
       // reported per draw
     }
@@ -123,8 +139,11 @@ ExperimentResult run_experiment(const Task& task, const std::vector<ExperimentCo
   auto worker = [&] {
     for (int job = next++; job < total; job = next++) {
       const int c = job / options.draws, k = job % options.draws;
-      result.configs[static_cast<size_t>(c)].draws[static_cast<size_t>(k)] =
-          run_one(task, space, configs[static_cast<size_t>(c)], result.demos[static_cast<size_t>(k)], k);
+      const ExperimentConfig& config = configs[static_cast<size_t>(c)];
+      const Demonstrations demos = config.training_rate
+                                       ? at_training_rate(result.recorded[static_cast<size_t>(k)], *config.training_rate)
+                                       : result.demos[static_cast<size_t>(k)];
+      result.configs[static_cast<size_t>(c)].draws[static_cast<size_t>(k)] = run_one(task, space, config, demos, k);
       const int d = ++done;
       if (options.progress) {
         std::lock_guard<std::mutex> lock(progress_mutex);
@@ -284,6 +303,7 @@ json to_json(const ExperimentResult& r, const Task& task) {
                        {"velocity_field_radius", vf.radius},
                        {"velocity_field_mode", to_string(vf.mode)},
                        {"max_acceleration", c.config.reproduction.max_acceleration},
+                       {"training_rate", c.config.training_rate.value_or(task.demos.training_rate)},
                        {"paper", paper},
                        {"con", range_json(over_draws(c, &AggregateMetrics::convergence_rate))},
                        {"suc", range_json(over_draws(c, &AggregateMetrics::success_rate))},

@@ -367,19 +367,21 @@ Demonstrations downsample(const Demonstrations& demos, int factor) {
   return out;
 }
 
+Demonstrations recorded_demonstrations(const Task& task, std::optional<unsigned> seed) {
+  if (!seed) return read_demonstrations_csv(task.demos.file, {task.demos.columns});
+  if (!task.demos.generator)
+    throw InvalidArgument(cat(task.path.string(), ": demonstration draws need demonstrations.generator"));
+  return generate_demonstrations(*task.demos.generator, *seed, task.demos.columns);
+}
+
+Demonstrations at_training_rate(const Demonstrations& recorded, double rate) {
+  if (rate <= 0) return recorded;
+  const double recorded_rate = 1.0 / recorded.mean_sampling_period();
+  return downsample(recorded, std::max(1, static_cast<int>(std::lround(recorded_rate / rate))));
+}
+
 Demonstrations task_demonstrations(const Task& task, std::optional<unsigned> seed) {
-  Demonstrations raw;
-  if (seed) {
-    if (!task.demos.generator)
-      throw InvalidArgument(cat(task.path.string(), ": demonstration draws need demonstrations.generator"));
-    raw = generate_demonstrations(*task.demos.generator, *seed, task.demos.columns);
-  } else {
-    raw = read_demonstrations_csv(task.demos.file, {task.demos.columns});
-  }
-  if (task.demos.training_rate <= 0) return raw;
-  const double rate = 1.0 / raw.mean_sampling_period();
-  const int factor = std::max(1, static_cast<int>(std::lround(rate / task.demos.training_rate)));
-  return downsample(raw, factor);
+  return at_training_rate(recorded_demonstrations(task, seed), task.demos.training_rate);
 }
 
 }  // namespace lspbd

@@ -24,10 +24,11 @@ struct ExperimentConfig {
   TrainOptions model;
   ReproductionOptions reproduction;
   PaperFigure paper;
+  std::optional<double> training_rate;  //!< Hz; default the task's (demonstrations.training_rate)
 };
 
 //! The paper's configurations on `task`: formalisms, sigma in {210, 300, 1166} at C = 16, C in {0.2, 16, 50}
-//! at sigma = 300, the velocity field off, and a soft start.
+//! at sigma = 300, the velocity field off, a soft start, the per-axis field, and other training rates.
 [[nodiscard]] std::vector<ExperimentConfig> paper_configs(const Task& task);
 
 //! One configuration on one demonstration draw.
@@ -55,7 +56,8 @@ struct TrendResult {
 struct ExperimentResult {
   std::vector<ConfigResult> configs;
   std::vector<TrendResult> trends;
-  std::vector<Demonstrations> demos;  //!< the training demonstrations of each draw
+  std::vector<Demonstrations> demos;     //!< each draw's demonstrations at the task's training rate
+  std::vector<Demonstrations> recorded;  //!< each draw's demonstrations as recorded
 };
 
 struct ExperimentOptions {
