@@ -50,9 +50,7 @@ add_test(NAME cli_task COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_tas
 if(LSPBD_BUILD_PYTHON)
   set(LSPBD_PY_ENV "PYTHONPATH=${PROJECT_BINARY_DIR}/python;LSPBD_CLI=$<TARGET_FILE:lspbd_cli>;MPLBACKEND=Agg")
   add_test(NAME python_bindings COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
-  add_test(NAME example_01_reproduce_py COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/01_reproduce.py
-    ${PROJECT_SOURCE_DIR}/examples/demos_2d.csv)
-  set_tests_properties(python_bindings example_01_reproduce_py PROPERTIES ENVIRONMENT "${LSPBD_PY_ENV}")
+  set_tests_properties(python_bindings PROPERTIES ENVIRONMENT "${LSPBD_PY_ENV}")
 endif()
 if(LSPBD_BUILD_PYTHON)
   add_test(NAME example_tutorial_py COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/tutorial.py

@@ -221,8 +221,8 @@ def experiment_figures(out):
     return made
 
 
-def tune_figure(out):
-    """Success and convergence rates over the sigma x C grid as heat maps."""
+def fig_tune(out):
+    """Success and convergence rates over the sigma x C grid of `lspbd tune --out OUT`, as heat maps."""
     t = json.load(open(os.path.join(out, "tune.json")))
     sig, cs = t["sigmas"], t["Cs"]
     suc = np.array([c["suc"] for c in t["cells"]]).reshape(len(sig), len(cs))
@@ -243,6 +243,12 @@ def tune_figure(out):
     best = t["best"]
     fig.suptitle(f"{t['task']}: best sigma = {best['sigma']:g}, C = {best['C']:g}", fontsize=10)
     fig.tight_layout()
+    return fig
+
+
+def tune_figure(out):
+    """Writes OUT/figures/tune_heatmaps.png; returns the paths written."""
+    fig = fig_tune(out)
     os.makedirs(os.path.join(out, "figures"), exist_ok=True)
     path = os.path.join(out, "figures", "tune_heatmaps.png")
     fig.savefig(path, dpi=110)

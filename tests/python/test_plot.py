@@ -24,3 +24,12 @@ def test_experiment_figures(tmp_path, examples, cli):
     for p in made:
         with open(p, "rb") as f:
             assert f.read(8) == b"\x89PNG\r\n\x1a\n"
+
+
+def test_tune_heat_maps(tmp_path, examples, cli):
+    import subprocess
+
+    subprocess.run([cli, "tune", "--task", str(examples / "paper_task.yaml"), "--out", str(tmp_path), "--sigmas",
+                    "210,300", "--Cs", "4,16"], check=True, capture_output=True)
+    assert isinstance(plot.fig_tune(str(tmp_path)), matplotlib.figure.Figure)
+    assert plot.tune_figure(str(tmp_path))[0].endswith("tune_heatmaps.png")
