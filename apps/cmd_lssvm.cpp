@@ -11,7 +11,7 @@ namespace lspbd::cli {
 namespace {
 
 struct FitArgs {
-  std::string x, y, out;
+  std::string x, y, out, approx;
   double sigma = 0, C = 0;
 };
 
@@ -26,7 +26,9 @@ void run_fit(const FitArgs& a) {
     throw InputError(a.x + " has " + std::to_string(X.values.rows()) + " rows but " + a.y + " has " +
                      std::to_string(Y.values.rows()) + " (one row per sample in both)");
   LssvmFile file;
-  file.model = Lssvm::fit(X.values, Y.values, LssvmParams{a.sigma, a.C});
+  const auto approx = parse_approx(a.approx);
+  file.model = approx ? Lssvm::fit_nystrom(X.values, Y.values, LssvmParams{a.sigma, a.C}, *approx)
+                      : Lssvm::fit(X.values, Y.values, LssvmParams{a.sigma, a.C});
   file.input_names = X.names;
   file.output_names = Y.names;
   save_lssvm(a.out, file);
@@ -56,6 +58,7 @@ void add_lssvm_commands(CLI::App& app) {
   fit->add_option("--sigma", fa->sigma, "kernel width, in input units (> 0)")->required();
   fit->add_option("--C", fa->C, "penalty of the training errors (> 0)")->required();
   fit->add_option("-o,--output", fa->out, "model file to write (JSON)")->required();
+  fit->add_option("--approx", fa->approx, "exact (default) or nystrom:M, a fixed-size LS-SVM with M landmarks");
   fit->callback([fa] { run_fit(*fa); });
 
   auto pa = std::make_shared<PredictArgs>();

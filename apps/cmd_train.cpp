@@ -11,7 +11,7 @@ namespace lspbd::cli {
 namespace {
 
 struct TrainArgs {
-  std::string demos, columns, model_type, goal, out;
+  std::string demos, columns, model_type, goal, out, approx;
   double sigma = 0, C = 0;
   int stride = 1;
   bool cv = false;
@@ -25,6 +25,7 @@ void run_train(const TrainArgs& a) {
   opt.type = model_type_from_string(a.model_type);
   opt.lssvm = {a.sigma, a.C};
   opt.stride = a.stride;
+  opt.approx = parse_approx(a.approx);
   if (!a.goal.empty()) {
     const auto g = parse_numbers(a.goal, "--goal");
     opt.goal = Eigen::Map<const Eigen::VectorXd>(g.data(), static_cast<Eigen::Index>(g.size()));
@@ -58,7 +59,8 @@ void add_train_command(CLI::App& app) {
   cmd->add_option("--goal", a->goal, "goal g1,g2,... (default: mean of the demos' last positions)");
   cmd->add_option("--stride", a->stride, "keep every k-th sample after differencing (default 1)")
       ->check(CLI::PositiveNumber);
-  cmd->add_flag("--cv", a->cv, "also report the leave-one-demonstration-out error");
+  cmd->add_flag("--cv", a->cv, "also report the leave-one-demonstration-out error (of the exact LS-SVM)");
+  cmd->add_option("--approx", a->approx, "exact (default) or nystrom:M, a fixed-size LS-SVM with M landmarks");
   cmd->add_option("-o,--output", a->out, "model file to write (JSON)")->required();
   cmd->callback([a] { run_train(*a); });
 }

@@ -6,7 +6,10 @@
 #include <string>
 #include <vector>
 
+#include <optional>
+
 #include "lspbd/io.hpp"
+#include "lspbd/lssvm.hpp"
 
 namespace lspbd::cli {
 
@@ -23,6 +26,8 @@ std::vector<double> parse_numbers(const std::string& text, const std::string& op
 //! The columns `names` of `table`, in that order, matched by name; throws InputError naming the missing one.
 Eigen::MatrixXd select_columns(const NamedMatrix& table, const std::vector<std::string>& names,
                                const std::string& file);
+//! Parses --approx: "" or "exact" (the exact LS-SVM) or "nystrom:M"; throws InvalidArgument otherwise.
+std::optional<NystromOptions> parse_approx(const std::string& text);
 //! Splits "x,y,z" into names.
 std::vector<std::string> split_names(const std::string& text);
 

@@ -36,6 +36,20 @@ Eigen::MatrixXd select_columns(const NamedMatrix& table, const std::vector<std::
   return out;
 }
 
+std::optional<NystromOptions> parse_approx(const std::string& text) {
+  if (text.empty() || text == "exact") return std::nullopt;
+  const std::string prefix = "nystrom:";
+  if (text.rfind(prefix, 0) == 0) {
+    const std::string count = text.substr(prefix.size());
+    double m = 0;
+    const auto r = std::from_chars(count.data(), count.data() + count.size(), m);
+    if (r.ec == std::errc() && r.ptr == count.data() + count.size() && m >= 1 && m <= 1e7 &&
+        m == static_cast<double>(static_cast<long>(m)))
+      return NystromOptions{static_cast<Eigen::Index>(m), 1};
+  }
+  throw InvalidArgument("--approx: '" + text + "' is not 'exact' or 'nystrom:M' with M a whole number >= 1");
+}
+
 std::vector<std::string> split_names(const std::string& text) {
   std::vector<std::string> out;
   size_t start = 0;

@@ -51,6 +51,17 @@ void BM_Query(benchmark::State& state) {
 }
 BENCHMARK(BM_Query)->Arg(500)->Arg(2000)->Arg(8000)->Unit(benchmark::kMicrosecond);
 
+// Fixed-size LS-SVM past the O(N^3) wall: N pairs, m = 500 landmarks (issue target: 100,000 pairs <= 5 s).
+void BM_FitNystrom(benchmark::State& state) {
+  const auto data = lspbd::bench::smooth_curves(state.range(0), 10);
+  for (auto _ : state) {
+    Lssvm m = Lssvm::fit_nystrom(data.X, data.Y, kParams, {500, 1});
+    benchmark::DoNotOptimize(m);
+  }
+  state.counters["N"] = static_cast<double>(state.range(0));
+}
+BENCHMARK(BM_FitNystrom)->Arg(4000)->Arg(100000)->Unit(benchmark::kMillisecond)->Iterations(1);
+
 void BM_BatchPredict(benchmark::State& state) {
   const auto data = lspbd::bench::smooth_curves(state.range(0));
   const Lssvm m = Lssvm::fit(data.X, data.Y, kParams);

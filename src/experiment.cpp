@@ -125,7 +125,8 @@ ExperimentResult run_experiment(const Task& task, const std::vector<ExperimentCo
     // Every reproduction option is checked before the run (a model of draw 0 gives the defaults).
     std::unique_ptr<LssvmMotionModel> probe;
     try {
-      probe = train(c.training_rate ? at_training_rate(result.recorded[0], *c.training_rate) : result.demos[0], c.model);
+      probe =
+          train(c.training_rate ? at_training_rate(result.recorded[0], *c.training_rate) : result.demos[0], c.model);
     } catch (const NumericalError&) {
       // reported per draw
     }
@@ -140,9 +141,9 @@ ExperimentResult run_experiment(const Task& task, const std::vector<ExperimentCo
     for (int job = next++; job < total; job = next++) {
       const int c = job / options.draws, k = job % options.draws;
       const ExperimentConfig& config = configs[static_cast<size_t>(c)];
-      const Demonstrations demos = config.training_rate
-                                       ? at_training_rate(result.recorded[static_cast<size_t>(k)], *config.training_rate)
-                                       : result.demos[static_cast<size_t>(k)];
+      const Demonstrations demos =
+          config.training_rate ? at_training_rate(result.recorded[static_cast<size_t>(k)], *config.training_rate)
+                               : result.demos[static_cast<size_t>(k)];
       result.configs[static_cast<size_t>(c)].draws[static_cast<size_t>(k)] = run_one(task, space, config, demos, k);
       const int d = ++done;
       if (options.progress) {

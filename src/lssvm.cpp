@@ -1,10 +1,12 @@
 #include "lspbd/lssvm.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <map>
+#include <random>
 
 #include "detail/format.hpp"
 #include "lspbd/error.hpp"
@@ -112,7 +114,97 @@ Lssvm Lssvm::fit(const Eigen::Ref<const MatrixXd>& X, const Eigen::Ref<const Mat
   return model;
 }
 
-Lssvm Lssvm::from_parts(const LssvmParams& params, MatrixXd support, MatrixXd alpha, VectorXd bias) {
+namespace {
+
+// k-means++ seeding: the first landmark uniformly, each next one with probability proportional to the
+// squared distance to the nearest landmark so far. Duplicated inputs are never picked twice.
+std::vector<Index> kmeanspp(const Eigen::Ref<const MatrixXd>& X, Index m, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  const Index n = X.rows();
+  std::vector<Index> chosen;
+  chosen.push_back(std::uniform_int_distribution<Index>(0, n - 1)(rng));
+  VectorXd d2 = (X.rowwise() - X.row(chosen[0])).rowwise().squaredNorm();
+  while (static_cast<Index>(chosen.size()) < m) {
+    const double total = d2.sum();
+    if (!(total > 0)) break;  // every input is a landmark already
+    double r = std::uniform_real_distribution<double>(0.0, total)(rng);
+    Index pick = n - 1;
+    for (Index i = 0; i < n; ++i) {
+      r -= d2(i);
+      if (r <= 0 && d2(i) > 0) {
+        pick = i;
+        break;
+      }
+    }
+    if (d2(pick) <= 0) break;
+    chosen.push_back(pick);
+    d2 = d2.cwiseMin((X.rowwise() - X.row(pick)).rowwise().squaredNorm());
+  }
+  return chosen;
+}
+
+}  // namespace
+
+Lssvm Lssvm::fit_nystrom(const Eigen::Ref<const MatrixXd>& X, const Eigen::Ref<const MatrixXd>& Y,
+                         const LssvmParams& params, const NystromOptions& options) {
+  check_params(params);
+  check_data(X, Y);
+  if (options.landmarks < 1)
+    throw InvalidArgument(cat("LS-SVM: Nystrom needs at least 1 landmark, got ", options.landmarks));
+  const Index n = X.rows(), mo = Y.cols();
+  const std::vector<Index> idx = kmeanspp(X, std::min(options.landmarks, n), options.seed);
+  const MatrixXd Z = X(idx, Eigen::all);  // m x d landmarks
+  const GaussianKernel kernel{params.sigma};
+  // K_mm = U S U^T; keep the directions above round-off (close landmarks make K_mm nearly singular).
+  Eigen::SelfAdjointEigenSolver<MatrixXd> eig(kernel_matrix(Z, kernel));
+  const VectorXd& S = eig.eigenvalues();
+  const double floor = 1e-12 * S.maxCoeff();
+  Index first = 0;
+  while (first < S.size() && S(first) <= floor) ++first;
+  const MatrixXd T = eig.eigenvectors().rightCols(S.size() - first) *
+                     S.tail(S.size() - first).cwiseSqrt().cwiseInverse().asDiagonal();  // phi(x) = T^T k_m(x)
+  const Index r = T.cols();
+  // The primal normal equations in [w; b], with Phi = K_nm T (never formed: the N x m products come first):
+  // [[Phi^T Phi + I/C, Phi^T 1], [1^T Phi, N]] [w; b] = [Phi^T Y; 1^T Y].
+  MatrixXd G = MatrixXd::Zero(Z.rows(), Z.rows());
+  MatrixXd KtY = MatrixXd::Zero(Z.rows(), mo);
+  VectorXd Kt1 = VectorXd::Zero(Z.rows());
+  constexpr Index kBlock = 4096;  // K_nm in row blocks: memory O(block x m), not O(N x m)
+  for (Index start = 0; start < n; start += kBlock) {
+    const Index rows = std::min(kBlock, n - start);
+    const MatrixXd Kb = kernel_matrix(X.middleRows(start, rows), Z, kernel);
+    G.selfadjointView<Eigen::Lower>().rankUpdate(Kb.transpose());
+    KtY.noalias() += Kb.transpose() * Y.middleRows(start, rows);
+    Kt1.noalias() += Kb.colwise().sum().transpose();
+  }
+  G = G.selfadjointView<Eigen::Lower>();
+  MatrixXd A(r + 1, r + 1);
+  A.topLeftCorner(r, r) = T.transpose() * G * T;
+  A.topLeftCorner(r, r).diagonal().array() += 1.0 / params.C;
+  A.topRightCorner(r, 1) = T.transpose() * Kt1;
+  A.bottomLeftCorner(1, r) = A.topRightCorner(r, 1).transpose();
+  A(r, r) = static_cast<double>(n);
+  MatrixXd rhs(r + 1, mo);
+  rhs.topRows(r) = T.transpose() * KtY;
+  rhs.row(r) = Y.colwise().sum();
+  Eigen::LDLT<MatrixXd> ldlt(A);
+  if (ldlt.info() != Eigen::Success)
+    throw NumericalError(
+        cat("LS-SVM: the Nystrom system could not be solved for sigma=", params.sigma, ", C=", params.C));
+  const MatrixXd wb = ldlt.solve(rhs);
+  Lssvm model;
+  model.params_ = params;
+  model.info_.rcond = ldlt.rcond();
+  model.info_.landmarks = Z.rows();
+  model.support_ = Z;
+  model.alpha_ = T * wb.topRows(r);  // f(x) = w^T phi(x) + b = sum_j (T w)_j k(z_j, x) + b
+  model.bias_ = wb.row(r).transpose();
+  if (!model.alpha_.allFinite() || !model.bias_.allFinite())
+    throw NumericalError(cat("LS-SVM: the Nystrom solution overflowed for sigma=", params.sigma, ", C=", params.C));
+  return model;
+}
+
+Lssvm Lssvm::from_parts(const LssvmParams& params, MatrixXd support, MatrixXd alpha, VectorXd bias, LssvmFitInfo info) {
   check_params(params);
   if (support.rows() < 1 || support.cols() < 1) throw InvalidArgument("LS-SVM: the support set is empty");
   if (alpha.rows() != support.rows())
@@ -124,6 +216,7 @@ Lssvm Lssvm::from_parts(const LssvmParams& params, MatrixXd support, MatrixXd al
     throw InvalidArgument("LS-SVM: the model has a NaN or infinite value");
   Lssvm model;
   model.params_ = params;
+  model.info_ = info;
   model.support_ = std::move(support);
   model.alpha_ = std::move(alpha);
   model.bias_ = std::move(bias);

@@ -15,6 +15,7 @@ json lssvm_to_json(const Lssvm& model) {
   return json{{"sigma", model.params().sigma},
               {"C", model.params().C},
               {"rcond", model.fit_info().rcond},
+              {"nystrom_landmarks", model.fit_info().landmarks},  // 0: the exact dual solution
               {"support", detail::matrix_to_json(model.support())},
               {"alpha", detail::matrix_to_json(model.alpha())},
               {"bias", detail::vector_to_json(model.bias())}};
@@ -28,8 +29,11 @@ Lssvm lssvm_from_json(const json& j, const std::string& where) {
   auto support = detail::get_matrix(j, "support", where);
   auto alpha = detail::get_matrix(j, "alpha", where);
   auto bias = detail::get_vector(j, "bias", where);
+  LssvmFitInfo info;
+  if (j.contains("rcond") && j["rcond"].is_number()) info.rcond = j["rcond"].get<double>();
+  if (j.contains("nystrom_landmarks")) info.landmarks = detail::get_int(j, "nystrom_landmarks", where);
   try {
-    return Lssvm::from_parts(p, std::move(support), std::move(alpha), std::move(bias));
+    return Lssvm::from_parts(p, std::move(support), std::move(alpha), std::move(bias), info);
   } catch (const InvalidArgument& e) {
     throw InputError(cat(where, ": ", e.what()));
   }

@@ -197,7 +197,9 @@ std::unique_ptr<LssvmMotionModel> train(const Demonstrations& demos, const Train
   if (!goal.allFinite()) throw InvalidArgument("goal has a NaN or infinite entry");
   const TrainingPairs pairs = training_pairs(demos, options.type, goal, options.stride);
   return std::make_unique<LssvmMotionModel>(options.type, demos.names, goal, summarise(demos, goal, options.stride),
-                                            Lssvm::fit(pairs.X, pairs.Y, options.lssvm));
+                                            options.approx
+                                                ? Lssvm::fit_nystrom(pairs.X, pairs.Y, options.lssvm, *options.approx)
+                                                : Lssvm::fit(pairs.X, pairs.Y, options.lssvm));
 }
 
 void save_motion_model(const std::filesystem::path& path, const MotionModel& model) {

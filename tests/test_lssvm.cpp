@@ -259,3 +259,51 @@ TEST(CrossValidation, SingleSampleBlocksEqualLeaveOneOut) {
   for (int i = 0; i < 20; ++i) block[static_cast<size_t>(i)] = i;
   EXPECT_TRUE(near(block_residuals(X, Y, block, {0.7, 5.0}), loo_residuals(X, Y, {0.7, 5.0}), 1e-10));
 }
+
+TEST(Nystrom, WithEveryPointALandmarkItIsTheExactModel) {
+  // With m = N the feature map spans the whole kernel space: the primal problem is the dual one.
+  std::mt19937 rng(21);
+  const MatrixXd X = random_matrix(rng, 60, 3, 1.0);
+  const MatrixXd Y = random_matrix(rng, 60, 2, 1.0);
+  const LssvmParams p{1.5, 20.0};
+  const Lssvm exact = Lssvm::fit(X, Y, p);
+  const Lssvm full = Lssvm::fit_nystrom(X, Y, p, {60, 3});
+  EXPECT_EQ(full.fit_info().landmarks, 60);
+  const MatrixXd Q = random_matrix(rng, 30, 3, 1.2);
+  EXPECT_TRUE(near(full.predict(Q), exact.predict(Q), 1e-7, 1e-7));
+}
+
+TEST(Nystrom, FiveHundredLandmarksStayWithinOnePercentOfTheExactModelAtN4000) {
+  // Samples along smooth 3-D curves with their velocities, as a second-order DS sees them (mm, mm/s).
+  const Eigen::Index n = 4000;
+  MatrixXd X(n, 6), Y(n, 6);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const int c = static_cast<int>(i / 1000);
+    const double t = 10.0 * static_cast<double>(i % 1000) / 1000.0, w = 0.3 + 0.05 * c, ph = 0.7 * c,
+                 a = 300.0 + 40.0 * c;
+    X.row(i) << a * std::cos(w * t + ph), a * std::sin(w * t + ph), 50.0 * t - 250.0, -a * w * std::sin(w * t + ph),
+        a * w * std::cos(w * t + ph), 50.0;
+    Y.row(i) << X(i, 3), X(i, 4), X(i, 5), -a * w * w * std::cos(w * t + ph), -a * w * w * std::sin(w * t + ph), 0.0;
+  }
+  const LssvmParams p{300.0, 16.0};
+  const Lssvm exact = Lssvm::fit(X, Y, p);
+  const Lssvm approx = Lssvm::fit_nystrom(X, Y, p, {500, 1});
+  const MatrixXd Pe = exact.predict(X), Pa = approx.predict(X);
+  const double output_rms = std::sqrt(Pe.squaredNorm() / static_cast<double>(Pe.size()));
+  const double error_rms = std::sqrt((Pa - Pe).squaredNorm() / static_cast<double>(Pe.size()));
+  RecordProperty("relative_error", std::to_string(error_rms / output_rms));
+  EXPECT_LT(error_rms, 0.01 * output_rms);
+  EXPECT_EQ(approx.size(), 500);
+}
+
+TEST(Nystrom, LandmarksAreSeededAndDistinct) {
+  std::mt19937 rng(4);
+  MatrixXd X = random_matrix(rng, 200, 2, 1.0);
+  X.bottomRows(100) = X.topRows(100);  // every input twice
+  const MatrixXd Y = random_matrix(rng, 200, 1, 1.0);
+  const Lssvm a = Lssvm::fit_nystrom(X, Y, {1.0, 10.0}, {150, 7});
+  const Lssvm b = Lssvm::fit_nystrom(X, Y, {1.0, 10.0}, {150, 7});
+  EXPECT_EQ(a.support(), b.support());
+  EXPECT_EQ(a.size(), 100);  // only 100 distinct inputs: duplicates are never picked twice
+  EXPECT_THROW((void)Lssvm::fit_nystrom(X, Y, {1.0, 10.0}, {0, 1}), InvalidArgument);
+}

@@ -17,7 +17,14 @@ struct LssvmParams {
 
 //! What a fit saw, for diagnostics.
 struct LssvmFitInfo {
-  double rcond = 0.0;  //!< reciprocal condition number estimate of K + I/C (1 = perfect, ~1e-16 = singular)
+  double rcond = 0.0;          //!< reciprocal condition number estimate of K + I/C (1 = perfect, ~1e-16 = singular)
+  Eigen::Index landmarks = 0;  //!< 0: the exact dual solution; m > 0: a Nystrom fit with m landmarks
+};
+
+//! The fixed-size LS-SVM (Suykens et al.): m landmarks, a Nystrom feature map, and the primal problem.
+struct NystromOptions {
+  Eigen::Index landmarks = 500;  //!< m; at most N
+  unsigned seed = 1;             //!< for the k-means++ choice of the landmarks
 };
 
 //! A trained LS-SVM regressor. Immutable after fit; every const member is thread-safe.
@@ -30,9 +37,17 @@ class Lssvm {
   [[nodiscard]] static Lssvm fit(const Eigen::Ref<const Eigen::MatrixXd>& X, const Eigen::Ref<const Eigen::MatrixXd>& Y,
                                  const LssvmParams& params);
 
+  //! Fixed-size LS-SVM for large N: m landmarks chosen by k-means++ seeding on the inputs (D^2 sampling,
+  //! seeded), the feature map phi(x) = S^-1/2 U^T k_m(x) from K_mm = U S U^T, and the primal problem of
+  //! eq. 3 with bias in phi's space, solved in O(N m^2). The result is an ordinary model whose support set
+  //! is the landmarks, so it predicts in O(m). Same errors as fit().
+  [[nodiscard]] static Lssvm fit_nystrom(const Eigen::Ref<const Eigen::MatrixXd>& X,
+                                         const Eigen::Ref<const Eigen::MatrixXd>& Y, const LssvmParams& params,
+                                         const NystromOptions& options = {});
+
   //! Builds a model from its parts (as read from a file). Validates sizes and values.
   [[nodiscard]] static Lssvm from_parts(const LssvmParams& params, Eigen::MatrixXd support, Eigen::MatrixXd alpha,
-                                        Eigen::VectorXd bias);
+                                        Eigen::VectorXd bias, LssvmFitInfo info = {});
 
   //! f(x) for one input x (size input_dim()) into out (size output_dim()). Allocates nothing and
   //! throws nothing: the real-time path. Sizes are the caller's responsibility (asserted in debug).

@@ -36,9 +36,10 @@ inline constexpr Eigen::Index kMaxStateDim = 64;
 //! How a model is trained.
 struct TrainOptions {
   ModelType type = ModelType::SecondOrderDs;
-  LssvmParams lssvm{};                  //!< sigma (position units; for ds2 it spans [x, xdot] alike) and C
-  std::optional<Eigen::VectorXd> goal;  //!< default: the mean of the demos' last positions
-  int stride = 1;                       //!< keep every stride-th sample after differencing
+  LssvmParams lssvm{};                   //!< sigma (position units; for ds2 it spans [x, xdot] alike) and C
+  std::optional<Eigen::VectorXd> goal;   //!< default: the mean of the demos' last positions
+  int stride = 1;                        //!< keep every stride-th sample after differencing
+  std::optional<NystromOptions> approx;  //!< a fixed-size (Nystrom) LS-SVM instead of the exact one
 };
 
 //! What the demonstrations said about scale and timing, kept with the model for reproduction defaults.

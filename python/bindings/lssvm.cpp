@@ -15,7 +15,9 @@ void bind_lssvm(py::module_& m) {
                ", C=" + py::repr(py::float_(p.C)).cast<std::string>() + ")";
       });
 
-  py::class_<LssvmFitInfo>(m, "LssvmFitInfo").def_readonly("rcond", &LssvmFitInfo::rcond);
+  py::class_<LssvmFitInfo>(m, "LssvmFitInfo")
+      .def_readonly("rcond", &LssvmFitInfo::rcond)
+      .def_readonly("landmarks", &LssvmFitInfo::landmarks, "0: exact; m: a Nystrom fit with m landmarks");
 
   py::class_<Lssvm>(m, "Lssvm", "A trained LS-SVM regressor (eq. 4-6), immutable.")
       .def_static(
@@ -27,6 +29,16 @@ void bind_lssvm(py::module_& m) {
           },
           py::arg("X"), py::arg("Y"), py::kw_only(), py::arg("sigma"), py::arg("C"),
           "Fit to X (N x d) and Y (N x m, or N). One Cholesky factorisation serves every output.")
+      .def_static(
+          "fit_nystrom",
+          [](const Eigen::Ref<const Eigen::MatrixXd>& X, const Eigen::Ref<const Eigen::MatrixXd>& Y, double sigma,
+             double C, Eigen::Index landmarks, unsigned seed) {
+            py::gil_scoped_release release;
+            return Lssvm::fit_nystrom(X, Y, {sigma, C}, {landmarks, seed});
+          },
+          py::arg("X"), py::arg("Y"), py::kw_only(), py::arg("sigma"), py::arg("C"), py::arg("landmarks") = 500,
+          py::arg("seed") = 1,
+          "Fixed-size LS-SVM: m landmarks (k-means++), Nystrom features, primal solve in O(N m^2).")
       .def("predict", py::overload_cast<const Eigen::Ref<const Eigen::MatrixXd>&>(&Lssvm::predict, py::const_),
            py::arg("X"), "f at every row of X (M x d) -> M x m.")
       .def(

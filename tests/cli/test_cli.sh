@@ -18,6 +18,12 @@ expect 0 "" -- "$lspbd" lssvm predict --model m.json --x Q.csv -o P.csv
 check "prediction header is Y's names" test "$(head -1 P.csv)" = "u,v"
 check "one row per query" test "$(wc -l < P.csv)" -eq 3
 
+# a fixed-size LS-SVM: the model file records its landmarks
+expect 0 "" -- "$lspbd" lssvm fit --x X.csv --y Y.csv --sigma 1 --C 100 --approx nystrom:3 -o mn.json
+check "model file records the Nystrom landmarks" grep -q '"nystrom_landmarks":3' mn.json
+expect 0 "" -- "$lspbd" lssvm predict --model mn.json --x Q.csv -o PN.csv
+expect 3 "--approx: 'nystrom:x' is not 'exact' or 'nystrom:M'" -- "$lspbd" lssvm fit --x X.csv --y Y.csv --sigma 1 --C 1 --approx nystrom:x -o mn2.json
+
 # usage errors: 2
 expect 2 "--x is required" -- "$lspbd" lssvm fit --y Y.csv --sigma 1 --C 1 -o m2.json
 expect 2 "" -- "$lspbd" lssvm fit --x X.csv --y Y.csv --sigma abc --C 1 -o m2.json
