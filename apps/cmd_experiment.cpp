@@ -18,29 +18,6 @@ struct Args {
   int threads = 0;
 };
 
-void write_trajectories(const std::filesystem::path& file, const DrawResult& d, const std::vector<std::string>& names) {
-  NamedMatrix table;
-  table.names = {"start", "t"};
-  for (const char* prefix : {"", "d_", "dd_"})
-    for (const auto& n : names) table.names.push_back(prefix + n);
-  Eigen::Index rows = 0;
-  for (const auto& r : d.reproductions) rows += r.trajectory.t.size();
-  table.values.resize(rows, 2 + 3 * static_cast<Eigen::Index>(names.size()));
-  Eigen::Index row = 0;
-  const auto n = static_cast<Eigen::Index>(names.size());
-  for (size_t i = 0; i < d.reproductions.size(); ++i) {
-    const Trajectory& tr = d.reproductions[i].trajectory;
-    const Eigen::Index m = tr.t.size();
-    table.values.block(row, 0, m, 1).setConstant(static_cast<double>(i));
-    table.values.block(row, 1, m, 1) = tr.t;
-    table.values.block(row, 2, m, n) = tr.x;
-    table.values.block(row, 2 + n, m, n) = tr.xdot;
-    table.values.block(row, 2 + 2 * n, m, n) = tr.xddot;
-    row += m;
-  }
-  write_matrix_csv(file, table);
-}
-
 void run(const Args& a) {
   const Task task = load_task(a.task);
   std::vector<ExperimentConfig> configs = paper_configs(task);
@@ -63,7 +40,8 @@ void run(const Args& a) {
   const std::filesystem::path out(a.out);
   std::filesystem::create_directories(out / "trajectories");
   for (const auto& c : r.configs)
-    write_trajectories(out / "trajectories" / (c.config.name + ".csv"), c.draws[0], r.demos[0].names);
+    write_matrix_csv(out / "trajectories" / (c.config.name + ".csv"),
+                     trajectory_table(c.draws[0].reproductions, r.demos[0].names));
   write_demonstrations_csv(out / "training_demos.csv", r.demos[0]);
   nlohmann::json j = to_json(r, task);
   j["demonstrations_file"] = std::filesystem::absolute(task.demos.file).string();

@@ -57,31 +57,14 @@ void run_reproduce(const ReproduceArgs& a) {
   }
   (void)resolve(*model, opt);  // every option checked before any work
 
-  const auto& names = model->names();
-  NamedMatrix table;
-  table.names = {"start", "t"};
-  for (const char* prefix : {"", "d_", "dd_"})
-    for (const auto& n : names) table.names.push_back(prefix + n);
   std::vector<Reproduction> runs;
-  Eigen::Index rows = 0;
-  for (Eigen::Index i = 0; i < starts.rows(); ++i) {
-    runs.push_back(reproduce(*model, starts.row(i).transpose(), opt));
-    rows += runs.back().trajectory.t.size();
-  }
+  for (Eigen::Index i = 0; i < starts.rows(); ++i) runs.push_back(reproduce(*model, starts.row(i).transpose(), opt));
   const Eigen::Index n = model->dim();
-  table.values.resize(rows, 2 + 3 * n);
   nlohmann::json summary = nlohmann::json::array();
-  Eigen::Index r = 0;
   int converged = 0;
   for (size_t i = 0; i < runs.size(); ++i) {
     const Trajectory& tr = runs[i].trajectory;
     const Eigen::Index m = tr.t.size();
-    table.values.block(r, 0, m, 1).setConstant(static_cast<double>(i));
-    table.values.block(r, 1, m, 1) = tr.t;
-    table.values.block(r, 2, m, n) = tr.x;
-    table.values.block(r, 2 + n, m, n) = tr.xdot;
-    table.values.block(r, 2 + 2 * n, m, n) = tr.xddot;
-    r += m;
     const Reproduction& rep = runs[i];
     converged += rep.status == Status::Converged;
     std::vector<double> start(static_cast<size_t>(n));
@@ -97,7 +80,7 @@ void run_reproduce(const ReproduceArgs& a) {
                        {"entered_velocity_field", rep.entered_velocity_field},
                        {"fault_reason", rep.fault_reason}});
   }
-  write_matrix_csv(a.out, table);
+  write_matrix_csv(a.out, trajectory_table(runs, model->names()));
   if (!a.summary.empty()) write_file_atomic(a.summary, summary.dump(1) + "\n");
   std::cerr << "reproduce: " << converged << " of " << runs.size() << " converged -> " << a.out << "\n";
 }

@@ -3,13 +3,13 @@
 // lspbd::Error for bad input (exit 3) and writes its outputs only once everything has succeeded.
 #include <CLI/CLI.hpp>
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include <optional>
-
 #include "lspbd/io.hpp"
 #include "lspbd/lssvm.hpp"
+#include "lspbd/reproduction.hpp"
 
 namespace lspbd::cli {
 
@@ -26,6 +26,8 @@ std::vector<double> parse_numbers(const std::string& text, const std::string& op
 //! The columns `names` of `table`, in that order, matched by name; throws InputError naming the missing one.
 Eigen::MatrixXd select_columns(const NamedMatrix& table, const std::vector<std::string>& names,
                                const std::string& file);
+//! Reproductions as one table: start,t,<names>,d_<names>,dd_<names> (the trajectory CSV format).
+NamedMatrix trajectory_table(const std::vector<Reproduction>& runs, const std::vector<std::string>& names);
 //! Parses --approx: "" or "exact" (the exact LS-SVM) or "nystrom:M"; throws InvalidArgument otherwise.
 std::optional<NystromOptions> parse_approx(const std::string& text);
 //! Splits "x,y,z" into names.

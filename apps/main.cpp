@@ -36,6 +36,29 @@ Eigen::MatrixXd select_columns(const NamedMatrix& table, const std::vector<std::
   return out;
 }
 
+NamedMatrix trajectory_table(const std::vector<Reproduction>& runs, const std::vector<std::string>& names) {
+  NamedMatrix table;
+  table.names = {"start", "t"};
+  for (const char* prefix : {"", "d_", "dd_"})
+    for (const auto& n : names) table.names.push_back(prefix + n);
+  Eigen::Index rows = 0;
+  for (const auto& r : runs) rows += r.trajectory.t.size();
+  const auto n = static_cast<Eigen::Index>(names.size());
+  table.values.resize(rows, 2 + 3 * n);
+  Eigen::Index row = 0;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const Trajectory& tr = runs[i].trajectory;
+    const Eigen::Index m = tr.t.size();
+    table.values.block(row, 0, m, 1).setConstant(static_cast<double>(i));
+    table.values.block(row, 1, m, 1) = tr.t;
+    table.values.block(row, 2, m, n) = tr.x;
+    table.values.block(row, 2 + n, m, n) = tr.xdot;
+    table.values.block(row, 2 + 2 * n, m, n) = tr.xddot;
+    row += m;
+  }
+  return table;
+}
+
 std::optional<NystromOptions> parse_approx(const std::string& text) {
   if (text.empty() || text == "exact") return std::nullopt;
   const std::string prefix = "nystrom:";
