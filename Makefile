@@ -39,11 +39,12 @@ test-sanitize: deps
 
 # Every libFuzzer target for FUZZ_SECONDS each (default 60); corpus and crashes under fuzz/.
 FUZZ_SECONDS ?= 60
+FUZZ_RUNS ?=
 fuzz: deps
 	@scripts/install-deps fuzz
 	$(CMAKE) --preset fuzz
 	$(CMAKE) --build build-fuzz -j $(JOBS) --target fuzz_targets
-	FUZZ_SECONDS=$(FUZZ_SECONDS) fuzz/run build-fuzz
+	FUZZ_SECONDS=$(FUZZ_SECONDS) FUZZ_RUNS=$(FUZZ_RUNS) fuzz/run build-fuzz
 
 clean:
 	rm -rf $(BUILD_DIR) build-sanitize build-fuzz build-python

@@ -87,6 +87,9 @@ Demonstrations generate_demonstrations(const KinestheticGenerator& g, unsigned s
     // Uneven speed: a smooth random modulation of the nominal speed, from rest to rest. The time law
     // s(tau) integrates a weight w(tau) >= 0 that vanishes at both ends.
     const double T = length / g.speed + g.ramp;
+    if (!(T * g.rate < 1e7) || !(g.tremble_duration * g.rate < 1e7) || !(g.hold * g.rate < 1e7))
+      throw InvalidArgument(cat("demonstration generator: path ", d + 1, " would take more than 1e7 samples (",
+                                "its length / speed, the tremble or the hold at ", g.rate, " Hz)"));
     const int steps = std::max(2, static_cast<int>(std::ceil(T * g.rate)));
     double amp[3], phase[3];
     for (int k = 0; k < 3; ++k) {

@@ -140,8 +140,9 @@ std::vector<Vector3d> read_starts(const Reader& rd, const YAML::Node& n) {
     const Vector3d a = rd.vec3(l["from"], "starts.line.from"), b = rd.vec3(l["to"], "starts.line.to");
     const double step = rd.positive(l, "starts.line", "step");
     const double len = (b - a).norm();
-    const int count = static_cast<int>(std::floor(len / step + 1e-9)) + 1;
-    if (count > 100000) rd.fail(l, "starts.line", cat(count, " starts: more than 100000"));
+    const double how_many = std::floor(len / step + 1e-9) + 1;  // checked before any cast to int
+    if (how_many > 100000) rd.fail(l, "starts.line", cat(how_many, " starts: more than 100000"));
+    const int count = static_cast<int>(how_many);
     const Vector3d unit = len > 0 ? Vector3d((b - a) / len) : Vector3d::Zero();
     for (int i = 0; i < count; ++i) out.push_back(a + (i * step) * unit);  // exact on axis-aligned lines
   } else if (const auto gr = n["grid"]) {
@@ -149,8 +150,9 @@ std::vector<Vector3d> read_starts(const Reader& rd, const YAML::Node& n) {
     const Vector3d lo = rd.vec3(gr["min"], "starts.grid.min"), hi = rd.vec3(gr["max"], "starts.grid.max");
     const double step = rd.positive(gr, "starts.grid", "step");
     if (!(hi.array() >= lo.array()).all()) rd.fail(gr, "starts.grid", "max must be >= min on every axis");
-    const Eigen::Array3i cnt = ((hi - lo).array() / step + 1e-9).floor().cast<int>() + 1;
-    if (static_cast<double>(cnt.prod()) > 100000) rd.fail(gr, "starts.grid", "more than 100000 starts");
+    const Eigen::Array3d how_many = ((hi - lo).array() / step + 1e-9).floor() + 1;  // checked before the cast
+    if (how_many.prod() > 100000) rd.fail(gr, "starts.grid", "more than 100000 starts");
+    const Eigen::Array3i cnt = how_many.cast<int>();
     for (int i = 0; i < cnt(0); ++i)
       for (int j = 0; j < cnt(1); ++j)
         for (int k = 0; k < cnt(2); ++k) out.push_back(lo + step * Vector3d(i, j, k));
@@ -306,7 +308,9 @@ Task read_task(const std::filesystem::path& path, TaskLoad mode) {
   }
   t.model.lssvm.sigma = rd.positive(m, "model", "sigma");
   t.model.lssvm.C = rd.positive(m, "model", "C");
-  t.model.stride = static_cast<int>(rd.positive(m, "model", "stride", 1.0));
+  const double stride = rd.positive(m, "model", "stride", 1.0);
+  if (stride != std::floor(stride) || stride > 1e6) rd.fail(m["stride"], "model.stride", "must be a whole number from 1 to 1e6");
+  t.model.stride = static_cast<int>(stride);
   t.model.goal = Eigen::VectorXd::Zero(3);  // the goal frame is at the target
 
   if (const auto r = root["reproduction"]) {

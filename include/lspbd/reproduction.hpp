@@ -15,7 +15,7 @@ enum class Status {
   Running,    //!< not finished
   Converged,  //!< |x - goal| < tol
   Stalled,    //!< speed below stall_speed for stall_time away from the goal (the paper's "local convergence")
-  Diverged,   //!< a non-finite state, or |x - goal| beyond divergence_radius
+  Diverged,   //!< |x - goal| beyond divergence_radius
   Timeout,    //!< t reached t_max
   Fault,      //!< the model gave a non-finite value: the generator stopped and holds position (fault_reason())
 };
