@@ -75,3 +75,10 @@ endforeach()
 # The CLI's main paths under valgrind memcheck.
 add_test(NAME cli_valgrind COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_valgrind.sh $<TARGET_FILE:lspbd_cli>
   ${PROJECT_SOURCE_DIR}/examples)
+
+# `make demo`'s script end to end (the experiment, the tuning and the figures) on this build.
+if(LSPBD_BUILD_PYTHON)
+  add_test(NAME make_demo COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/demo ${PROJECT_BINARY_DIR}
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(make_demo PROPERTIES PASS_REGULAR_EXPRESSION "figures: out/experiment/figures/" RUN_SERIAL TRUE)
+endif()

@@ -3,7 +3,7 @@
     /usr/bin/python3 -m lspbd.plot experiment OUT   # OUT = the directory of `lspbd experiment --out OUT`
     /usr/bin/python3 -m lspbd.plot tune OUT         # OUT = the directory of `lspbd tune --out OUT`
 
-writes PNG files under OUT/figures/. Run with PYTHONPATH=python from the repository.
+writes PNG files under OUT/figures/. Run with PYTHONPATH=build/python (the build tree's package) or an installed lspbd.
 """
 import csv
 import json
