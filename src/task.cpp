@@ -309,7 +309,8 @@ Task read_task(const std::filesystem::path& path, TaskLoad mode) {
   t.model.lssvm.sigma = rd.positive(m, "model", "sigma");
   t.model.lssvm.C = rd.positive(m, "model", "C");
   const double stride = rd.positive(m, "model", "stride", 1.0);
-  if (stride != std::floor(stride) || stride > 1e6) rd.fail(m["stride"], "model.stride", "must be a whole number from 1 to 1e6");
+  if (stride != std::floor(stride) || stride > 1e6)
+    rd.fail(m["stride"], "model.stride", "must be a whole number from 1 to 1e6");
   t.model.stride = static_cast<int>(stride);
   t.model.goal = Eigen::VectorXd::Zero(3);  // the goal frame is at the target
 
