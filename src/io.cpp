@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "detail/csv.hpp"
+#include "detail/files.hpp"
 #include "detail/format.hpp"
 #include "lspbd/error.hpp"
 
@@ -129,13 +130,18 @@ NumericCsv parse_numeric_csv(std::string_view text, const std::string& file) {
 
 }  // namespace detail
 
-std::string read_file(const fs::path& path) {
+std::uintmax_t detail::check_input_file(const fs::path& path) {
   std::error_code ec;
   const auto status = fs::status(path, ec);
   if (ec || !fs::exists(status)) throw InputError(cat(path.string(), ": no such file"));
   if (fs::is_directory(status)) throw InputError(cat(path.string(), ": is a directory, not a file"));
   const auto size = fs::file_size(path, ec);
-  if (!ec && size > kMaxFileBytes)
+  return ec ? 0 : size;
+}
+
+std::string read_file(const fs::path& path) {
+  const auto size = detail::check_input_file(path);
+  if (size > kMaxFileBytes)
     throw InputError(cat(path.string(), ": the file has ", size, " bytes, more than the limit of ", kMaxFileBytes));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(cat(path.string(), ": cannot be opened for reading (", std::strerror(errno), ")"));

@@ -4,6 +4,7 @@
 
 #include <memory>
 
+#include "detail/files.hpp"
 #include "detail/format.hpp"
 #include "lspbd/error.hpp"
 #include "lspbd/io.hpp"
@@ -34,11 +35,7 @@ Eigen::MatrixXd double_field(matvar_t* s, const char* field, const std::string& 
 
 Demonstrations read_lasa_mat(const std::filesystem::path& path) {
   const std::string file = path.string();
-  std::error_code ec;  // the same messages as the CSV reader's for a missing file or a directory
-  if (!std::filesystem::exists(path, ec)) throw InputError(cat(file, ": no such file"));
-  if (std::filesystem::is_directory(path, ec)) throw InputError(cat(file, ": is a directory, not a file"));
-  if (std::filesystem::file_size(path, ec) == 0 && !ec)
-    throw InputError(cat(file, ": the file is empty (not a .mat file)"));
+  if (detail::check_input_file(path) == 0) throw InputError(cat(file, ": the file is empty (not a .mat file)"));
   std::unique_ptr<mat_t, MatCloser> mat(Mat_Open(file.c_str(), MAT_ACC_RDONLY));
   if (!mat) throw InputError(cat(file, ": not a MATLAB .mat file that libmatio can read"));
   std::unique_ptr<matvar_t, VarFreer> demos(Mat_VarRead(mat.get(), "demos"));
