@@ -33,6 +33,7 @@ add_library(lspbd
   src/kernel.cpp
   src/lasa_mat.cpp
   src/lssvm.cpp
+  src/model_selection.cpp
   src/model_file.cpp
   src/motion_model.cpp
   src/reproduction.cpp

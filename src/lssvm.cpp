@@ -73,16 +73,22 @@ struct Factorised {
 };
 
 // The dual solution of eq. 5 for every output column at once: Z = H^-1 [Y 1], then
-// b = 1^T H^-1 Y / 1^T H^-1 1 and alpha = H^-1 (Y - 1 b^T).
+// b = 1^T H^-1 Y / 1^T H^-1 1 and alpha = H^-1 (Y - 1 b^T). Without bias: alpha = H^-1 Y, b = 0.
 struct Dual {
   MatrixXd alpha;  // N x m
   VectorXd bias;   // m
-  VectorXd u;      // H^-1 1
+  VectorXd u;      // H^-1 1 (empty without bias)
   double s = 0;    // 1^T H^-1 1
 };
 
-Dual solve_dual(const Factorised& f, const Eigen::Ref<const MatrixXd>& Y) {
+Dual solve_dual(const Factorised& f, const Eigen::Ref<const MatrixXd>& Y, bool with_bias) {
   const Index n = Y.rows(), m = Y.cols();
+  if (!with_bias) {
+    Dual d;
+    d.alpha = f.llt.solve(Y);
+    d.bias = VectorXd::Zero(m);
+    return d;
+  }
   MatrixXd rhs(n, m + 1);
   rhs.leftCols(m) = Y;
   rhs.col(m).setOnes();
@@ -101,7 +107,7 @@ Lssvm Lssvm::fit(const Eigen::Ref<const MatrixXd>& X, const Eigen::Ref<const Mat
   check_params(params);
   check_data(X, Y);
   const Factorised f(X, params);
-  Dual d = solve_dual(f, Y);
+  Dual d = solve_dual(f, Y, params.bias);
   if (!d.alpha.allFinite() || !d.bias.allFinite())
     throw NumericalError(
         cat("LS-SVM: the solution overflowed for sigma=", params.sigma, ", C=", params.C, " (rescale the data)"));
@@ -187,6 +193,10 @@ Lssvm Lssvm::fit_nystrom(const Eigen::Ref<const MatrixXd>& X, const Eigen::Ref<c
   MatrixXd rhs(r + 1, mo);
   rhs.topRows(r) = T.transpose() * KtY;
   rhs.row(r) = Y.colwise().sum();
+  if (!params.bias) {  // the primal without b: drop its row and column
+    A.conservativeResize(r, r);
+    rhs.conservativeResize(r, mo);
+  }
   Eigen::LDLT<MatrixXd> ldlt(A);
   if (ldlt.info() != Eigen::Success)
     throw NumericalError(
@@ -198,7 +208,7 @@ Lssvm Lssvm::fit_nystrom(const Eigen::Ref<const MatrixXd>& X, const Eigen::Ref<c
   model.info_.landmarks = Z.rows();
   model.support_ = Z;
   model.alpha_ = T * wb.topRows(r);  // f(x) = w^T phi(x) + b = sum_j (T w)_j k(z_j, x) + b
-  model.bias_ = wb.row(r).transpose();
+  model.bias_ = params.bias ? VectorXd(wb.row(r).transpose()) : VectorXd::Zero(mo);
   if (!model.alpha_.allFinite() || !model.bias_.allFinite())
     throw NumericalError(cat("LS-SVM: the Nystrom solution overflowed for sigma=", params.sigma, ", C=", params.C));
   return model;
@@ -267,10 +277,10 @@ MatrixXd inverse_kkt_block(const MatrixXd& Linv, const Dual& d, const std::vecto
   VectorXd ub(b);
   for (Index k = 0; k < b; ++k) {
     cols.col(k) = Linv.col(idx[k]);
-    ub(k) = d.u(idx[k]);
+    if (d.u.size() > 0) ub(k) = d.u(idx[k]);
   }
   MatrixXd M = cols.transpose() * cols;
-  M.noalias() -= ub * ub.transpose() / d.s;
+  if (d.u.size() > 0) M.noalias() -= ub * ub.transpose() / d.s;
   return M;
 }
 
@@ -288,15 +298,16 @@ MatrixXd loo_residuals(const Eigen::Ref<const MatrixXd>& X, const Eigen::Ref<con
   check_params(params);
   check_data(X, Y);
   const Factorised f(X, params);
-  const Dual d = solve_dual(f, Y);
+  const Dual d = solve_dual(f, Y, params.bias);
   const MatrixXd Linv = lower_inverse(f);
   // (A^-1)_ii for the alpha block: (H^-1)_ii - u_i^2 / s, and (H^-1)_ii = |Linv(:, i)|^2.
-  const VectorXd diag = Linv.colwise().squaredNorm().transpose().array() - d.u.array().square() / d.s;
+  VectorXd diag = Linv.colwise().squaredNorm().transpose();
+  if (params.bias) diag.array() -= d.u.array().square() / d.s;
   return d.alpha.array().colwise() / diag.array();
 }
 
 MatrixXd block_residuals(const Eigen::Ref<const MatrixXd>& X, const Eigen::Ref<const MatrixXd>& Y,
-                         const std::vector<int>& block, const LssvmParams& params) {
+                         const std::vector<int>& block, const LssvmParams& params, BlockCvMethod method) {
   check_params(params);
   check_data(X, Y);
   if (static_cast<Index>(block.size()) != X.rows())
@@ -305,8 +316,32 @@ MatrixXd block_residuals(const Eigen::Ref<const MatrixXd>& X, const Eigen::Ref<c
   for (Index i = 0; i < X.rows(); ++i) members[block[static_cast<size_t>(i)]].push_back(i);
   if (members.size() < 2)
     throw InvalidArgument("LS-SVM: leave-one-block-out needs at least 2 blocks (e.g. 2 demonstrations)");
+  // Flops: the closed form costs a factorisation, the inverse factor and one product per block,
+  // about N^3/3 + N^3/3 + sum_B N b^2; refitting costs sum_B (N - b)^3 / 3. Few large blocks (one per
+  // demonstration) favour refits; many small ones the closed form.
+  const double n = static_cast<double>(X.rows());
+  double closed = 2 * n * n * n / 3, refit = 0;
+  for (const auto& [label, idx] : members) {
+    const double b = static_cast<double>(idx.size());
+    closed += n * b * b;
+    refit += (n - b) * (n - b) * (n - b) / 3;
+  }
+  if (method == BlockCvMethod::Refit || (method == BlockCvMethod::Auto && refit < closed)) {
+    MatrixXd R(Y.rows(), Y.cols());
+    for (const auto& [label, out] : members) {
+      std::vector<Index> in;
+      in.reserve(static_cast<size_t>(X.rows()) - out.size());
+      for (Index i = 0; i < X.rows(); ++i)
+        if (block[static_cast<size_t>(i)] != label) in.push_back(i);
+      if (in.size() < 2)
+        throw InvalidArgument(cat("LS-SVM: leaving out block ", label, " leaves fewer than 2 samples to fit"));
+      const Lssvm m = Lssvm::fit(X(in, Eigen::all), Y(in, Eigen::all), params);
+      R(out, Eigen::all) = Y(out, Eigen::all) - m.predict(X(out, Eigen::all));
+    }
+    return R;
+  }
   const Factorised f(X, params);
-  const Dual d = solve_dual(f, Y);
+  const Dual d = solve_dual(f, Y, params.bias);
   const MatrixXd Linv = lower_inverse(f);
   MatrixXd R(Y.rows(), Y.cols());
   for (const auto& [label, idx] : members) {

@@ -14,6 +14,7 @@ using nlohmann::json;
 json lssvm_to_json(const Lssvm& model) {
   return json{{"sigma", model.params().sigma},
               {"C", model.params().C},
+              {"bias_term", model.params().bias},  // false: fitted without b (eq. 5's bias fixed at 0)
               {"rcond", model.fit_info().rcond},
               {"nystrom_landmarks", model.fit_info().landmarks},  // 0: the exact dual solution
               {"support", detail::matrix_to_json(model.support())},
@@ -26,6 +27,10 @@ Lssvm lssvm_from_json(const json& j, const std::string& where) {
   LssvmParams p;
   p.sigma = detail::get_number(j, "sigma", where);
   p.C = detail::get_number(j, "C", where);
+  if (j.contains("bias_term")) {
+    if (!j["bias_term"].is_boolean()) throw InputError(cat(where, ": 'bias_term' must be true or false"));
+    p.bias = j["bias_term"].get<bool>();
+  }
   auto support = detail::get_matrix(j, "support", where);
   auto alpha = detail::get_matrix(j, "alpha", where);
   auto bias = detail::get_vector(j, "bias", where);

@@ -31,6 +31,8 @@ const char* to_string(Status status) noexcept {
       return "diverged";
     case Status::Timeout:
       return "timeout";
+    case Status::Fault:
+      return "fault";
   }
   return "?";
 }

@@ -20,6 +20,7 @@ add_executable(lspbd_tests
   test_task.cpp
   test_safety.cpp
   test_atomic_write.cpp
+  test_model_selection.cpp
 )
 target_link_libraries(lspbd_tests PRIVATE lspbd_test_support PkgConfig::MATIO_T)
 target_compile_options(lspbd_tests PRIVATE ${LSPBD_ARCH_FLAGS} -Wno-restrict)

@@ -307,3 +307,61 @@ TEST(Nystrom, LandmarksAreSeededAndDistinct) {
   EXPECT_EQ(a.size(), 100);  // only 100 distinct inputs: duplicates are never picked twice
   EXPECT_THROW((void)Lssvm::fit_nystrom(X, Y, {1.0, 10.0}, {0, 1}), InvalidArgument);
 }
+
+TEST(LssvmNoBias, SolvesKPlusIdentityOverCByLu) {
+  // Without the bias, eq. 5 reduces to (K + I/C) alpha = Y; solved here by LU on a hand-built K.
+  std::mt19937 rng(31);
+  const MatrixXd X = random_matrix(rng, 40, 2, 1.0);
+  const MatrixXd Y = random_matrix(rng, 40, 2, 1.0);
+  const double sigma = 0.8, C = 30.0;
+  MatrixXd H(40, 40);
+  for (Eigen::Index i = 0; i < 40; ++i)
+    for (Eigen::Index j = 0; j < 40; ++j) H(i, j) = std::exp(-(X.row(i) - X.row(j)).squaredNorm() / (sigma * sigma));
+  H.diagonal().array() += 1.0 / C;
+  const MatrixXd alpha = H.fullPivLu().solve(Y);
+  const Lssvm m = Lssvm::fit(X, Y, {sigma, C, false});
+  EXPECT_TRUE(near(m.alpha(), alpha, 1e-9));
+  EXPECT_TRUE(near(m.bias(), VectorXd::Zero(2), 0.0));
+  // Far from the data the model tends to 0 (with a bias it would tend to b).
+  VectorXd far(2), out(2);
+  far << 50.0, -50.0;
+  m.predict(far, out);
+  EXPECT_LT(out.norm(), 1e-12);
+}
+
+TEST(LssvmNoBias, BlockResidualsMatchRefitsByBothMethods) {
+  std::mt19937 rng(37);
+  const MatrixXd X = random_matrix(rng, 36, 2, 1.0);
+  const MatrixXd Y = random_matrix(rng, 36, 2, 1.0);
+  std::vector<int> block(36);
+  for (int i = 0; i < 36; ++i) block[static_cast<size_t>(i)] = i / 9;
+  for (bool bias : {true, false}) {
+    const LssvmParams p{1.1, 12.0, bias};
+    const MatrixXd closed = block_residuals(X, Y, block, p, BlockCvMethod::ClosedForm);
+    const MatrixXd refit = block_residuals(X, Y, block, p, BlockCvMethod::Refit);
+    EXPECT_TRUE(near(closed, refit, 1e-9)) << "bias " << bias;
+    EXPECT_TRUE(near(block_residuals(X, Y, block, p), refit, 1e-9)) << "bias " << bias;
+  }
+  // Leave-one-out without bias against brute-force refits.
+  const LssvmParams p{0.9, 7.0, false};
+  const MatrixXd R = loo_residuals(X, Y, p);
+  for (Eigen::Index i : {0, 17, 35}) {
+    std::vector<Eigen::Index> in;
+    for (Eigen::Index k = 0; k < 36; ++k)
+      if (k != i) in.push_back(k);
+    const Lssvm mi = Lssvm::fit(X(in, Eigen::all), Y(in, Eigen::all), p);
+    EXPECT_TRUE(near(R.row(i), Y.row(i) - mi.predict(X.row(i)), 1e-9)) << "sample " << i;
+  }
+}
+
+TEST(LssvmNoBias, NystromWithEveryLandmarkIsTheExactModel) {
+  std::mt19937 rng(41);
+  const MatrixXd X = random_matrix(rng, 50, 2, 1.0);
+  const MatrixXd Y = random_matrix(rng, 50, 1, 1.0);
+  const LssvmParams p{1.3, 15.0, false};
+  const Lssvm exact = Lssvm::fit(X, Y, p);
+  const Lssvm full = Lssvm::fit_nystrom(X, Y, p, {50, 2});
+  EXPECT_EQ(full.bias()(0), 0.0);
+  const MatrixXd Q = random_matrix(rng, 20, 2, 1.2);
+  EXPECT_TRUE(near(full.predict(Q), exact.predict(Q), 1e-7, 1e-7));
+}

@@ -217,3 +217,12 @@ TEST(MotionGenerator, StepAllocatesNothing) {
   }
   static_assert(noexcept(std::declval<MotionGenerator&>().step()), "step() is the real-time path");
 }
+
+TEST(Status, EveryStatusHasAName) {
+  EXPECT_STREQ(lspbd::to_string(lspbd::Status::Running), "running");
+  EXPECT_STREQ(lspbd::to_string(lspbd::Status::Converged), "converged");
+  EXPECT_STREQ(lspbd::to_string(lspbd::Status::Stalled), "stalled");
+  EXPECT_STREQ(lspbd::to_string(lspbd::Status::Diverged), "diverged");
+  EXPECT_STREQ(lspbd::to_string(lspbd::Status::Timeout), "timeout");
+  EXPECT_STREQ(lspbd::to_string(lspbd::Status::Fault), "fault");
+}

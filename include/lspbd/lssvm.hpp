@@ -13,6 +13,9 @@ namespace lspbd {
 struct LssvmParams {
   double sigma = 1.0;  //!< Gaussian kernel width (eq. 6), in input units; > 0
   double C = 1.0;      //!< penalty of the training errors (eq. 3); > 0
+  //! With the bias b of eq. 3-5 (the paper's model). false: f(x) = sum_i alpha_i k(x_i, x), alpha = (K + I/C)^-1 Y,
+  //! which tends to 0 far from the data (what a residual on top of a prior needs).
+  bool bias = true;
 };
 
 //! What a fit saw, for diagnostics.
@@ -79,17 +82,20 @@ class Lssvm {
 };
 
 //! Closed-form leave-one-out residuals y_i - f^(-i)(x_i), N x m, without refitting: r_i = alpha_i / (A^-1)_ii
-//! with A the bordered KKT matrix [[0, 1^T], [1, K + I/C]]. Misleading on densely sampled demonstrations
-//! (neighbours are near-duplicates): prefer block_residuals with a block per demonstration.
+//! with A the bordered KKT matrix [[0, 1^T], [1, K + I/C]] (A = K + I/C without bias). Misleading on densely sampled
+//! demonstrations (neighbours are near-duplicates): prefer block_residuals with a block per demonstration.
 [[nodiscard]] Eigen::MatrixXd loo_residuals(const Eigen::Ref<const Eigen::MatrixXd>& X,
                                             const Eigen::Ref<const Eigen::MatrixXd>& Y, const LssvmParams& params);
 
 //! Closed-form leave-one-block-out residuals, N x m: the residuals of block B are ((A^-1)_BB)^-1 alpha_B,
 //! equal to y_B - f^(-B)(x_B) of the model refitted without B. block[i] names the block of sample i
 //! (any integers; blocks need not be contiguous). At least two blocks are needed.
+//! Both ways give the same residuals (to round-off); Auto takes the one with fewer flops: refits for a few
+//! large blocks (one per demonstration), the closed form for many small ones.
+enum class BlockCvMethod { Auto, ClosedForm, Refit };
 [[nodiscard]] Eigen::MatrixXd block_residuals(const Eigen::Ref<const Eigen::MatrixXd>& X,
                                               const Eigen::Ref<const Eigen::MatrixXd>& Y, const std::vector<int>& block,
-                                              const LssvmParams& params);
+                                              const LssvmParams& params, BlockCvMethod method = BlockCvMethod::Auto);
 
 //! Root mean square of every entry of a residual matrix.
 [[nodiscard]] double rms(const Eigen::Ref<const Eigen::MatrixXd>& residuals) noexcept;

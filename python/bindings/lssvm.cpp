@@ -7,9 +7,13 @@ namespace lspbd::python {
 
 void bind_lssvm(py::module_& m) {
   py::class_<LssvmParams>(m, "LssvmParams", "sigma: Gaussian kernel width (eq. 6); C: penalty (eq. 3).")
-      .def(py::init<double, double>(), py::arg("sigma") = 1.0, py::arg("C") = 1.0)
+      .def(py::init([](double sigma, double C, bool bias) {
+             return LssvmParams{sigma, C, bias};
+           }),
+           py::arg("sigma") = 1.0, py::arg("C") = 1.0, py::arg("bias") = true)
       .def_readwrite("sigma", &LssvmParams::sigma)
       .def_readwrite("C", &LssvmParams::C)
+      .def_readwrite("bias", &LssvmParams::bias, "False: no bias term (f tends to 0 far from the data)")
       .def("__repr__", [](const LssvmParams& p) {
         return "LssvmParams(sigma=" + py::repr(py::float_(p.sigma)).cast<std::string>() +
                ", C=" + py::repr(py::float_(p.C)).cast<std::string>() + ")";
@@ -23,11 +27,11 @@ void bind_lssvm(py::module_& m) {
       .def_static(
           "fit",
           [](const Eigen::Ref<const Eigen::MatrixXd>& X, const Eigen::Ref<const Eigen::MatrixXd>& Y, double sigma,
-             double C) {
+             double C, bool bias) {
             py::gil_scoped_release release;
-            return Lssvm::fit(X, Y, {sigma, C});
+            return Lssvm::fit(X, Y, {sigma, C, bias});
           },
-          py::arg("X"), py::arg("Y"), py::kw_only(), py::arg("sigma"), py::arg("C"),
+          py::arg("X"), py::arg("Y"), py::kw_only(), py::arg("sigma"), py::arg("C"), py::arg("bias") = true,
           "Fit to X (N x d) and Y (N x m, or N). One Cholesky factorisation serves every output.")
       .def_static(
           "fit_nystrom",
@@ -69,8 +73,12 @@ void bind_lssvm(py::module_& m) {
 
   m.def("loo_residuals", &loo_residuals, py::arg("X"), py::arg("Y"), py::arg("params"),
         "Closed-form leave-one-out residuals y_i - f^(-i)(x_i).");
-  m.def("block_residuals", &block_residuals, py::arg("X"), py::arg("Y"), py::arg("block"), py::arg("params"),
-        "Closed-form leave-one-block-out residuals (a block = a demonstration).");
+  m.def(
+      "block_residuals",
+      [](const Eigen::Ref<const Eigen::MatrixXd>& X, const Eigen::Ref<const Eigen::MatrixXd>& Y,
+         const std::vector<int>& block, const LssvmParams& p) { return block_residuals(X, Y, block, p); },
+      py::arg("X"), py::arg("Y"), py::arg("block"), py::arg("params"),
+      "Closed-form leave-one-block-out residuals (a block = a demonstration).");
   m.def("rms", &rms, py::arg("residuals"));
   m.def(
       "save_lssvm",
