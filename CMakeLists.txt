@@ -33,6 +33,9 @@ add_library(lspbd
   src/kernel.cpp
   src/lasa_mat.cpp
   src/lssvm.cpp
+  src/gmr.cpp
+  src/clf.cpp
+  src/stable_ds.cpp
   src/model_selection.cpp
   src/model_file.cpp
   src/motion_model.cpp

@@ -9,6 +9,7 @@
 #include <random>
 
 #include "detail/format.hpp"
+#include "detail/kmeanspp.hpp"
 #include "lspbd/error.hpp"
 
 namespace lspbd {
@@ -120,36 +121,7 @@ Lssvm Lssvm::fit(const Eigen::Ref<const MatrixXd>& X, const Eigen::Ref<const Mat
   return model;
 }
 
-namespace {
-
-// k-means++ seeding: the first landmark uniformly, each next one with probability proportional to the
-// squared distance to the nearest landmark so far. Duplicated inputs are never picked twice.
-std::vector<Index> kmeanspp(const Eigen::Ref<const MatrixXd>& X, Index m, unsigned seed) {
-  std::mt19937_64 rng(seed);
-  const Index n = X.rows();
-  std::vector<Index> chosen;
-  chosen.push_back(std::uniform_int_distribution<Index>(0, n - 1)(rng));
-  VectorXd d2 = (X.rowwise() - X.row(chosen[0])).rowwise().squaredNorm();
-  while (static_cast<Index>(chosen.size()) < m) {
-    const double total = d2.sum();
-    if (!(total > 0)) break;  // every input is a landmark already
-    double r = std::uniform_real_distribution<double>(0.0, total)(rng);
-    Index pick = n - 1;
-    for (Index i = 0; i < n; ++i) {
-      r -= d2(i);
-      if (r <= 0 && d2(i) > 0) {
-        pick = i;
-        break;
-      }
-    }
-    if (d2(pick) <= 0) break;
-    chosen.push_back(pick);
-    d2 = d2.cwiseMin((X.rowwise() - X.row(pick)).rowwise().squaredNorm());
-  }
-  return chosen;
-}
-
-}  // namespace
+namespace {}  // namespace
 
 Lssvm Lssvm::fit_nystrom(const Eigen::Ref<const MatrixXd>& X, const Eigen::Ref<const MatrixXd>& Y,
                          const LssvmParams& params, const NystromOptions& options) {
@@ -158,7 +130,7 @@ Lssvm Lssvm::fit_nystrom(const Eigen::Ref<const MatrixXd>& X, const Eigen::Ref<c
   if (options.landmarks < 1)
     throw InvalidArgument(cat("LS-SVM: Nystrom needs at least 1 landmark, got ", options.landmarks));
   const Index n = X.rows(), mo = Y.cols();
-  const std::vector<Index> idx = kmeanspp(X, std::min(options.landmarks, n), options.seed);
+  const std::vector<Index> idx = detail::kmeanspp(X, std::min(options.landmarks, n), options.seed);
   const MatrixXd Z = X(idx, Eigen::all);  // m x d landmarks
   const GaussianKernel kernel{params.sigma};
   // K_mm = U S U^T; keep the directions above round-off (close landmarks make K_mm nearly singular).

@@ -7,8 +7,10 @@
 #include "detail/format.hpp"
 #include "detail/json.hpp"
 #include "lspbd/error.hpp"
+#include "lspbd/gmr.hpp"
 #include "lspbd/io.hpp"
 #include "lspbd/model_file.hpp"
+#include "lspbd/stable_ds.hpp"
 
 namespace lspbd {
 using detail::cat;
@@ -168,9 +170,7 @@ TrainingPairs training_pairs(const Demonstrations& demos, ModelType type, const 
   return p;
 }
 
-namespace {
-
-DemoSummary summarise(const Demonstrations& demos, const VectorXd& goal, int stride) {
+DemoSummary summarise_demos(const Demonstrations& demos, const Eigen::Ref<const VectorXd>& goal, int stride) {
   DemoSummary s;
   s.sample_period = demos.mean_sampling_period();
   s.stride = stride;
@@ -185,8 +185,6 @@ DemoSummary summarise(const Demonstrations& demos, const VectorXd& goal, int str
   return s;
 }
 
-}  // namespace
-
 std::unique_ptr<LssvmMotionModel> train(const Demonstrations& demos, const TrainOptions& options) {
   demos.validate();
   if (options.stride < 1) throw InvalidArgument(cat("stride must be >= 1, got ", options.stride));
@@ -196,10 +194,10 @@ std::unique_ptr<LssvmMotionModel> train(const Demonstrations& demos, const Train
                               " dimensions (", demos.names.size(), " columns)"));
   if (!goal.allFinite()) throw InvalidArgument("goal has a NaN or infinite entry");
   const TrainingPairs pairs = training_pairs(demos, options.type, goal, options.stride);
-  return std::make_unique<LssvmMotionModel>(options.type, demos.names, goal, summarise(demos, goal, options.stride),
-                                            options.approx
-                                                ? Lssvm::fit_nystrom(pairs.X, pairs.Y, options.lssvm, *options.approx)
-                                                : Lssvm::fit(pairs.X, pairs.Y, options.lssvm));
+  return std::make_unique<LssvmMotionModel>(
+      options.type, demos.names, goal, summarise_demos(demos, goal, options.stride),
+      options.approx ? Lssvm::fit_nystrom(pairs.X, pairs.Y, options.lssvm, *options.approx)
+                     : Lssvm::fit(pairs.X, pairs.Y, options.lssvm));
 }
 
 void save_motion_model(const std::filesystem::path& path, const MotionModel& model) {
@@ -236,7 +234,13 @@ std::unique_ptr<MotionModel> motion_model_from_json(const json& m, const std::st
   if (!(s.sample_period > 0) || s.stride < 1 || !(s.longest_duration > 0))
     throw InputError(cat(dwhere, ": sample_period and longest_duration must be > 0 and stride >= 1"));
   const std::string learner = detail::get_string(m, "learner", where);
-  if (learner != "lssvm") throw InputError(cat(where, ": learner '", learner, "' is not known (expected lssvm)"));
+  if (learner == "gmr" || learner == "stable-lssvm") {
+    if (type != ModelType::FirstOrderDs) throw InputError(cat(where, ": a ", learner, " model must be of type ds1"));
+    if (learner == "gmr") return gmr_from_json(names, goal, s, detail::get_key(m, "gmm", where), where + ": key 'gmm'");
+    return stable_ds_from_json(names, goal, s, m, where);
+  }
+  if (learner != "lssvm")
+    throw InputError(cat(where, ": learner '", learner, "' is not known (expected lssvm, stable-lssvm or gmr)"));
   Lssvm reg = lssvm_from_json(detail::get_key(m, "lssvm", where), where + ": key 'lssvm'");
   try {
     return std::make_unique<LssvmMotionModel>(type, names, goal, s, std::move(reg));

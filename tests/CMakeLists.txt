@@ -21,6 +21,8 @@ add_executable(lspbd_tests
   test_safety.cpp
   test_atomic_write.cpp
   test_model_selection.cpp
+  test_gmr.cpp
+  test_stable_ds.cpp
 )
 target_link_libraries(lspbd_tests PRIVATE lspbd_test_support PkgConfig::MATIO_T)
 target_compile_options(lspbd_tests PRIVATE ${LSPBD_ARCH_FLAGS} -Wno-restrict)

@@ -128,6 +128,10 @@ struct TrainingPairs {
 [[nodiscard]] TrainingPairs training_pairs(const Demonstrations& demos, ModelType type,
                                            const Eigen::Ref<const Eigen::VectorXd>& goal, int stride = 1);
 
+//! The summary kept with a model trained on `demos` towards `goal` with `stride`.
+[[nodiscard]] DemoSummary summarise_demos(const Demonstrations& demos, const Eigen::Ref<const Eigen::VectorXd>& goal,
+                                          int stride);
+
 //! Trains an LS-SVM motion model (validates demos and options; throws InvalidArgument / NumericalError).
 [[nodiscard]] std::unique_ptr<LssvmMotionModel> train(const Demonstrations& demos, const TrainOptions& options);
 

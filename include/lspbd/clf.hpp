@@ -1,0 +1,75 @@
+#pragma once
+// A control Lyapunov function learned from demonstrations (after Khansari-Zadeh & Billard, "Learning
+// control Lyapunov function to ensure stability of dynamical system-based robot reaching motions", 2014):
+// the weighted sum of asymmetric quadratic functions (WSAQF)
+//   V(x) = x^T P0 x + sum_l beta_l(x) (x^T P_l (x - mu_l))^2,  beta_l = 1 where x^T P_l (x - mu_l) > 0,
+// in the goal frame. V(0) = 0, V > 0 elsewhere (P0 positive definite), V is C1 and radially unbounded,
+// so a motion along which V decreases at a positive rate reaches the goal from anywhere.
+#include <Eigen/Core>
+#include <vector>
+
+namespace lspbd {
+
+//! The largest number of asymmetric terms.
+inline constexpr int kMaxClfTerms = 8;
+
+class Wsaqf {
+ public:
+  Wsaqf() = default;
+  //! P0 (d x d, symmetric positive definite), P_l (symmetric positive semidefinite), mu_l, and the length
+  //! unit `scale` the matrices are expressed in (x is divided by it). Throws InvalidArgument.
+  Wsaqf(Eigen::MatrixXd P0, std::vector<Eigen::MatrixXd> P, std::vector<Eigen::VectorXd> mu, double scale);
+
+  [[nodiscard]] Eigen::Index dim() const noexcept { return P0_.rows(); }
+  [[nodiscard]] int terms() const noexcept { return static_cast<int>(P_.size()); }
+  [[nodiscard]] const Eigen::MatrixXd& P0() const noexcept { return P0_; }
+  [[nodiscard]] const std::vector<Eigen::MatrixXd>& P() const noexcept { return P_; }
+  [[nodiscard]] const std::vector<Eigen::VectorXd>& mu() const noexcept { return mu_; }
+  [[nodiscard]] double scale() const noexcept { return scale_; }
+
+  //! V(x) and its gradient at x (goal frame). Allocates nothing, throws nothing.
+  double value_gradient(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> grad) const noexcept;
+
+ private:
+  Eigen::MatrixXd P0_;
+  std::vector<Eigen::MatrixXd> P_;
+  std::vector<Eigen::VectorXd> mu_;
+  double scale_ = 1;
+};
+
+//! How the CLF is learned.
+struct ClfFitOptions {
+  int min_terms = 0;  //!< L is chosen in [min_terms, max_terms]: fewest violated samples, then smallest L
+  int max_terms = 3;
+  int restarts = 3;            //!< random starts per L (seeded)
+  int max_evaluations = 6000;  //!< objective evaluations per start
+  double w = 1e-4;             //!< weight of the reward for descent in Khansari-Zadeh's objective
+  unsigned seed = 1;
+};
+
+struct ClfFit {
+  Wsaqf clf;
+  double violated_share = 0;  //!< share of used samples where the demonstrated velocity increases V
+  std::vector<double> tried;  //!< violated share for each L tried (index L - min_terms)
+  int samples = 0;            //!< samples used (those away from the goal and moving)
+};
+
+//! Learns a WSAQF from positions X_G (goal frame, N x d) and velocities Xdot (N x d) by minimising
+//! sum_i (1 + w)/2 sign(psi_i) psi_i^2 + (1 - w)/2 psi_i^2, psi_i = cos angle(grad V(x_i), xdot_i), with
+//! Nelder-Mead (P = L L^T keeps every matrix semidefinite; trace P0 = 1 fixes V's free scale).
+[[nodiscard]] ClfFit fit_clf(const Eigen::Ref<const Eigen::MatrixXd>& X_G,
+                             const Eigen::Ref<const Eigen::MatrixXd>& Xdot, const ClfFitOptions& options = {});
+
+//! The run-time correction: wherever u does not decrease V at the rate
+//! rho(x) = gamma V(x) + v0 |grad V| (1 - exp(-|x|^2 / r^2)), the smallest change (along grad V) that makes it.
+struct ClfCorrection {
+  double gamma = 0;  //!< 1/s: V decays at least like exp(-gamma t)
+  double v0 = 0;     //!< units/s: the least speed down V away from the goal (the speed floor)
+  double r = 1;      //!< units: where the speed floor fades out near the goal
+};
+
+//! Corrects u in place at x (goal frame); returns true when it changed u. No allocation, no throw.
+bool correct_velocity(const Wsaqf& clf, const ClfCorrection& c, const Eigen::Ref<const Eigen::VectorXd>& x,
+                      Eigen::Ref<Eigen::VectorXd> u) noexcept;
+
+}  // namespace lspbd
