@@ -31,6 +31,7 @@ add_library(lspbd
   src/task.cpp
   src/io.cpp
   src/kernel.cpp
+  src/lasa.cpp
   src/lasa_mat.cpp
   src/lssvm.cpp
   src/gmr.cpp

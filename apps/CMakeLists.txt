@@ -3,6 +3,7 @@ add_executable(lspbd_cli
   main.cpp
   cmd_experiment.cpp
   cmd_generate_demos.cpp
+  cmd_lasa.cpp
   cmd_lssvm.cpp
   cmd_tune.cpp
   cmd_predict.cpp
@@ -12,4 +13,12 @@ add_executable(lspbd_cli
 set_target_properties(lspbd_cli PROPERTIES OUTPUT_NAME lspbd)
 target_link_libraries(lspbd_cli PRIVATE lspbd::lspbd CLI11::CLI11)
 target_compile_options(lspbd_cli PRIVATE ${LSPBD_ARCH_FLAGS} -Wall -Wextra -Wno-restrict)
+# `lspbd lasa` draws its figures with the Python package of this build tree when it is there.
+if(Python3_EXECUTABLE)
+  set(lspbd_python_exe ${Python3_EXECUTABLE})
+else()
+  set(lspbd_python_exe /usr/bin/python3)
+endif()
+target_compile_definitions(lspbd_cli PRIVATE LSPBD_BUILD_PYTHON_PATH="${PROJECT_BINARY_DIR}/python"
+                                             LSPBD_PYTHON="${lspbd_python_exe}")
 install(TARGETS lspbd_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

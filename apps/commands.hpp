@@ -20,6 +20,7 @@ void add_reproduce_command(CLI::App& app);
 void add_generate_demos_command(CLI::App& app);
 void add_experiment_command(CLI::App& app);
 void add_tune_command(CLI::App& app);
+void add_lasa_command(CLI::App& app);
 
 //! Parses "a,b,c" into doubles; throws InvalidArgument naming the option.
 std::vector<double> parse_numbers(const std::string& text, const std::string& option);

@@ -100,6 +100,7 @@ int main(int argc, char** argv) {
   lspbd::cli::add_generate_demos_command(app);
   lspbd::cli::add_experiment_command(app);
   lspbd::cli::add_tune_command(app);
+  lspbd::cli::add_lasa_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -104,17 +104,21 @@ ClfFit fit_clf(const Eigen::Ref<const MatrixXd>& X_G, const Eigen::Ref<const Mat
                               Xdot.cols(), " must have the same shape"));
   if (!X_G.allFinite() || !Xdot.allFinite()) throw InvalidArgument("CLF: the data have a NaN or infinite value");
   if (o.min_terms < 0 || o.max_terms < o.min_terms || o.max_terms > kMaxClfTerms || o.restarts < 1 ||
-      o.max_evaluations < 1)
+      o.max_samples < 1 || o.max_evaluations < 1)
     throw InvalidArgument(
         cat("CLF: need 0 <= min_terms <= max_terms <= ", kMaxClfTerms, " and restarts, evaluations >= 1"));
   const Index d = X_G.cols();
   const double scale = X_G.rowwise().norm().maxCoeff();
   if (!(scale > 0)) throw InvalidArgument("CLF: every sample is at the goal");
   // Samples at the goal or at rest say nothing about the direction of descent.
-  std::vector<Index> used;
+  std::vector<Index> moving;
   for (Index i = 0; i < X_G.rows(); ++i)
-    if (X_G.row(i).norm() > 1e-3 * scale && Xdot.row(i).norm() > 0) used.push_back(i);
-  if (used.empty()) throw InvalidArgument("CLF: no sample is both away from the goal and moving");
+    if (X_G.row(i).norm() > 1e-3 * scale && Xdot.row(i).norm() > 0) moving.push_back(i);
+  if (moving.empty()) throw InvalidArgument("CLF: no sample is both away from the goal and moving");
+  // The objective is a mean over samples; an evenly spaced subset of at most max_samples keeps its shape.
+  std::vector<Index> used;
+  const size_t every = (moving.size() + static_cast<size_t>(o.max_samples) - 1) / static_cast<size_t>(o.max_samples);
+  for (size_t i = 0; i < moving.size(); i += std::max<size_t>(every, 1)) used.push_back(moving[i]);
   const MatrixXd X = X_G(used, Eigen::all) / scale;
   const MatrixXd U = Xdot(used, Eigen::all).rowwise().normalized();
   const Index n = X.rows();
@@ -141,7 +145,7 @@ ClfFit fit_clf(const Eigen::Ref<const MatrixXd>& X_G, const Eigen::Ref<const Mat
     };
     double best_J = INFINITY;
     VectorXd best_th;
-    for (int r = 0; r < o.restarts; ++r) {
+    for (int r = 0; r < (L == 0 ? 1 : o.restarts); ++r) {  // L = 0 has no random part
       VectorXd th = VectorXd::Zero(lay.size());
       Index k = 0;
       for (Index i = 0; i < d; ++i)
@@ -170,8 +174,18 @@ ClfFit fit_clf(const Eigen::Ref<const MatrixXd>& X_G, const Eigen::Ref<const Mat
       best.violated_share = share;
       best.clf = decode(best_th, lay, scale);
     }
+    if (share == 0) break;  // more terms cannot do better, and ties go to the smaller L
   }
   best.samples = static_cast<int>(n);
+  // The share on every moving sample, not only the fitting subset.
+  if (used.size() < moving.size()) {
+    VectorXd g(d);
+    int violated = 0;
+    for (Index i : moving)
+      if ((void)best.clf.value_gradient(X_G.row(i).transpose(), g), g.dot(Xdot.row(i).transpose()) > 0) ++violated;
+    best.violated_share = static_cast<double>(violated) / static_cast<double>(moving.size());
+    best.samples = static_cast<int>(moving.size());
+  }
   return best;
 }
 

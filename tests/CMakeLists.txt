@@ -23,6 +23,7 @@ add_executable(lspbd_tests
   test_model_selection.cpp
   test_gmr.cpp
   test_stable_ds.cpp
+  test_lasa.cpp
 )
 target_link_libraries(lspbd_tests PRIVATE lspbd_test_support PkgConfig::MATIO_T)
 target_compile_options(lspbd_tests PRIVATE ${LSPBD_ARCH_FLAGS} -Wno-restrict)

@@ -45,6 +45,7 @@ struct ClfFitOptions {
   int max_evaluations = 6000;  //!< objective evaluations per start
   double w = 1e-4;             //!< weight of the reward for descent in Khansari-Zadeh's objective
   unsigned seed = 1;
+  int max_samples = 600;  //!< the fit uses an evenly spaced subset of at most this many samples
 };
 
 struct ClfFit {

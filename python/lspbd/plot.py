@@ -2,6 +2,7 @@
 
     /usr/bin/python3 -m lspbd.plot experiment OUT   # OUT = the directory of `lspbd experiment --out OUT`
     /usr/bin/python3 -m lspbd.plot tune OUT         # OUT = the directory of `lspbd tune --out OUT`
+    /usr/bin/python3 -m lspbd.plot lasa OUT         # OUT = the directory of `lspbd lasa --out OUT`
 
 writes PNG files under OUT/figures/. Run with PYTHONPATH=build/python (the build tree's package) or an installed lspbd.
 """
@@ -256,11 +257,80 @@ def tune_figure(out):
     return [path]
 
 
+def fig_lasa_shape(out, shape, results):
+    """One LASA shape: a panel per method with the learned field's streamlines, the training (black) and
+    test (grey) demonstrations, the test-demo rollouts (blue), and the grid rollouts (thin; red when they
+    end away from the goal)."""
+    base = os.path.join(out, "rollouts", shape)
+    demos = split_by(read_csv(os.path.join(base, "demos.csv")), "demo")
+    entry = next(s for s in results["shapes"] if s["name"] == shape)
+    methods = list(entry["methods"].keys())
+    order = [m for m in ["lssvm-ds1", "lssvm-ds1-vf", "lssvm-ds2", "lssvm-prior", "lssvm-clf", "gmr"] if m in methods]
+    order += [m for m in methods if m not in order]
+    cols = min(3, len(order))
+    rows = (len(order) + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(4.6 * cols, 4.2 * rows), squeeze=False)
+    names = [k for k in demos[0].keys() if k not in ("split", "demo", "t") and not k.startswith("d_")]
+    pts = np.vstack([np.column_stack([d[n] for n in names]) for d in demos])
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    pad = 0.25 * (hi - lo)
+    reach = results["protocol"]["reach_share"] * entry["start_distance"]
+    for ax, method in zip(axes.ravel(), order):
+        m = entry["methods"][method]
+        field = os.path.join(base, method + "_field.csv")
+        if os.path.exists(field):
+            f = read_csv(field)
+            n = int(round(np.sqrt(len(f[names[0]]))))
+            gx, gy = f[names[0]].reshape(n, n), f[names[1]].reshape(n, n)
+            u, v = f["f_" + names[0]].reshape(n, n), f["f_" + names[1]].reshape(n, n)
+            ax.streamplot(gx, gy, u, v, color="0.75", density=1.0, linewidth=0.6, arrowsize=0.7)
+        roll = read_csv(os.path.join(base, method + "_rollouts.csv"))
+        for r in split_by({k: v[roll["kind"] == 1] for k, v in roll.items()}, "index"):
+            x, y = r[names[0]], r[names[1]]
+            ok = np.hypot(x[-1], y[-1]) < reach
+            ax.plot(x, y, color=OK if ok else FAIL, lw=0.4, alpha=0.5)
+        for d in demos:
+            ax.plot(d[names[0]], d[names[1]], color=DEMO if d["split"][0] == 0 else "0.55", lw=1.6)
+        test = {k: v[(roll["kind"] == 0) & (roll["split"] == 1)] for k, v in roll.items()}
+        for r in split_by(test, "index"):
+            ax.plot(r[names[0]], r[names[1]], color="#0b5394", lw=1.4, ls="--")
+        ax.plot([0], [0], marker="*", color="k", ms=10)
+        ax.set_xlim(lo[0] - pad[0], hi[0] + pad[0])
+        ax.set_ylim(lo[1] - pad[1], hi[1] + pad[1])
+        rmse = m["test"]["rmse"]
+        ax.set_title(
+            "%s\nRMSE %s, DTWD %.0f, grid %.0f%%"
+            % (method, "-" if rmse is None else "%.2f" % rmse, m["test"]["dtwd"], 100 * m["grid_convergence"]),
+            fontsize=9,
+        )
+        ax.set_aspect("equal", adjustable="box")
+    for ax in axes.ravel()[len(order):]:
+        ax.axis("off")
+    fig.suptitle("LASA %s: demos (black train, grey test), test rollouts (dashed), grid rollouts" % shape)
+    fig.tight_layout()
+    return fig
+
+
+def lasa_figures(out):
+    """OUT/figures/<shape>.png for every shape of a `lspbd lasa` run; returns the paths."""
+    with open(os.path.join(out, "results.json")) as f:
+        results = json.load(f)
+    os.makedirs(os.path.join(out, "figures"), exist_ok=True)
+    made = []
+    for s in results["shapes"]:
+        fig = fig_lasa_shape(out, s["name"], results)
+        path = os.path.join(out, "figures", s["name"] + ".png")
+        fig.savefig(path, dpi=90)
+        plt.close(fig)
+        made.append(path)
+    return made
+
+
 def main(argv):
-    if len(argv) != 3 or argv[1] not in ("experiment", "tune"):
+    if len(argv) != 3 or argv[1] not in ("experiment", "tune", "lasa"):
         print(__doc__, file=sys.stderr)
         return 2
-    made = experiment_figures(argv[2]) if argv[1] == "experiment" else tune_figure(argv[2])
+    made = {"experiment": experiment_figures, "tune": tune_figure, "lasa": lasa_figures}[argv[1]](argv[2])
     for p in made:
         print(p)
     return 0

@@ -1,0 +1,110 @@
+// `lspbd lasa`: the LASA handwriting benchmark (protocol seds) on the user's copy of the dataset.
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "lspbd/error.hpp"
+#include "lspbd/io.hpp"
+#include "lspbd/lasa.hpp"
+
+extern char** environ;
+
+namespace lspbd::cli {
+namespace {
+struct Args {
+  std::string data, out, shapes = "all", methods = "all", protocol = "seds", figures = "auto";
+  int threads = 0, start_grid = 10;
+  bool quiet = false;
+};
+
+// Figures by the Python plotting module (matplotlib), from the build tree's package when there is one.
+// Returns an empty string on success, the reason otherwise.
+std::string make_figures(const std::filesystem::path& out) {
+  std::string path = LSPBD_BUILD_PYTHON_PATH;
+  if (const char* p = std::getenv("PYTHONPATH"); p && *p) path += std::string(":") + p;
+  ::setenv("PYTHONPATH", path.c_str(), 1);
+  const std::string python = LSPBD_PYTHON, dir = out.string();
+  const char* argv[] = {python.c_str(), "-m", "lspbd.plot", "lasa", dir.c_str(), nullptr};
+  pid_t pid = 0;
+  if (posix_spawn(&pid, python.c_str(), nullptr, nullptr, const_cast<char* const*>(argv), environ) != 0)
+    return "cannot run " + python;
+  int status = 0;
+  if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    return python + " -m lspbd.plot lasa failed (is matplotlib installed? scripts/install-deps installs it)";
+  return {};
+}
+
+void run(const Args& a) {
+  if (a.protocol != "seds") throw InvalidArgument("--protocol: '" + a.protocol + "' is not known (expected seds)");
+  if (a.figures != "auto" && a.figures != "on" && a.figures != "off")
+    throw InvalidArgument("--figures: expected auto, on or off, got '" + a.figures + "'");
+  const std::filesystem::path dir(a.data);
+  const std::vector<std::string> available = lasa_shapes_in(dir);
+  std::vector<std::string> shapes = a.shapes == "all" ? available : split_names(a.shapes);
+  LasaOptions opt;
+  if (a.methods != "all") {
+    opt.methods = split_names(a.methods);
+    for (const auto& m : opt.methods)
+      if (std::find(lasa_methods().begin(), lasa_methods().end(), m) == lasa_methods().end()) {
+        std::string all;
+        for (const auto& n : lasa_methods()) all += (all.empty() ? "" : ", ") + n;
+        throw InvalidArgument("--methods: '" + m + "' is not one of " + all);
+      }
+  }
+  opt.threads = a.threads;
+  opt.protocol.start_grid = a.start_grid;
+  if (!a.quiet) opt.progress = [](const std::string& line) { std::cerr << "lasa: " << line << "\n"; };
+  // Load every shape first, so a typo in --shapes fails before any work.
+  std::vector<LasaShape> loaded;
+  for (const auto& s : shapes) loaded.push_back(load_lasa_shape(dir, s, opt.protocol));
+  std::vector<ShapeResult> results;
+  for (const auto& s : loaded) results.push_back(run_lasa_shape(s, opt));
+
+  const std::filesystem::path out(a.out);
+  std::filesystem::create_directories(out);
+  for (const auto& r : results) write_lasa_rollouts(out, r);
+  nlohmann::json j = to_json(results, opt);
+  j["data"] = std::filesystem::absolute(dir).string();
+  write_file_atomic(out / "results.json", j.dump(1) + "\n");
+  const std::string md = lasa_summary_markdown(results, opt);
+  write_file_atomic(out / "summary.md", md);
+  std::cout << md << "\nresults: " << (out / "results.json").string() << ", " << (out / "summary.md").string()
+            << ", rollouts in " << (out / "rollouts").string() << "\n";
+  if (a.figures != "off") {
+    const std::string why = make_figures(out);
+    if (why.empty())
+      std::cout << "figures: " << (out / "figures").string() << "\n";
+    else if (a.figures == "on")
+      throw Error("figures: " + why);
+    else
+      std::cout << "figures skipped: " << why << "\n";
+  }
+}
+}  // namespace
+
+void add_lasa_command(CLI::App& app) {
+  auto a = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand("lasa", "Benchmark the methods on the LASA handwriting dataset (your own copy)");
+  cmd->add_option("--data", a->data, "folder with the LASA .mat files (e.g. $LSPBD_LASA_DIR)")->required();
+  cmd->add_option("--out", a->out, "output directory: results.json, summary.md, rollouts/, figures/")->required();
+  cmd->add_option("--shapes", a->shapes, "all, or a list such as Angle,CShape")->capture_default_str();
+  cmd->add_option("--methods", a->methods,
+                  "all, or a list of lssvm-ds1, lssvm-ds1-vf, lssvm-ds2, lssvm-prior, lssvm-clf, gmr")
+      ->capture_default_str();
+  cmd->add_option("--protocol", a->protocol, "evaluation protocol (seds)")->capture_default_str();
+  cmd->add_option("--start-grid", a->start_grid, "grid convergence: N x N starts")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
+  cmd->add_option("--threads", a->threads, "worker threads (default: every core)")->check(CLI::Range(0, 256));
+  cmd->add_option("--figures", a->figures, "auto (if matplotlib is there), on, off")->capture_default_str();
+  cmd->add_flag("--quiet", a->quiet, "no progress lines on stderr");
+  cmd->callback([a] { run(*a); });
+}
+
+}  // namespace lspbd::cli
