@@ -19,7 +19,7 @@ namespace lspbd::cli {
 namespace {
 struct Args {
   std::string data, out, shapes = "all", methods = "all", protocol = "seds", figures = "auto";
-  int threads = 0, start_grid = 10;
+  int threads = 0, start_grid = 10, gmr_max = 10;
   bool quiet = false;
 };
 
@@ -59,6 +59,7 @@ void run(const Args& a) {
   }
   opt.threads = a.threads;
   opt.protocol.start_grid = a.start_grid;
+  opt.gmr_max_components = a.gmr_max;
   if (!a.quiet) opt.progress = [](const std::string& line) { std::cerr << "lasa: " << line << "\n"; };
   // Load every shape first, so a typo in --shapes fails before any work.
   std::vector<LasaShape> loaded;
@@ -81,7 +82,7 @@ void run(const Args& a) {
     if (why.empty())
       std::cout << "figures: " << (out / "figures").string() << "\n";
     else if (a.figures == "on")
-      throw Error("figures: " + why);
+      throw InvalidArgument("--figures on: " + why);
     else
       std::cout << "figures skipped: " << why << "\n";
   }
@@ -100,6 +101,9 @@ void add_lasa_command(CLI::App& app) {
   cmd->add_option("--protocol", a->protocol, "evaluation protocol (seds)")->capture_default_str();
   cmd->add_option("--start-grid", a->start_grid, "grid convergence: N x N starts")
       ->check(CLI::Range(1, 100))
+      ->capture_default_str();
+  cmd->add_option("--gmr-max-components", a->gmr_max, "gmr: BIC chooses the number of components in 1..this")
+      ->check(CLI::Range(1, 64))
       ->capture_default_str();
   cmd->add_option("--threads", a->threads, "worker threads (default: every core)")->check(CLI::Range(0, 256));
   cmd->add_option("--figures", a->figures, "auto (if matplotlib is there), on, off")->capture_default_str();

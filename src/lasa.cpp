@@ -319,7 +319,8 @@ void train_method(MethodResult& m, const LasaShape& s, const LasaOptions& o, con
     go.goal = s.goal;
     go.max_components = o.gmr_max_components;
     auto g = train_gmr(s.train, go);
-    m.settings = {{"components", g->gmm().components()}};
+    m.settings = {{"components", g->gmm().components()},
+                  {"on_edge", g->gmm().components() == o.gmr_max_components && o.gmr_max_components > 1}};
     m.model = std::move(g);
   } else {
     throw InvalidArgument(cat("LASA: method '", m.method, "' is not one of ", [] {

@@ -62,6 +62,12 @@ if(LSPBD_BUILD_PYTHON)
   set_tests_properties(example_tutorial_py PROPERTIES ENVIRONMENT "${LSPBD_PY_ENV}")
 endif()
 
+# The LASA benchmark end to end on two real shapes, its metrics recomputed from its files (skipped without
+# a LASA copy).
+add_test(NAME cli_lasa COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_lasa.py
+  $<TARGET_FILE:lspbd_cli> ${PROJECT_SOURCE_DIR}/../shared/data/lasa)
+set_tests_properties(cli_lasa PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+
 # The bad-input corpus through every reader; the error catalogue in sync with the code.
 add_test(NAME cli_bad_inputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_bad_inputs.sh $<TARGET_FILE:lspbd_cli>
   ${CMAKE_CURRENT_SOURCE_DIR}/data/bad ${PROJECT_SOURCE_DIR}/examples)

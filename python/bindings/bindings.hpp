@@ -20,6 +20,7 @@ void bind_geometry(py::module_& m);        // geometry.hpp
 void bind_task(py::module_& m);            // kinesthetic.hpp, task.hpp
 void bind_metrics(py::module_& m);         // metrics.hpp
 void bind_experiment(py::module_& m);      // experiment.hpp
+void bind_lasa(py::module_& m);            // lasa.hpp, gmr.hpp, stable_ds.hpp, model_selection.hpp
 
 //! nlohmann::json -> a Python object (through the json module: exact for doubles, which it writes in
 //! their shortest round-trip form).

@@ -33,4 +33,5 @@ PYBIND11_MODULE(_lspbd, m) {
   lspbd::python::bind_task(m);
   lspbd::python::bind_metrics(m);
   lspbd::python::bind_experiment(m);
+  lspbd::python::bind_lasa(m);
 }
