@@ -30,12 +30,13 @@ bench: build
 
 # The whole C++ suite under AddressSanitizer + UndefinedBehaviorSanitizer (the Python module is left out:
 # it would need the sanitizer runtime preloaded into the interpreter; the installed-package test and
-# valgrind, which cannot run a sanitized binary, too).
+# valgrind, which cannot run a sanitized binary, too; and the LASA end-to-end run, minutes at full speed,
+# whose pieces the unit tests exercise under the sanitizers).
 test-sanitize: deps
 	$(CMAKE) --preset sanitize
 	$(CMAKE) --build build-sanitize -j $(JOBS)
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-	  ctest --test-dir build-sanitize --output-on-failure -j $(JOBS) -E 'consumer_package|python|_py$$|error_catalogue|valgrind'
+	  ctest --test-dir build-sanitize --output-on-failure -j $(JOBS) -E 'consumer_package|python|_py$$|error_catalogue|valgrind|cli_lasa'
 
 # Every libFuzzer target for FUZZ_SECONDS each (default 60); corpus and crashes under fuzz/.
 FUZZ_SECONDS ?= 60

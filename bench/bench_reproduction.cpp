@@ -7,7 +7,9 @@
 #include <vector>
 
 #include "bench_data.hpp"
+#include "lspbd/gmr.hpp"
 #include "lspbd/reproduction.hpp"
+#include "lspbd/stable_ds.hpp"
 
 namespace {
 using namespace lspbd;
@@ -64,6 +66,45 @@ BENCHMARK(BM_Step)
     ->Arg(static_cast<int>(ModelType::FirstOrderDs))
     ->Arg(static_cast<int>(ModelType::SecondOrderDs))
     ->Unit(benchmark::kMicrosecond);
+
+// One query of the benchmark's other learners at about 2000 training pairs: the stabilised DS (attractor
+// + residual LS-SVM, and + the CLF correction) and GMR, with p50/p99.
+void BM_QueryLearner(benchmark::State& state) {
+  const Demonstrations demos = bench_demos();
+  std::unique_ptr<MotionModel> model;
+  const char* label = "";
+  if (state.range(0) < 2) {
+    StableDsOptions o;
+    o.lssvm = LssvmParams{300.0, 16.0, false};
+    o.clf = state.range(0) == 1;
+    model = train_stable_ds(demos, o);
+    label = o.clf ? "lssvm-clf" : "lssvm-prior";
+  } else {
+    GmrTrainOptions o;
+    o.min_components = o.max_components = 8;
+    model = train_gmr(demos, o);
+    label = "gmr K=8";
+  }
+  Eigen::VectorXd x = demos.demos[1].x.row(100).transpose(), out(3);
+  std::vector<double> ns;
+  ns.reserve(1 << 20);
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    model->evaluate(x, out);
+    const auto t1 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(out.data());
+    x(0) += 1e-9;  // a new query each time
+    if (ns.size() < ns.capacity()) ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count());
+  }
+  std::sort(ns.begin(), ns.end());
+  auto pct = [&](double q) {
+    return ns.empty() ? 0.0 : ns[static_cast<size_t>(q * static_cast<double>(ns.size() - 1))];
+  };
+  state.counters["p50_us"] = pct(0.50) / 1e3;
+  state.counters["p99_us"] = pct(0.99) / 1e3;
+  state.SetLabel(label);
+}
+BENCHMARK(BM_QueryLearner)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
