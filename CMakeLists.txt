@@ -14,6 +14,11 @@ endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG" CACHE STRING "" FORCE)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+# Hidden symbols in everything we build: our Eigen template instances (AVX, 32-byte alignment) must not
+# interpose the ones inside shared libraries built with Eigen's defaults (orocos-kdl crashed on an AVX
+# load of its own 16-byte aligned memory when our executable exported them).
+set(CMAKE_CXX_VISIBILITY_PRESET hidden)
+set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
 
 include(GNUInstallDirs)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -58,6 +63,29 @@ target_compile_definitions(lspbd PUBLIC EIGEN_MAX_ALIGN_BYTES=32 EIGEN_MAX_STATI
 # -Wno-restrict: g++ 12 false positive on std::string concatenation at -O3 (GCC bug 105329).
 target_compile_options(lspbd PRIVATE ${LSPBD_ARCH_FLAGS} -Wall -Wextra -Wpedantic -Wno-restrict)
 set_target_properties(lspbd PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The arm layer (kinematics from a URDF with KDL + urdfdom, control loops, MuJoCo simulation): a library of
+# its own, so that the core needs none of these.
+option(LSPBD_BUILD_ROBOT "Build the arm layer (orocos-kdl, urdfdom, MuJoCo)" ON)
+if(LSPBD_BUILD_ROBOT)
+  find_package(orocos_kdl REQUIRED)
+  find_package(urdfdom REQUIRED)
+  find_package(mujoco REQUIRED)
+  add_library(lspbd_robot
+    src/robot/arm.cpp
+    src/robot/diff_ik.cpp
+    src/robot/admittance.cpp
+    src/robot/controller.cpp
+    src/sim/simulation.cpp
+  )
+  add_library(lspbd::robot ALIAS lspbd_robot)
+  target_link_libraries(lspbd_robot PUBLIC lspbd PRIVATE ${orocos_kdl_LIBRARIES} ${urdfdom_TARGETS} mujoco::mujoco)
+  target_include_directories(lspbd_robot PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+  # -Wno-array-bounds: g++ 12 false positive on Eigen fixed-size vectors under AVX (GCC bug 106247).
+  target_compile_options(lspbd_robot PRIVATE ${LSPBD_ARCH_FLAGS} -Wall -Wextra -Wno-restrict -Wno-array-bounds)
+  target_compile_definitions(lspbd_robot PUBLIC LSPBD_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+  set_target_properties(lspbd_robot PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()
 
 if(LSPBD_BUILD_APPS)
   add_subdirectory(apps)

@@ -4,10 +4,13 @@ name: paper-obstacle-avoidance
 
 # The goal frame {x', y', z'} sits at the target (located by a camera); its fixed pose in the robot base
 # frame (mm, roll-pitch-yaw in degrees). x' points up: the motion is in the horizontal y'-z' plane, and
-# x' stays nearly constant (< 10 mm), as in the paper.
+# x' stays nearly constant (< 10 mm), as in the paper. The paper does not say where its arm stands; this
+# pose suits the simulated KUKA iiwa 14 (`lspbd simulate`): its base axis is at y' = -100, z' = -650, so the
+# demonstrations run 0.5-0.73 m from it (within reach with the tool pointing down), clear of the
+# obstacles, and every start with z' <= -80 is reachable.
 frame:
-  position: [500, 0, 250]
-  rpy: [0, -90, 0]
+  position: [483, -446, 250]
+  rpy: [0, -90, 146]
 axes: [x, y, z]            # the demonstration columns holding x', y', z'
 
 tool: {diameter: 120}      # the end-effector; obstacles are inflated by half of it

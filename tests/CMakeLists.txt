@@ -33,6 +33,15 @@ target_compile_definitions(lspbd_tests PRIVATE
   LSPBD_DEFAULT_LASA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/lasa")
 gtest_discover_tests(lspbd_tests DISCOVERY_TIMEOUT 60)
 
+# The arm layer (kinematics, control loops, MuJoCo simulation).
+if(LSPBD_BUILD_ROBOT)
+  add_executable(lspbd_robot_tests test_arm.cpp test_sim.cpp)
+  target_link_libraries(lspbd_robot_tests PRIVATE lspbd_test_support lspbd::robot)
+  target_compile_options(lspbd_robot_tests PRIVATE ${LSPBD_ARCH_FLAGS} -Wno-restrict -Wno-array-bounds)
+  target_compile_definitions(lspbd_robot_tests PRIVATE LSPBD_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+  gtest_discover_tests(lspbd_robot_tests DISCOVERY_TIMEOUT 60)
+endif()
+
 # The command-line contract: exit codes, messages, nothing written on error.
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:lspbd_cli>
   ${CMAKE_CURRENT_SOURCE_DIR}/data)

@@ -35,7 +35,7 @@ struct DemoSource {
 struct Task {
   std::string name;
   std::filesystem::path path;                              //!< the task file
-  Eigen::Isometry3d X_BG = Eigen::Isometry3d::Identity();  //!< the goal frame's pose in the robot base (m)
+  Eigen::Isometry3d X_BG = Eigen::Isometry3d::Identity();  //!< the goal frame's pose in the robot base (task units, mm)
   std::vector<Obstacle> obstacles;
   Boundary boundary;
   double tool_diameter = 0;  //!< obstacles are inflated by half of it

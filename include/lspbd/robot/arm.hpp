@@ -1,0 +1,99 @@
+#pragma once
+// The manipulator's kinematics (paper section 2, Fig. 1: a 7-DOF arm): a KDL chain built from a URDF by
+// our own small converter (urdfdom parses; kdl_parser is not used, it pulls in ROS 1), with forward
+// kinematics, the Jacobian and inverse kinematics. Lengths in metres, angles in radians.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace lspbd::robot {
+
+//! The most joints a chain may have (the real-time paths keep their matrices on the stack).
+inline constexpr int kMaxJoints = 16;
+using JointVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxJoints, 1>;
+using Jacobian = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxJoints>;  //!< rows v (3), then omega (3)
+
+//! Per joint, from the URDF's <limit>.
+struct JointLimits {
+  std::vector<std::string> names;
+  Eigen::VectorXd lower, upper;  //!< rad
+  Eigen::VectorXd velocity;      //!< rad/s
+  Eigen::VectorXd effort;        //!< N m
+};
+
+//! How inverse kinematics searches.
+struct IkOptions {
+  double position_tolerance = 1e-7;     //!< m
+  double orientation_tolerance = 1e-7;  //!< rad
+  int max_iterations = 500;             //!< per start
+  int restarts = 50;                    //!< random seeds tried after the given one (seeded, within limits)
+  unsigned seed = 1;
+};
+
+struct IkResult {
+  bool ok = false;               //!< within the tolerances and the joint limits
+  Eigen::VectorXd q;             //!< the best configuration found
+  double position_error = 0;     //!< m
+  double orientation_error = 0;  //!< rad
+  int starts = 0;                //!< seeds tried
+};
+
+class Arm {
+ public:
+  //! Reads a URDF and builds the chain from `base_link` to `tip_link` (empty base: the root link). Every
+  //! joint on the way must be revolute, prismatic or fixed (revolute and prismatic ones need <limit>).
+  //! Throws InputError naming the file and the problem.
+  [[nodiscard]] static Arm from_urdf(const std::filesystem::path& urdf, const std::string& tip_link,
+                                     const std::string& base_link = "");
+  //! The same from URDF text; `where` names it in messages.
+  [[nodiscard]] static Arm from_urdf_string(const std::string& xml, const std::string& tip_link,
+                                            const std::string& base_link, const std::string& where);
+
+  Arm(const Arm& other);
+  Arm& operator=(const Arm& other);
+  Arm(Arm&&) noexcept;
+  Arm& operator=(Arm&&) noexcept;
+  ~Arm();
+
+  [[nodiscard]] int dof() const noexcept;
+  [[nodiscard]] const JointLimits& limits() const noexcept { return limits_; }
+  [[nodiscard]] const std::string& base_link() const noexcept { return base_; }
+  [[nodiscard]] const std::string& tip_link() const noexcept { return tip_; }
+
+  //! Pose of the tip in the base frame. The real-time overloads allocate nothing and throw nothing; they
+  //! use scratch space inside the Arm, so one Arm serves one thread at a time (copy it for another).
+  void forward(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Isometry3d& tip) const noexcept;
+  [[nodiscard]] Eigen::Isometry3d forward(const Eigen::Ref<const Eigen::VectorXd>& q) const;
+  //! Geometric Jacobian of the tip (linear velocity of the tip origin, then angular velocity), base frame.
+  void jacobian(const Eigen::Ref<const Eigen::VectorXd>& q, Jacobian& J) const noexcept;
+  //! Poses of every segment's tip (one per KDL segment, fixed joints included) with their link names.
+  [[nodiscard]] std::vector<std::pair<std::string, Eigen::Isometry3d>> link_poses(
+      const Eigen::Ref<const Eigen::VectorXd>& q) const;
+
+  //! Inverse kinematics for the full pose: Levenberg-Marquardt (KDL) from `seed`, then from seeded random
+  //! configurations within the limits until one lands within the tolerances and the limits.
+  [[nodiscard]] IkResult inverse(const Eigen::Isometry3d& target, const Eigen::Ref<const Eigen::VectorXd>& seed,
+                                 const IkOptions& options = {}) const;
+
+  //! Yoshikawa's manipulability sqrt(det(J J^T)) at q.
+  [[nodiscard]] double manipulability(const Eigen::Ref<const Eigen::VectorXd>& q) const;
+
+  //! True when lower <= q <= upper everywhere (tolerance in rad).
+  [[nodiscard]] bool within_limits(const Eigen::Ref<const Eigen::VectorXd>& q, double tolerance = 0) const noexcept;
+
+ private:
+  Arm();
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  JointLimits limits_;
+  std::string base_, tip_;
+};
+
+//! Orientation error log(R_target R^T) as a rotation vector (rad, base frame).
+[[nodiscard]] Eigen::Vector3d orientation_error(const Eigen::Matrix3d& target, const Eigen::Matrix3d& current) noexcept;
+
+}  // namespace lspbd::robot

@@ -1,0 +1,56 @@
+#pragma once
+// Differential inverse kinematics for the position control loop: damped least squares on the full 6-D
+// task (position from the reproduction, orientation locked as in the paper), null-space motion toward a
+// preferred posture and away from the joint limits, and hard clamps: joint references never leave the
+// limits (minus a margin) and joint speeds never exceed theirs.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "lspbd/robot/arm.hpp"
+
+namespace lspbd::robot {
+
+struct DiffIkParams {
+  double position_gain = 20;           //!< 1/s: Cartesian position error to velocity
+  double orientation_gain = 20;        //!< 1/s: orientation error (rad) to angular velocity
+  double damping = 0.05;               //!< largest DLS damping lambda (m)
+  double manipulability_floor = 0.02;  //!< below this manipulability the damping grows to `damping`
+  double posture_gain = 1.0;           //!< 1/s: null-space pull toward the preferred posture
+  double limit_gain = 2.0;             //!< 1/s: null-space push from the joint limits (cubic in the range)
+  double limit_margin = 0.035;         //!< rad (2 deg): references stay this far inside the limits
+  double speed_share = 0.95;           //!< joint speeds stay below this share of their limits
+  double max_lag = 0.1;                //!< rad: the reference never leads the measured joints by more
+};
+
+//! What one step had to do to stay within the limits.
+struct DiffIkEvents {
+  bool speed_clamped = false;  //!< the joint velocity was scaled down to the speed limits
+  bool limit_clamped = false;  //!< a joint reference was held at its limit (minus the margin)
+};
+
+class DiffIk {
+ public:
+  //! Throws InvalidArgument on bad parameters or a posture of the wrong size / outside the limits.
+  DiffIk(const Arm& arm, const DiffIkParams& params, const Eigen::Ref<const Eigen::VectorXd>& preferred_posture);
+
+  //! One step of dt: the tip error is measured at the joints q_meas (the arm as it is), and the joint
+  //! reference q_ref (in/out) moves so the tip follows x_ref (base frame, m) with feed-forward velocity
+  //! v_ref (m/s) and orientation R_ref; qdot gets the joint velocity used. q_ref is kept within max_lag of
+  //! q_meas (anti-windup: a blocked arm is not wound up). Offline, pass q_ref as q_meas too.
+  //! Allocates nothing, throws nothing.
+  DiffIkEvents step(const Eigen::Vector3d& x_ref, const Eigen::Vector3d& v_ref, const Eigen::Matrix3d& R_ref, double dt,
+                    const Eigen::Ref<const Eigen::VectorXd>& q_meas, Eigen::Ref<Eigen::VectorXd> q_ref,
+                    Eigen::Ref<Eigen::VectorXd> qdot) noexcept;
+
+  [[nodiscard]] const Arm& arm() const noexcept { return arm_; }
+  [[nodiscard]] const DiffIkParams& params() const noexcept { return params_; }
+
+ private:
+  Arm arm_;  // own copy: its scratch space is this controller's
+  DiffIkParams params_;
+  JointVector preferred_;
+  Jacobian J_;
+  Eigen::Isometry3d tip_;
+};
+
+}  // namespace lspbd::robot

@@ -1,0 +1,291 @@
+#include "lspbd/robot/arm.hpp"
+
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <Eigen/LU>
+#include <kdl/chain.hpp>
+#include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/chainiksolverpos_lma.hpp>
+#include <kdl/chainjnttojacsolver.hpp>
+#include <kdl/frames.hpp>
+#include <kdl/jntarray.hpp>
+#include <mutex>
+#include <random>
+
+#include "../detail/files.hpp"
+#include "../detail/format.hpp"
+#include "lspbd/error.hpp"
+#include "lspbd/io.hpp"
+
+namespace lspbd::robot {
+using detail::cat;
+
+struct Arm::Impl {
+  KDL::Chain chain;
+  // Solvers keep a reference to `chain`: Impl lives on the heap, so moving the Arm keeps it valid.
+  std::unique_ptr<KDL::ChainFkSolverPos_recursive> fk;
+  std::unique_ptr<KDL::ChainJntToJacSolver> jac;
+  mutable KDL::JntArray q;
+  mutable KDL::Frame frame;
+  mutable KDL::Jacobian J;
+  explicit Impl(KDL::Chain c) : chain(std::move(c)) {
+    fk = std::make_unique<KDL::ChainFkSolverPos_recursive>(chain);
+    jac = std::make_unique<KDL::ChainJntToJacSolver>(chain);
+    q = KDL::JntArray(chain.getNrOfJoints());
+    J = KDL::Jacobian(chain.getNrOfJoints());
+  }
+};
+
+namespace {
+
+// KDL's Eigen storage was allocated by liborocos-kdl, built with Eigen's defaults (16-byte alignment);
+// lspbd is built for AVX with 32-byte alignment, so its code must not assume KDL's buffers are aligned:
+// every access goes through an unaligned map (an aligned AVX load of them faults).
+Eigen::Map<Eigen::VectorXd, Eigen::Unaligned> view(KDL::JntArray& a) { return {a.data.data(), a.data.size()}; }
+Eigen::Map<const Eigen::VectorXd, Eigen::Unaligned> view(const KDL::JntArray& a) {
+  return {a.data.data(), a.data.size()};
+}
+
+// urdfdom reports parse errors through console_bridge; collect them for our message instead of stderr.
+class Collect : public console_bridge::OutputHandler {
+ public:
+  std::string text;
+  void log(const std::string& t, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) text += (text.empty() ? "" : "; ") + t;
+  }
+};
+std::mutex console_mutex;  // console_bridge's handler is global
+
+KDL::Frame to_kdl(const urdf::Pose& p) {
+  return KDL::Frame(KDL::Rotation::Quaternion(p.rotation.x, p.rotation.y, p.rotation.z, p.rotation.w),
+                    KDL::Vector(p.position.x, p.position.y, p.position.z));
+}
+
+KDL::RigidBodyInertia to_kdl(const urdf::InertialSharedPtr& i) {
+  if (!i) return KDL::RigidBodyInertia::Zero();
+  const KDL::Frame origin = to_kdl(i->origin);
+  // KDL wants the inertia about the centre of mass in the link frame's orientation.
+  const KDL::RotationalInertia about_com(i->ixx, i->iyy, i->izz, i->ixy, i->ixz, i->iyz);
+  return origin.M * KDL::RigidBodyInertia(i->mass, origin.p, about_com);
+}
+
+}  // namespace
+
+Arm::Arm() = default;
+Arm::~Arm() = default;
+Arm::Arm(Arm&&) noexcept = default;
+Arm& Arm::operator=(Arm&&) noexcept = default;
+Arm::Arm(const Arm& o)
+    : impl_(std::make_unique<Impl>(o.impl_->chain)), limits_(o.limits_), base_(o.base_), tip_(o.tip_) {}
+Arm& Arm::operator=(const Arm& o) {
+  if (this != &o) *this = Arm(o);
+  return *this;
+}
+
+Arm Arm::from_urdf(const std::filesystem::path& urdf, const std::string& tip_link, const std::string& base_link) {
+  const std::string file = urdf.string();
+  detail::check_input_file(urdf);
+  return from_urdf_string(read_file(urdf), tip_link, base_link, file);
+}
+
+Arm Arm::from_urdf_string(const std::string& xml, const std::string& tip_link, const std::string& base_link,
+                          const std::string& where) {
+  urdf::ModelInterfaceSharedPtr model;
+  Collect collect;
+  {
+    std::lock_guard<std::mutex> lock(console_mutex);
+    console_bridge::useOutputHandler(&collect);
+    model = urdf::parseURDF(xml);
+    console_bridge::restorePreviousOutputHandler();
+  }
+  if (!model)
+    throw InputError(cat(where, ": not a valid URDF", collect.text.empty() ? "" : " (", collect.text,
+                         collect.text.empty() ? "" : ")"));
+  const auto tip = model->getLink(tip_link);
+  if (!tip) throw InputError(cat(where, ": the URDF has no link '", tip_link, "'"));
+  const std::string base = base_link.empty() ? model->getRoot()->name : base_link;
+  if (!model->getLink(base)) throw InputError(cat(where, ": the URDF has no link '", base, "'"));
+  // Walk up from the tip to the base, then build the chain downwards.
+  std::vector<urdf::LinkConstSharedPtr> path;
+  for (auto l = tip; l && l->name != base; l = l->getParent()) {
+    if (!l->parent_joint) throw InputError(cat(where, ": link '", tip_link, "' does not descend from '", base, "'"));
+    path.push_back(l);
+  }
+  KDL::Chain chain;
+  Arm arm;
+  for (auto it = path.rbegin(); it != path.rend(); ++it) {
+    const auto& j = (*it)->parent_joint;
+    const KDL::Frame origin = to_kdl(j->parent_to_joint_origin_transform);
+    const KDL::Vector axis = origin.M * KDL::Vector(j->axis.x, j->axis.y, j->axis.z);
+    KDL::Joint kj;
+    switch (j->type) {
+      case urdf::Joint::REVOLUTE:
+      case urdf::Joint::CONTINUOUS:
+        kj = KDL::Joint(j->name, origin.p, axis, KDL::Joint::RotAxis);
+        break;
+      case urdf::Joint::PRISMATIC:
+        kj = KDL::Joint(j->name, origin.p, axis, KDL::Joint::TransAxis);
+        break;
+      case urdf::Joint::FIXED:
+        kj = KDL::Joint(j->name, KDL::Joint::Fixed);
+        break;
+      default:
+        throw InputError(cat(where, ": joint '", j->name, "' is neither revolute, prismatic nor fixed"));
+    }
+    if (j->type != urdf::Joint::FIXED) {
+      const bool continuous = j->type == urdf::Joint::CONTINUOUS;
+      if (!continuous && !j->limits) throw InputError(cat(where, ": joint '", j->name, "' has no <limit>"));
+      const double lo = continuous ? -1e9 : j->limits->lower, hi = continuous ? 1e9 : j->limits->upper;
+      const double vel = j->limits ? j->limits->velocity : 0, eff = j->limits ? j->limits->effort : 0;
+      if (!(lo < hi)) throw InputError(cat(where, ": joint '", j->name, "' has lower limit >= upper"));
+      if (!(vel > 0)) throw InputError(cat(where, ": joint '", j->name, "' needs a velocity limit > 0"));
+      arm.limits_.names.push_back(j->name);
+      auto push = [](Eigen::VectorXd& v, double x) {
+        v.conservativeResize(v.size() + 1);
+        v(v.size() - 1) = x;
+      };
+      push(arm.limits_.lower, lo);
+      push(arm.limits_.upper, hi);
+      push(arm.limits_.velocity, vel);
+      push(arm.limits_.effort, eff);
+    }
+    // The segment's tip frame is the joint origin: KDL poses the joint at origin.p and rotates the rest.
+    chain.addSegment(KDL::Segment((*it)->name, kj, origin, to_kdl((*it)->inertial)));
+  }
+  if (chain.getNrOfJoints() < 1)
+    throw InputError(cat(where, ": no movable joint between '", base, "' and '", tip_link, "'"));
+  if (chain.getNrOfJoints() > static_cast<unsigned>(kMaxJoints))
+    throw InputError(cat(where, ": ", chain.getNrOfJoints(), " joints is more than the supported ", kMaxJoints));
+  arm.impl_ = std::make_unique<Impl>(std::move(chain));
+  arm.base_ = base;
+  arm.tip_ = tip_link;
+  return arm;
+}
+
+int Arm::dof() const noexcept { return static_cast<int>(impl_->chain.getNrOfJoints()); }
+
+void Arm::forward(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Isometry3d& tip) const noexcept {
+  view(impl_->q) = q;
+  impl_->fk->JntToCart(impl_->q, impl_->frame);
+  const KDL::Frame& f = impl_->frame;
+  for (int r = 0; r < 3; ++r) {
+    tip.translation()(r) = f.p(r);
+    for (int c = 0; c < 3; ++c) tip.linear()(r, c) = f.M(r, c);
+  }
+  tip.makeAffine();
+}
+
+Eigen::Isometry3d Arm::forward(const Eigen::Ref<const Eigen::VectorXd>& q) const {
+  if (q.size() != dof()) throw InvalidArgument(cat("arm: ", q.size(), " joint values for ", dof(), " joints"));
+  Eigen::Isometry3d T;
+  forward(q, T);
+  return T;
+}
+
+void Arm::jacobian(const Eigen::Ref<const Eigen::VectorXd>& q, Jacobian& J) const noexcept {
+  view(impl_->q) = q;
+  impl_->jac->JntToJac(impl_->q, impl_->J);
+  J = Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic>, Eigen::Unaligned>(impl_->J.data.data(), 6,
+                                                                                   impl_->J.data.cols());
+}
+
+std::vector<std::pair<std::string, Eigen::Isometry3d>> Arm::link_poses(
+    const Eigen::Ref<const Eigen::VectorXd>& q) const {
+  if (q.size() != dof()) throw InvalidArgument(cat("arm: ", q.size(), " joint values for ", dof(), " joints"));
+  std::vector<std::pair<std::string, Eigen::Isometry3d>> out;
+  view(impl_->q) = q;
+  for (unsigned s = 0; s < impl_->chain.getNrOfSegments(); ++s) {
+    KDL::Frame f;
+    impl_->fk->JntToCart(impl_->q, f, static_cast<int>(s) + 1);
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    for (int r = 0; r < 3; ++r) {
+      T.translation()(r) = f.p(r);
+      for (int c = 0; c < 3; ++c) T.linear()(r, c) = f.M(r, c);
+    }
+    out.emplace_back(impl_->chain.getSegment(s).getName(), T);
+  }
+  return out;
+}
+
+bool Arm::within_limits(const Eigen::Ref<const Eigen::VectorXd>& q, double tol) const noexcept {
+  return ((q.array() >= limits_.lower.array() - tol) && (q.array() <= limits_.upper.array() + tol)).all();
+}
+
+Eigen::Vector3d orientation_error(const Eigen::Matrix3d& target, const Eigen::Matrix3d& current) noexcept {
+  const Eigen::AngleAxisd aa(target * current.transpose());
+  return aa.angle() * aa.axis();
+}
+
+IkResult Arm::inverse(const Eigen::Isometry3d& target, const Eigen::Ref<const Eigen::VectorXd>& seed,
+                      const IkOptions& o) const {
+  if (seed.size() != dof())
+    throw InvalidArgument(cat("arm IK: the seed has ", seed.size(), " values for ", dof(), " joints"));
+  // Weights: metres and radians alike (the default LMA weights 0.01 the orientation).
+  Eigen::Matrix<double, 6, 1> L;
+  L << 1, 1, 1, 1, 1, 1;
+  KDL::ChainIkSolverPos_LMA solver(impl_->chain, L, 1e-12, o.max_iterations, 1e-15);
+  KDL::Frame goal;
+  for (int r = 0; r < 3; ++r) {
+    goal.p(r) = target.translation()(r);
+    for (int c = 0; c < 3; ++c) goal.M(r, c) = target.linear()(r, c);
+  }
+  std::mt19937_64 rng(o.seed);
+  IkResult best;
+  double best_cost = INFINITY;
+  KDL::JntArray init(static_cast<unsigned>(dof())), out(static_cast<unsigned>(dof()));
+  for (int s = 0; s <= o.restarts; ++s) {
+    if (s == 0) {
+      view(init) = seed;
+    } else {
+      for (int j = 0; j < dof(); ++j)
+        init.data(j) = std::uniform_real_distribution<double>(limits_.lower(j), limits_.upper(j))(rng);
+    }
+    solver.CartToJnt(init, goal, out);
+    // Revolute joints may land a turn away from their range: bring them back when that fits.
+    Eigen::VectorXd qs = view(out);
+    // LMA stops on small increments with the orientation near 1e-7 rad; a few Gauss-Newton steps on the
+    // 6-D error finish the job (quadratic convergence from there).
+    for (int it = 0; it < 8; ++it) {
+      const Eigen::Isometry3d T = forward(qs);
+      Eigen::Matrix<double, 6, 1> e;
+      e.head<3>() = target.translation() - T.translation();
+      e.tail<3>() = orientation_error(target.linear(), T.linear());
+      if (e.norm() < 1e-14) break;
+      Jacobian J(6, dof());
+      jacobian(qs, J);
+      const Eigen::Matrix<double, 6, 6> A = J * J.transpose() + 1e-12 * Eigen::Matrix<double, 6, 6>::Identity();
+      qs += J.transpose() * A.ldlt().solve(e);
+    }
+    for (int j = 0; j < dof(); ++j) {
+      while (qs(j) > limits_.upper(j) && qs(j) - 2 * M_PI >= limits_.lower(j)) qs(j) -= 2 * M_PI;
+      while (qs(j) < limits_.lower(j) && qs(j) + 2 * M_PI <= limits_.upper(j)) qs(j) += 2 * M_PI;
+    }
+    const Eigen::Isometry3d T = forward(qs);
+    const double pe = (T.translation() - target.translation()).norm();
+    const double oe = orientation_error(target.linear(), T.linear()).norm();
+    const bool inside = within_limits(qs);
+    const bool ok = inside && pe <= o.position_tolerance && oe <= o.orientation_tolerance;
+    const double cost = pe + oe + (inside ? 0 : 1e3);
+    if (cost < best_cost) {
+      best_cost = cost;
+      best.q = qs;
+      best.position_error = pe;
+      best.orientation_error = oe;
+      best.ok = ok;
+    }
+    best.starts = s + 1;
+    if (ok) break;
+  }
+  return best;
+}
+
+double Arm::manipulability(const Eigen::Ref<const Eigen::VectorXd>& q) const {
+  if (q.size() != dof()) throw InvalidArgument(cat("arm: ", q.size(), " joint values for ", dof(), " joints"));
+  Jacobian J(6, dof());
+  jacobian(q, J);
+  const double det = (J * J.transpose()).determinant();
+  return std::sqrt(std::max(0.0, det));
+}
+
+}  // namespace lspbd::robot
