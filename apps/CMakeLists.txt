@@ -12,6 +12,11 @@ add_executable(lspbd_cli
 )
 set_target_properties(lspbd_cli PROPERTIES OUTPUT_NAME lspbd)
 target_link_libraries(lspbd_cli PRIVATE lspbd::lspbd CLI11::CLI11)
+if(LSPBD_BUILD_ROBOT)
+  target_sources(lspbd_cli PRIVATE cmd_arm.cpp)
+  target_link_libraries(lspbd_cli PRIVATE lspbd::robot)
+  target_compile_definitions(lspbd_cli PRIVATE LSPBD_WITH_ROBOT)
+endif()
 target_compile_options(lspbd_cli PRIVATE ${LSPBD_ARCH_FLAGS} -Wall -Wextra -Wno-restrict)
 # `lspbd lasa` draws its figures with the Python package of this build tree when it is there.
 if(Python3_EXECUTABLE)

@@ -1,7 +1,4 @@
 // `lspbd lasa`: the LASA handwriting benchmark (protocol seds) on the user's copy of the dataset.
-#include <spawn.h>
-#include <sys/wait.h>
-
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -13,8 +10,6 @@
 #include "lspbd/io.hpp"
 #include "lspbd/lasa.hpp"
 
-extern char** environ;
-
 namespace lspbd::cli {
 namespace {
 struct Args {
@@ -22,23 +17,6 @@ struct Args {
   int threads = 0, start_grid = 10, gmr_max = 10;
   bool quiet = false;
 };
-
-// Figures by the Python plotting module (matplotlib), from the build tree's package when there is one.
-// Returns an empty string on success, the reason otherwise.
-std::string make_figures(const std::filesystem::path& out) {
-  std::string path = LSPBD_BUILD_PYTHON_PATH;
-  if (const char* p = std::getenv("PYTHONPATH"); p && *p) path += std::string(":") + p;
-  ::setenv("PYTHONPATH", path.c_str(), 1);
-  const std::string python = LSPBD_PYTHON, dir = out.string();
-  const char* argv[] = {python.c_str(), "-m", "lspbd.plot", "lasa", dir.c_str(), nullptr};
-  pid_t pid = 0;
-  if (posix_spawn(&pid, python.c_str(), nullptr, nullptr, const_cast<char* const*>(argv), environ) != 0)
-    return "cannot run " + python;
-  int status = 0;
-  if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    return python + " -m lspbd.plot lasa failed (is matplotlib installed? scripts/install-deps installs it)";
-  return {};
-}
 
 void run(const Args& a) {
   if (a.protocol != "seds") throw InvalidArgument("--protocol: '" + a.protocol + "' is not known (expected seds)");
@@ -78,7 +56,7 @@ void run(const Args& a) {
   std::cout << md << "\nresults: " << (out / "results.json").string() << ", " << (out / "summary.md").string()
             << ", rollouts in " << (out / "rollouts").string() << "\n";
   if (a.figures != "off") {
-    const std::string why = make_figures(out);
+    const std::string why = run_plot("lasa", out);
     if (why.empty())
       std::cout << "figures: " << (out / "figures").string() << "\n";
     else if (a.figures == "on")

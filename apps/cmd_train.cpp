@@ -6,6 +6,7 @@
 #include "lspbd/error.hpp"
 #include "lspbd/io.hpp"
 #include "lspbd/motion_model.hpp"
+#include "lspbd/task.hpp"
 
 namespace lspbd::cli {
 namespace {
@@ -14,13 +15,15 @@ struct TrainArgs {
   std::string demos, columns, model_type, goal, out, approx;
   double sigma = 0, C = 0;
   int stride = 1;
+  double training_rate = 0;
   bool cv = false;
 };
 
 void run_train(const TrainArgs& a) {
   DemoCsvOptions csv;
   if (!a.columns.empty()) csv.columns = split_names(a.columns);
-  const Demonstrations demos = read_demonstrations(a.demos, csv);
+  // Downsampled before differencing, as the task files' demonstrations.training_rate (0: as recorded).
+  const Demonstrations demos = at_training_rate(read_demonstrations(a.demos, csv), a.training_rate);
   TrainOptions opt;
   opt.type = model_type_from_string(a.model_type);
   opt.lssvm = {a.sigma, a.C};
@@ -59,6 +62,10 @@ void add_train_command(CLI::App& app) {
   cmd->add_option("--goal", a->goal, "goal g1,g2,... (default: mean of the demos' last positions)");
   cmd->add_option("--stride", a->stride, "keep every k-th sample after differencing (default 1)")
       ->check(CLI::PositiveNumber);
+  cmd->add_option(
+         "--training-rate", a->training_rate,
+         "Hz: downsample the recording to it before differencing (as a task's training_rate; default: as recorded)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--cv", a->cv, "also report the leave-one-demonstration-out error (of the exact LS-SVM)");
   cmd->add_option("--approx", a->approx, "exact (default) or nystrom:M, a fixed-size LS-SVM with M landmarks");
   cmd->add_option("-o,--output", a->out, "model file to write (JSON)")->required();

@@ -3,6 +3,7 @@
 // lspbd::Error for bad input (exit 3) and writes its outputs only once everything has succeeded.
 #include <CLI/CLI.hpp>
 #include <Eigen/Core>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -21,6 +22,7 @@ void add_generate_demos_command(CLI::App& app);
 void add_experiment_command(CLI::App& app);
 void add_tune_command(CLI::App& app);
 void add_lasa_command(CLI::App& app);
+void add_arm_commands(CLI::App& app);  // arm ik, simulate
 
 //! Parses "a,b,c" into doubles; throws InvalidArgument naming the option.
 std::vector<double> parse_numbers(const std::string& text, const std::string& option);
@@ -31,6 +33,9 @@ Eigen::MatrixXd select_columns(const NamedMatrix& table, const std::vector<std::
 NamedMatrix trajectory_table(const std::vector<Reproduction>& runs, const std::vector<std::string>& names);
 //! Parses --approx: "" or "exact" (the exact LS-SVM) or "nystrom:M"; throws InvalidArgument otherwise.
 std::optional<NystromOptions> parse_approx(const std::string& text);
+//! Runs `python3 -m lspbd.plot KIND OUT` (figures into OUT/figures/) with the build tree's package on the
+//! path; returns "" on success, else why it could not (no matplotlib, ...).
+std::string run_plot(const std::string& kind, const std::filesystem::path& out);
 //! Splits "x,y,z" into names.
 std::vector<std::string> split_names(const std::string& text);
 

@@ -1,13 +1,34 @@
 // lspbd command-line tool. Exit codes: 0 ok, 2 usage, 3 bad input, 1 internal error.
+#include <spawn.h>
+#include <sys/wait.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <iostream>
 
 #include "commands.hpp"
 #include "lspbd/error.hpp"
 
+extern char** environ;
+
 namespace lspbd::cli {
+
+std::string run_plot(const std::string& kind, const std::filesystem::path& out) {
+  std::string path = LSPBD_BUILD_PYTHON_PATH;
+  if (const char* p = std::getenv("PYTHONPATH"); p && *p) path += std::string(":") + p;
+  ::setenv("PYTHONPATH", path.c_str(), 1);
+  const std::string python = LSPBD_PYTHON, dir = out.string();
+  const char* argv[] = {python.c_str(), "-m", "lspbd.plot", kind.c_str(), dir.c_str(), nullptr};
+  pid_t pid = 0;
+  if (posix_spawn(&pid, python.c_str(), nullptr, nullptr, const_cast<char* const*>(argv), environ) != 0)
+    return "cannot run " + python;
+  int status = 0;
+  if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    return python + " -m lspbd.plot " + kind + " failed (is matplotlib installed? scripts/install-deps installs it)";
+  return {};
+}
 
 std::vector<double> parse_numbers(const std::string& text, const std::string& option) {
   std::vector<double> out;
@@ -101,6 +122,9 @@ int main(int argc, char** argv) {
   lspbd::cli::add_experiment_command(app);
   lspbd::cli::add_tune_command(app);
   lspbd::cli::add_lasa_command(app);
+#ifdef LSPBD_WITH_ROBOT
+  lspbd::cli::add_arm_commands(app);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

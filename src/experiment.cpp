@@ -312,34 +312,7 @@ json to_json(const ExperimentResult& r, const Task& task) {
   }
   json trends = json::array();
   for (const auto& t : r.trends) trends.push_back({{"claim", t.claim}, {"holds", t.holds}, {"draws", t.draws}});
-  auto v3 = [](const Eigen::Vector3d& v) { return json::array({v(0), v(1), v(2)}); };
-  json obstacles = json::array();
-  for (const auto& o : task.obstacles) {
-    json j{{"name", o.name}};
-    if (const auto* c = std::get_if<Cylinder>(&o.shape)) {
-      j.update({{"type", "cylinder"},
-                {"center", v3(c->center)},
-                {"axis", v3(c->axis)},
-                {"radius", c->radius},
-                {"height", c->height}});
-    } else if (const auto* b = std::get_if<Cuboid>(&o.shape)) {
-      json rot = json::array();
-      for (int i = 0; i < 3; ++i) rot.push_back(v3(b->rotation.row(i).transpose()));
-      j.update({{"type", "cuboid"}, {"center", v3(b->center)}, {"size", v3(b->size)}, {"rotation", rot}});
-    } else if (const auto* sp = std::get_if<Sphere>(&o.shape)) {
-      j.update({{"type", "sphere"}, {"center", v3(sp->center)}, {"radius", sp->radius}});
-    }
-    obstacles.push_back(j);
-  }
-  json starts = json::array();
-  for (const auto& st : task.starts) starts.push_back(v3(st));
-  const json geometry{{"obstacles", obstacles},
-                      {"boundary", {{"min", v3(task.boundary.min)}, {"max", v3(task.boundary.max)}}},
-                      {"tool_diameter", task.tool_diameter},
-                      {"axes", task.demos.columns},
-                      {"starts", starts},
-                      {"tol", task.reproduction.tol},
-                      {"velocity_field_radius", task.reproduction.velocity_field.radius}};
+  const json geometry = geometry_json(task);
   return {{"format", "lspbd-experiment"},
           {"version", 1},
           {"task", task.name},

@@ -40,6 +40,10 @@ if(LSPBD_BUILD_ROBOT)
   target_compile_options(lspbd_robot_tests PRIVATE ${LSPBD_ARCH_FLAGS} -Wno-restrict -Wno-array-bounds)
   target_compile_definitions(lspbd_robot_tests PRIVATE LSPBD_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
   gtest_discover_tests(lspbd_robot_tests DISCOVERY_TIMEOUT 60)
+  # `lspbd arm ik` and `lspbd simulate` end to end.
+  add_test(NAME cli_arm COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_arm.py
+    $<TARGET_FILE:lspbd_cli> ${PROJECT_SOURCE_DIR}/examples)
+  set_tests_properties(cli_arm PROPERTIES TIMEOUT 600)
 endif()
 
 # The command-line contract: exit codes, messages, nothing written on error.

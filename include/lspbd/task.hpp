@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <filesystem>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -50,6 +51,10 @@ struct Task {
 
 //! Whether load_task insists that the demonstrations file exists (generate-demos makes it).
 enum class TaskLoad { RequireDemos, AllowMissingDemos };
+
+//! The task's geometry as JSON (obstacles, boundary, tool, axes, starts, tol, field radius), as the result
+//! files carry it for plotting.
+[[nodiscard]] nlohmann::json geometry_json(const Task& task);
 
 //! Reads and checks a task file; throws InputError "<file> line L, key 'a.b[2].c': <reason>".
 [[nodiscard]] Task load_task(const std::filesystem::path& path, TaskLoad mode = TaskLoad::RequireDemos);

@@ -3,6 +3,7 @@
     /usr/bin/python3 -m lspbd.plot experiment OUT   # OUT = the directory of `lspbd experiment --out OUT`
     /usr/bin/python3 -m lspbd.plot tune OUT         # OUT = the directory of `lspbd tune --out OUT`
     /usr/bin/python3 -m lspbd.plot lasa OUT         # OUT = the directory of `lspbd lasa --out OUT`
+    /usr/bin/python3 -m lspbd.plot simulate OUT     # OUT = the directory of `lspbd simulate --out OUT`
 
 writes PNG files under OUT/figures/. Run with PYTHONPATH=build/python (the build tree's package) or an installed lspbd.
 """
@@ -326,11 +327,103 @@ def lasa_figures(out):
     return made
 
 
+def simulate_figures(out):
+    """OUT/figures/ of a `lspbd simulate` run: the tool path (3-D, and the y'-z' plane with the obstacles and
+    their inflation), the joint angles against their limits, and the force at the wrist and in contacts,
+    with and without the force loop when both were run. Returns the paths."""
+    with open(os.path.join(out, "metrics.json")) as f:
+        metrics = json.load(f)
+    runs = [("force loop" if metrics.get("force_loop", True) else "no force loop", read_csv(os.path.join(out, "sim.csv")))]
+    other = os.path.join(out, "sim_no_force_loop.csv")
+    if os.path.exists(other):
+        runs.append(("no force loop", read_csv(other)))
+    geometry = metrics["geometry"]
+    os.makedirs(os.path.join(out, "figures"), exist_ok=True)
+    made = []
+    log = runs[0][1]
+    # Tool path: 3-D and in the plane of the motion.
+    fig = plt.figure(figsize=(12, 5.2))
+    ax3 = fig.add_subplot(1, 2, 1, projection="3d")
+    for o in geometry["obstacles"]:
+        c = np.array(o["center"])
+        if o["type"] in ("cylinder", "sphere"):
+            h = o.get("height", 2 * o["radius"])
+            axis = np.array(o.get("axis", [1, 0, 0]), dtype=float)
+            axis /= np.linalg.norm(axis)
+            u = np.cross(axis, [0, 0, 1] if abs(axis[2]) < 0.9 else [0, 1, 0])
+            u /= np.linalg.norm(u)
+            v = np.cross(axis, u)
+            th, s = np.meshgrid(np.linspace(0, 2 * np.pi, 24), np.linspace(-h / 2, h / 2, 2))
+            pts = c[:, None, None] + o["radius"] * (np.cos(th) * u[:, None, None] + np.sin(th) * v[:, None, None]) + s * axis[:, None, None]
+            ax3.plot_surface(pts[1], pts[2], pts[0], color="0.5", alpha=0.5)
+        else:
+            rot = np.array(o["rotation"])
+            half = np.array(o["size"]) / 2
+            corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * half
+            P = c + corners @ rot.T
+            for a in range(8):
+                for b in range(a + 1, 8):
+                    if np.sum(np.abs(corners[a] - corners[b]) > 1e-9) == 1:
+                        ax3.plot(*[P[[a, b], k] for k in (1, 2, 0)], color="0.4")
+    ax3.plot(log["ref_y"], log["ref_z"], log["ref_x"], color="0.6", lw=1, label="reference")
+    ax3.plot(log["tool_y"], log["tool_z"], log["tool_x"], color=OK, lw=1.6, label="tool")
+    ax3.scatter([0], [0], [0], marker="*", color="gold", s=120, edgecolor="k")
+    ax3.set_xlabel("y' (mm)")
+    ax3.set_ylabel("z' (mm)")
+    ax3.set_zlabel("x' (mm)")
+    ax3.legend(loc="upper left", fontsize=8)
+    ax = fig.add_subplot(1, 2, 2)
+    draw_obstacles(ax, geometry)
+    for name, r in runs:
+        ax.plot(r["tool_y"], r["tool_z"], lw=1.6, label="tool, " + name)
+    ax.plot(log["ref_y"], log["ref_z"], color="0.6", lw=0.8, ls="--", label="reference")
+    ax.set_xlabel("y' (mm)")
+    ax.set_ylabel("z' (mm)")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.legend(fontsize=8)
+    fig.suptitle("Tool path on the simulated arm: %s, final error %.2f mm, path deviation %.2f mm"
+                 % (metrics["status"], metrics["final_error_mm"], metrics["path_deviation_mm"]))
+    fig.tight_layout()
+    made.append(os.path.join(out, "figures", "tool_path.png"))
+    fig.savefig(made[-1], dpi=90)
+    plt.close(fig)
+    # Joint angles against their limits.
+    limits = metrics["joint_limits"]
+    fig, axes = plt.subplots(len(limits), 1, figsize=(8, 1.3 * len(limits)), sharex=True)
+    for k, (ax, lim) in enumerate(zip(axes, limits)):
+        ax.plot(log["t"], np.degrees(log["q%d" % (k + 1)]), color=OK)
+        ax.axhline(lim["lower_deg"], color=FAIL, lw=0.8)
+        ax.axhline(lim["upper_deg"], color=FAIL, lw=0.8)
+        ax.set_ylabel("q%d (deg)" % (k + 1), fontsize=8)
+    axes[-1].set_xlabel("t (s)")
+    fig.suptitle("Joint angles and their limits (smallest margin %.1f deg)" % metrics["joint_limit_margin_deg"])
+    fig.tight_layout()
+    made.append(os.path.join(out, "figures", "joints.png"))
+    fig.savefig(made[-1], dpi=90)
+    plt.close(fig)
+    # Forces.
+    fig, ax = plt.subplots(2, 1, figsize=(8, 5), sharex=True)
+    for name, r in runs:
+        ax[0].plot(r["t"], np.sqrt(r["f_x"] ** 2 + r["f_y"] ** 2 + r["f_z"] ** 2), label=name)
+        ax[1].plot(r["t"], r["contact"], label=name)
+    ax[0].set_ylabel("|F| at the wrist (N)")
+    ax[1].set_ylabel("contact force (N)")
+    ax[1].set_xlabel("t (s)")
+    ax[0].legend(fontsize=8)
+    fig.suptitle("External force with and without the force loop" if len(runs) > 1 else "External force")
+    fig.tight_layout()
+    made.append(os.path.join(out, "figures", "force.png"))
+    fig.savefig(made[-1], dpi=90)
+    plt.close(fig)
+    return made
+
+
 def main(argv):
-    if len(argv) != 3 or argv[1] not in ("experiment", "tune", "lasa"):
+    if len(argv) != 3 or argv[1] not in ("experiment", "tune", "lasa", "simulate"):
         print(__doc__, file=sys.stderr)
         return 2
-    made = {"experiment": experiment_figures, "tune": tune_figure, "lasa": lasa_figures}[argv[1]](argv[2])
+    made = {"experiment": experiment_figures, "tune": tune_figure, "lasa": lasa_figures,
+            "simulate": simulate_figures}[argv[1]](argv[2])
     for p in made:
         print(p)
     return 0

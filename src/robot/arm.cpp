@@ -43,9 +43,6 @@ namespace {
 // lspbd is built for AVX with 32-byte alignment, so its code must not assume KDL's buffers are aligned:
 // every access goes through an unaligned map (an aligned AVX load of them faults).
 Eigen::Map<Eigen::VectorXd, Eigen::Unaligned> view(KDL::JntArray& a) { return {a.data.data(), a.data.size()}; }
-Eigen::Map<const Eigen::VectorXd, Eigen::Unaligned> view(const KDL::JntArray& a) {
-  return {a.data.data(), a.data.size()};
-}
 
 // urdfdom reports parse errors through console_bridge; collect them for our message instead of stderr.
 class Collect : public console_bridge::OutputHandler {

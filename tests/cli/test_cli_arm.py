@@ -1,0 +1,122 @@
+"""`lspbd arm ik` and `lspbd simulate` end to end on the bundled paper task: a reproduced trajectory to
+joints, an unperturbed simulated run, an intruder met with and without the force loop, a push, and bad
+inputs (exit code 3 with a message that names the problem).
+
+    test_cli_arm.py LSPBD_CLI EXAMPLES_DIR
+"""
+import csv
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+
+cli, examples = sys.argv[1], sys.argv[2]
+task = os.path.join(examples, "paper_task.yaml")
+fails = []
+
+
+def check(ok, what):
+    if not ok:
+        fails.append(what)
+        print("FAIL:", what)
+
+
+def run(*args):
+    return subprocess.run([cli, *args], capture_output=True, text=True)
+
+
+def table(path):
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    data = np.array(rows[1:], dtype=float)
+    return {h: data[:, i] for i, h in enumerate(rows[0])}
+
+
+with tempfile.TemporaryDirectory() as tmp:
+    model = os.path.join(tmp, "m.json")
+    r = run("train", "--demos", os.path.join(examples, "paper_demos.csv"), "--model-type", "ds2", "--sigma", "300",
+            "--C", "16", "--training-rate", "2", "-o", model)
+    check(r.returncode == 0, "train: %s" % r.stderr)
+
+    # arm ik on a reproduced trajectory.
+    traj = os.path.join(tmp, "traj.csv")
+    r = run("reproduce", "--model", model, "--start", "0,-600,-520", "--dt", "0.05", "--velocity-field", "40", "-o", traj)
+    check(r.returncode == 0, "reproduce: %s" % r.stderr)
+    joints = os.path.join(tmp, "joints.csv")
+    r = run("arm", "ik", "--traj", traj, "--task", task, "-o", joints)
+    check(r.returncode == 0, "arm ik: %s" % r.stderr)
+    j = table(joints)
+    check(list(j)[:9] == ["start", "t", "q1", "q2", "q3", "q4", "q5", "q6", "q7"], "arm ik columns")
+    check(np.all(j["reachable"] == 1), "every sample of the demo-start trajectory is reachable")
+    check(np.all(j["position_error_mm"] < 1e-3), "IK position error < 1 um")
+    check(np.all(j["limit_margin_deg"] > 0) and np.all(j["manipulability"] > 0), "inside the limits, not singular")
+    check("reachable" in r.stdout and "manipulability" in r.stdout, "arm ik prints a summary")
+
+    # An unperturbed run.
+    out = os.path.join(tmp, "free")
+    r = run("simulate", "--task", task, "--model", model, "--out", out, "--figures", "auto")
+    check(r.returncode == 0, "simulate: %s" % r.stderr)
+    m = json.load(open(os.path.join(out, "metrics.json")))
+    check(m["reached_goal"] and m["final_error_mm"] <= 1.0 + 1e-9, "reaches the goal: %s" % m["status"])
+    check(m["path_deviation_mm"] < 5.0, "follows the planned path within 5 mm: %g" % m["path_deviation_mm"])
+    check(m["links_in_contact"] == [] and m["peak_contact_force_n"] == 0, "touches nothing")
+    check(m["joint_limit_margin_deg"] > 0 and m["joint_speed_margin"] > 0, "within joint and speed limits")
+    log = table(os.path.join(out, "sim.csv"))
+    check({"t", "q1", "qd7", "ref_x", "tool_z", "f_x", "contact"} <= set(log), "sim.csv columns")
+    try:
+        import matplotlib  # noqa: F401
+
+        for f in ("tool_path.png", "joints.png", "force.png"):
+            check(os.path.getsize(os.path.join(out, "figures", f)) > 5000, "figure " + f)
+    except ImportError:
+        print("figures not checked: no matplotlib")
+
+    # An intruder into the tool's path at t = 4 s: with the force loop the peak contact force is lower.
+    k = int(np.argmin(np.abs(log["t"] - 4.0)))
+    to = np.array([log["tool_x"][k], log["tool_y"][k], log["tool_z"][k] - 60])
+    frm = to + [0, 0, -250]
+    spec = ",".join("%.6g" % v for v in [3, 1, *frm, *to, 40])
+    out2 = os.path.join(tmp, "intruder")
+    r = run("simulate", "--task", task, "--model", model, "--out", out2, "--intruder", spec, "--figures", "off")
+    check(r.returncode == 0, "simulate with an intruder: %s" % r.stderr)
+    m2 = json.load(open(os.path.join(out2, "metrics.json")))
+    without = m2["without_force_loop"]
+    check(without["peak_contact_force_n"] > 0, "the intruder hits the arm")
+    check(m2["peak_contact_force_n"] < without["peak_contact_force_n"],
+          "lower peak contact force with the force loop: %g vs %g" % (m2["peak_contact_force_n"], without["peak_contact_force_n"]))
+    check(m2["reached_goal"], "still reaches the goal after the intruder")
+    check(os.path.exists(os.path.join(out2, "sim_no_force_loop.csv")), "the run without the force loop is written")
+
+    # A push on the tool: the wrist sensor sees it, the arm yields and still reaches the goal.
+    out3 = os.path.join(tmp, "push")
+    r = run("simulate", "--task", task, "--model", model, "--out", out3, "--push", "5,1,0,40,0", "--figures", "off")
+    m3 = json.load(open(os.path.join(out3, "metrics.json")))
+    check(r.returncode == 0 and m3["reached_goal"], "pushed run reaches the goal")
+    check(abs(m3["peak_wrist_force_n"] - 40) < 10, "the wrist sensor measures the 40 N push: %g" % m3["peak_wrist_force_n"])
+
+    # Bad inputs: exit 3, a message naming the problem, nothing written.
+    bad = os.path.join(tmp, "bad")
+    r = run("simulate", "--task", task, "--model", model, "--out", bad, "--start", "0,-600,2000")
+    check(r.returncode == 3 and "out of the arm's reach" in r.stderr, "unreachable start: %s" % r.stderr)
+    garbage = os.path.join(tmp, "arm.urdf")
+    open(garbage, "w").write("<robot name='x'><link name='a'/><joint")
+    r = run("simulate", "--task", task, "--model", model, "--out", bad, "--urdf", garbage)
+    check(r.returncode == 3 and "not a valid URDF" in r.stderr, "wrong URDF: %s" % r.stderr)
+    r = run("simulate", "--task", task, "--model", model, "--out", bad, "--mjcf", os.path.join(tmp, "none.xml"))
+    check(r.returncode == 3 and "none.xml" in r.stderr, "missing MJCF: %s" % r.stderr)
+    r = run("simulate", "--task", task, "--model", os.path.join(tmp, "none.json"), "--out", bad)
+    check(r.returncode == 3 and "none.json" in r.stderr, "missing model: %s" % r.stderr)
+    m2d = os.path.join(tmp, "m2d.json")
+    run("train", "--demos", os.path.join(examples, "demos_2d.csv"), "--model-type", "ds1", "--sigma", "60", "--C", "100",
+        "-o", m2d)
+    r = run("simulate", "--task", task, "--model", m2d, "--out", bad)
+    check(r.returncode == 3 and "dimensions" in r.stderr, "a 2-D model: %s" % r.stderr)
+    r = run("arm", "ik", "--traj", os.path.join(tmp, "none.csv"), "--task", task, "-o", os.path.join(tmp, "j.csv"))
+    check(r.returncode == 3, "arm ik with a missing trajectory: %s" % r.stderr)
+    check(not os.path.exists(bad), "nothing written on error")
+
+print("%d failed" % len(fails))
+sys.exit(1 if fails else 0)
