@@ -1,4 +1,5 @@
 // lspbd command-line tool. Exit codes: 0 ok, 2 usage, 3 bad input, 1 internal error.
+#include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
 
@@ -21,9 +22,15 @@ std::string run_plot(const std::string& kind, const std::filesystem::path& out) 
   ::setenv("PYTHONPATH", path.c_str(), 1);
   const std::string python = LSPBD_PYTHON, dir = out.string();
   const char* argv[] = {python.c_str(), "-m", "lspbd.plot", kind.c_str(), dir.c_str(), nullptr};
+  std::cout.flush();
+  // The module lists the files it wrote on stdout; the command says where they are instead.
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
   pid_t pid = 0;
-  if (posix_spawn(&pid, python.c_str(), nullptr, nullptr, const_cast<char* const*>(argv), environ) != 0)
-    return "cannot run " + python;
+  const int rc = posix_spawn(&pid, python.c_str(), &actions, nullptr, const_cast<char* const*>(argv), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) return "cannot run " + python;
   int status = 0;
   if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
     return python + " -m lspbd.plot " + kind + " failed (is matplotlib installed? scripts/install-deps installs it)";

@@ -1,0 +1,74 @@
+// The arm's control step (reproduction + force loop + differential IK, 1 kHz) with p50/p99 from per-call
+// timing, and the MuJoCo simulation's speed (simulated seconds per wall second) on the paper task.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <vector>
+
+#include "lspbd/robot/controller.hpp"
+#include "lspbd/sim/simulation.hpp"
+#include "lspbd/task.hpp"
+
+namespace {
+using namespace lspbd;
+
+struct Scene {
+  Task task = load_task(std::filesystem::path(LSPBD_EXAMPLES_DIR) / "paper_task.yaml");
+  robot::Arm arm = robot::Arm::from_urdf(sim::default_models_dir() / "iiwa14.urdf", "tool_tip");
+  std::unique_ptr<MotionModel> model = train(task_demonstrations(task), task.model);
+};
+Scene& scene() {
+  static Scene s;
+  return s;
+}
+
+void BM_ControlStep(benchmark::State& state) {
+  Scene& s = scene();
+  const robot::TaskFrame frame = sim::task_frame(s.task);
+  const Eigen::VectorXd q0 = sim::start_configuration(s.arm, frame, Eigen::Vector3d(0, -600, -520));
+  ReproductionOptions ro = s.task.reproduction;
+  ro.dt = 0.001;
+  robot::ControllerParams p;
+  p.force_loop = state.range(0) != 0;
+  robot::ArmController c(s.arm, *s.model, ro, frame, p, sim::preferred_posture(s.arm), sim::tool_down());
+  c.reset(q0);
+  Eigen::VectorXd q = q0;
+  const Eigen::Vector3d F(12, 0, 0);  // above the threshold: the admittance works every step
+  std::vector<double> ns;
+  ns.reserve(1 << 20);
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const robot::ControlStep st = c.step(q, F);
+    const auto t1 = std::chrono::steady_clock::now();
+    q = c.q_ref();  // an ideal position loop
+    if (st.status != Status::Running) c.reset(q0), q = q0;
+    if (ns.size() < ns.capacity()) ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count());
+  }
+  std::sort(ns.begin(), ns.end());
+  auto pct = [&](double x) {
+    return ns.empty() ? 0.0 : ns[static_cast<size_t>(x * static_cast<double>(ns.size() - 1))];
+  };
+  state.counters["p50_us"] = pct(0.5) / 1e3;
+  state.counters["p99_us"] = pct(0.99) / 1e3;
+  state.SetLabel(p.force_loop ? "generator + force loop + IK" : "generator + IK");
+}
+BENCHMARK(BM_ControlStep)->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
+
+void BM_Simulate(benchmark::State& state) {
+  Scene& s = scene();
+  sim::SimOptions o;
+  double simulated = 0, wall = 0;
+  for (auto _ : state) {
+    const sim::SimResult r = sim::simulate(s.arm, *s.model, s.task, o);
+    simulated += r.metrics.duration;
+    wall += r.metrics.wall_seconds;
+  }
+  state.counters["sim_s_per_wall_s"] = wall > 0 ? simulated / wall : 0;
+  state.SetLabel("paper task, demo 1 start, 1 kHz");
+}
+BENCHMARK(BM_Simulate)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+}  // namespace
+
+BENCHMARK_MAIN();
