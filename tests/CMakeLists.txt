@@ -94,6 +94,11 @@ foreach(t fuzz_demo_csv fuzz_matrix_csv fuzz_task_yaml fuzz_model_json fuzz_lasa
   target_include_directories(${t}_replay PRIVATE ${PROJECT_SOURCE_DIR}/src)
   add_test(NAME ${t}_replay COMMAND ${t}_replay ${PROJECT_SOURCE_DIR}/fuzz/seeds/${t})
 endforeach()
+if(LSPBD_BUILD_ROBOT)
+  add_executable(fuzz_urdf_replay ${PROJECT_SOURCE_DIR}/fuzz/fuzz_urdf.cpp ${PROJECT_SOURCE_DIR}/fuzz/replay_main.cpp)
+  target_link_libraries(fuzz_urdf_replay PRIVATE lspbd::robot)
+  add_test(NAME fuzz_urdf_replay COMMAND fuzz_urdf_replay ${PROJECT_SOURCE_DIR}/fuzz/seeds/fuzz_urdf)
+endif()
 
 # The CLI's main paths under valgrind memcheck.
 add_test(NAME cli_valgrind COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_valgrind.sh $<TARGET_FILE:lspbd_cli>

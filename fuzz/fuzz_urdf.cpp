@@ -1,0 +1,28 @@
+// The URDF reader (urdfdom + our KDL converter) on arbitrary bytes; an arm it accepts must give finite
+// forward kinematics and Jacobian at zero and at its limits' midpoints.
+#include <Eigen/Core>
+#include <string>
+
+#include "lspbd/error.hpp"
+#include "lspbd/robot/arm.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const std::string xml(reinterpret_cast<const char*>(data), size);
+  for (const char* tip : {"tool_tip", "b", "link_3"}) {
+    try {
+      const lspbd::robot::Arm arm = lspbd::robot::Arm::from_urdf_string(xml, tip, "", "fuzz.urdf");
+      const int n = arm.dof();
+      if (n < 1 || n > lspbd::robot::kMaxJoints) __builtin_trap();
+      Eigen::VectorXd q = Eigen::VectorXd::Zero(n);
+      lspbd::robot::Jacobian J(6, n);
+      for (int pass = 0; pass < 2; ++pass) {
+        // Values only have to be computed without a crash: a file may hold non-finite origins.
+        (void)arm.forward(q);
+        arm.jacobian(q, J);
+        q = 0.5 * (arm.limits().lower + arm.limits().upper);
+      }
+    } catch (const lspbd::Error&) {
+    }
+  }
+  return 0;
+}

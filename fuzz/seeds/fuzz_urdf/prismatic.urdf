@@ -1,0 +1,1 @@
+<robot name='r'><link name='a'/><link name='b'/><joint name='j' type='prismatic'><parent link='a'/><child link='b'/><axis xyz='1 0 0'/><limit lower='0' upper='1' velocity='0.5' effort='10'/></joint></robot>
