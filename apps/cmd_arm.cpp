@@ -126,8 +126,7 @@ nlohmann::json metrics_json(const sim::SimMetrics& m) {
 }
 
 void run_sim(const SimArgs& a) {
-  if (a.figures != "auto" && a.figures != "on" && a.figures != "off")
-    throw InvalidArgument("--figures: expected auto, on or off, got '" + a.figures + "'");
+  check_figures_mode(a.figures);
   const Task task = load_task(a.task);
   const auto model = load_motion_model(a.model);
   const robot::Arm arm = load_arm(a.urdf);
@@ -196,15 +195,7 @@ void run_sim(const SimArgs& a) {
               << without->metrics.status << ")";
   std::cout << ", " << r.metrics.duration << " s simulated in " << r.metrics.wall_seconds << " s\n"
             << "results: " << (out / "sim.csv").string() << ", " << (out / "metrics.json").string() << "\n";
-  if (a.figures != "off") {
-    const std::string why = run_plot("simulate", out);
-    if (why.empty())
-      std::cout << "figures: " << (out / "figures").string() << "\n";
-    else if (a.figures == "on")
-      throw InvalidArgument("--figures on: " + why);
-    else
-      std::cout << "figures skipped: " << why << "\n";
-  }
+  make_figures(a.figures, "simulate", out);
 }
 
 }  // namespace

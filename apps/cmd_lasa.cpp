@@ -20,8 +20,7 @@ struct Args {
 
 void run(const Args& a) {
   if (a.protocol != "seds") throw InvalidArgument("--protocol: '" + a.protocol + "' is not known (expected seds)");
-  if (a.figures != "auto" && a.figures != "on" && a.figures != "off")
-    throw InvalidArgument("--figures: expected auto, on or off, got '" + a.figures + "'");
+  check_figures_mode(a.figures);
   const std::filesystem::path dir(a.data);
   const std::vector<std::string> available = lasa_shapes_in(dir);
   std::vector<std::string> shapes = a.shapes == "all" ? available : split_names(a.shapes);
@@ -55,15 +54,7 @@ void run(const Args& a) {
   write_file_atomic(out / "summary.md", md);
   std::cout << md << "\nresults: " << (out / "results.json").string() << ", " << (out / "summary.md").string()
             << ", rollouts in " << (out / "rollouts").string() << "\n";
-  if (a.figures != "off") {
-    const std::string why = run_plot("lasa", out);
-    if (why.empty())
-      std::cout << "figures: " << (out / "figures").string() << "\n";
-    else if (a.figures == "on")
-      throw InvalidArgument("--figures on: " + why);
-    else
-      std::cout << "figures skipped: " << why << "\n";
-  }
+  make_figures(a.figures, "lasa", out);
 }
 }  // namespace
 

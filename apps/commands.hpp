@@ -36,6 +36,10 @@ std::optional<NystromOptions> parse_approx(const std::string& text);
 //! Runs `python3 -m lspbd.plot KIND OUT` (figures into OUT/figures/) with the build tree's package on the
 //! path; returns "" on success, else why it could not (no matplotlib, ...).
 std::string run_plot(const std::string& kind, const std::filesystem::path& out);
+//! --figures: "auto" (when matplotlib is there), "on" (required: InvalidArgument otherwise) or "off".
+void check_figures_mode(const std::string& mode);
+//! Draws the figures of OUT as --figures says, and tells where they are (or why not) on stdout.
+void make_figures(const std::string& mode, const std::string& kind, const std::filesystem::path& out);
 //! Splits "x,y,z" into names.
 std::vector<std::string> split_names(const std::string& text);
 

@@ -37,6 +37,22 @@ std::string run_plot(const std::string& kind, const std::filesystem::path& out) 
   return {};
 }
 
+void check_figures_mode(const std::string& mode) {
+  if (mode != "auto" && mode != "on" && mode != "off")
+    throw InvalidArgument("--figures: expected auto, on or off, got '" + mode + "'");
+}
+
+void make_figures(const std::string& mode, const std::string& kind, const std::filesystem::path& out) {
+  if (mode == "off") return;
+  const std::string why = run_plot(kind, out);
+  if (why.empty())
+    std::cout << "figures: " << (out / "figures").string() << "\n";
+  else if (mode == "on")
+    throw InvalidArgument("--figures on: " + why);
+  else
+    std::cout << "figures skipped: " << why << "\n";
+}
+
 std::vector<double> parse_numbers(const std::string& text, const std::string& option) {
   std::vector<double> out;
   for (const auto& field : split_names(text)) {
