@@ -120,6 +120,7 @@ nlohmann::json metrics_json(const sim::SimMetrics& m) {
           {"joint_speed_margin", m.joint_speed_margin},
           {"speed_clamp_steps", m.speed_clamps},
           {"limit_clamp_steps", m.limit_clamps},
+          {"limit_clamp_steps_per_joint", m.limit_clamps_per_joint},
           {"simulated_seconds", m.duration},
           {"wall_seconds", m.wall_seconds},
           {"realtime_factor", m.wall_seconds > 0 ? m.duration / m.wall_seconds : 0.0}};
@@ -195,6 +196,13 @@ void run_sim(const SimArgs& a) {
               << without->metrics.status << ")";
   std::cout << ", " << r.metrics.duration << " s simulated in " << r.metrics.wall_seconds << " s\n"
             << "results: " << (out / "sim.csv").string() << ", " << (out / "metrics.json").string() << "\n";
+  if (r.metrics.limit_clamps > 0) {
+    std::cout << "warning: joint limits held the reference for " << r.metrics.limit_clamps << " ms (";
+    for (size_t j = 0; j < r.metrics.limit_clamps_per_joint.size(); ++j)
+      if (r.metrics.limit_clamps_per_joint[j] > 0)
+        std::cout << arm.limits().names[j] << ": " << r.metrics.limit_clamps_per_joint[j] << " ms; ";
+    std::cout << "the planned path leaves what the arm reaches with the tool down: check it with lspbd arm ik)\n";
+  }
   make_figures(a.figures, "simulate", out);
 }
 

@@ -79,6 +79,7 @@ DiffIkEvents DiffIk::step(const Eigen::Vector3d& x_ref, const Eigen::Vector3d& v
     if (next > hi || next < lo) {
       next = std::min(std::max(next, lo), hi);
       ev.limit_clamped = true;
+      ev.limit_joints |= 1u << j;
     }
     qdot(j) = (next - q(j)) / dt;
     q(j) = next;

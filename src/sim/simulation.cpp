@@ -209,6 +209,7 @@ SimResult simulate(const robot::Arm& arm, const MotionModel& model, const Task& 
   SimMetrics mt;
   mt.joint_limit_margin = INFINITY;
   mt.joint_speed_margin = INFINITY;
+  mt.limit_clamps_per_joint.assign(static_cast<size_t>(n), 0);
   Vector3d f_bias = Vector3d::Zero();  // the sensor zeroed at rest (the tool's weight, orientation locked)
   int bias_samples = 0;
   double track_sq = 0;
@@ -241,6 +242,8 @@ SimResult simulate(const robot::Arm& arm, const MotionModel& model, const Task& 
       status = cs.status;
       mt.speed_clamps += cs.events.speed_clamped;
       mt.limit_clamps += cs.events.limit_clamped;
+      for (int j = 0; j < n; ++j)
+        mt.limit_clamps_per_joint[static_cast<size_t>(j)] += (cs.events.limit_joints >> j) & 1u;
       qr = &ctrl.q_ref();
       qdr = &ctrl.qdot_ref();
     }

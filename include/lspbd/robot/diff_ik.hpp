@@ -26,6 +26,7 @@ struct DiffIkParams {
 struct DiffIkEvents {
   bool speed_clamped = false;  //!< the joint velocity was scaled down to the speed limits
   bool limit_clamped = false;  //!< a joint reference was held at its limit (minus the margin)
+  unsigned limit_joints = 0;   //!< bit j set: joint j was held
 };
 
 class DiffIk {

@@ -60,6 +60,7 @@ struct SimMetrics {
   double joint_limit_margin = 0;              //!< rad, smallest distance of any joint from its limits
   double joint_speed_margin = 0;              //!< smallest (1 - |qdot| / limit) over joints and time
   long speed_clamps = 0, limit_clamps = 0;    //!< control steps where the IK clamped
+  std::vector<long> limit_clamps_per_joint;   //!< control steps each joint's reference was held at its limit
   double duration = 0;                        //!< simulated s
   double wall_seconds = 0;
   int steps = 0;
