@@ -201,18 +201,25 @@ GmrMotionModel::GmrMotionModel(std::vector<std::string> names, VectorXd goal, De
   if (gmm_.dim() != 2 * d)
     throw InvalidArgument(cat("GMR: the mixture has ", gmm_.dim(), " dimensions; [x, xdot] needs ", 2 * d));
   log_scale_.resize(K);
+  gmm_.weights /= gmm_.weights.sum();  // priors, whatever scale a file gave them
   for (int k = 0; k < K; ++k) {
     const auto& mu = gmm_.means[static_cast<size_t>(k)];
     const auto& S = gmm_.covariances[static_cast<size_t>(k)];
     if (mu.size() != 2 * d || S.rows() != 2 * d || S.cols() != 2 * d || !mu.allFinite() || !S.allFinite())
       throw InvalidArgument(cat("GMR: component ", k, " has a mean or covariance of the wrong size or non-finite"));
-    if (!(gmm_.weights(k) > 0)) throw InvalidArgument(cat("GMR: component ", k, " has a weight <= 0"));
+    if (!(gmm_.weights(k) > 0) || !std::isfinite(gmm_.weights(k)))
+      throw InvalidArgument(cat("GMR: component ", k, " needs a finite weight > 0"));
+    // Beyond this magnitude the regression and the densities overflow (as the LS-SVM's inputs, 1e150).
+    if (mu.cwiseAbs().maxCoeff() > 1e150 || S.cwiseAbs().maxCoeff() > 1e150)
+      throw InvalidArgument(cat("GMR: component ", k, " has a value beyond 1e150 in magnitude"));
     Eigen::LLT<MatrixXd> llt(S.topLeftCorner(d, d));
     if (llt.info() != Eigen::Success)
       throw InvalidArgument(cat("GMR: component ", k, ": the position covariance is not positive definite"));
     const MatrixXd L = llt.matrixL();
     l_inv_.push_back(L.triangularView<Eigen::Lower>().solve(MatrixXd::Identity(d, d)));
     gain_.push_back(llt.solve(S.bottomLeftCorner(d, d).transpose()).transpose());  // S_yx S_xx^-1
+    if (!gain_.back().allFinite() || !l_inv_.back().allFinite())
+      throw InvalidArgument(cat("GMR: component ", k, ": the position covariance is numerically singular"));
     mu_x_.push_back(mu.head(d));
     mu_y_.push_back(mu.tail(d));
     log_scale_(k) =

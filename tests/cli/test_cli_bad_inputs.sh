@@ -11,6 +11,9 @@ cd "$tmp"
 printf 'u\n1\n2\n' > Y.csv
 "$lspbd" train --demos "$examples/demos_2d.csv" --model-type ds1 --sigma 60 --C 100 -o good.json 2>/dev/null
 echo "precious" > existing.csv
+printf 'start,t,x,y,z\n0,0,0,-600,-520\n' > traj.csv
+has_arm=0
+"$lspbd" arm --help > /dev/null 2>&1 && has_arm=1   # the arm layer is optional (LSPBD_BUILD_ROBOT)
 
 run_reader() {  # reader file output
   case $1 in
@@ -18,12 +21,14 @@ run_reader() {  # reader file output
     matrix) "$lspbd" lssvm fit --x "$2" --y Y.csv --sigma 1 --C 1 -o "$3" ;;
     model) "$lspbd" reproduce --model "$2" --start 0,0 -o "$3" ;;
     task) "$lspbd" experiment --task "$2" --out "$3" ;;
+    urdf) "$lspbd" arm ik --traj traj.csv --task "$examples/paper_task.yaml" --urdf "$2" -o "$3" ;;
   esac
 }
 
 while IFS='|' read -r file reader message; do
   file=$(echo "$file" | xargs); reader=$(echo "$reader" | xargs); message=$(echo "$message" | sed 's/^ *//; s/ *$//')
   [[ -z $file || $file == \#* ]] && continue
+  [[ $reader == urdf && $has_arm == 0 ]] && continue
   expect 3 "$message" -- run_reader "$reader" "$bad/$file" "out_$file"
   check "$file: nothing written" test ! -e "out_$file"
   cp existing.csv kept.csv
