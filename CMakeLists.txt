@@ -117,7 +117,8 @@ endif()
 include(CMakePackageConfigHelpers)
 install(TARGETS lspbd EXPORT lspbdTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY include/lspbd DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The arm layer (robot/, sim/) is not part of the installed package yet (docs/arm.md).
+install(DIRECTORY include/lspbd DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN robot EXCLUDE PATTERN sim EXCLUDE)
 install(EXPORT lspbdTargets NAMESPACE lspbd:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lspbd)
 configure_package_config_file(cmake/lspbdConfig.cmake.in ${PROJECT_BINARY_DIR}/lspbdConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lspbd)
