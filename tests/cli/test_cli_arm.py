@@ -66,13 +66,13 @@ with tempfile.TemporaryDirectory() as tmp:
     check(m["joint_limit_margin_deg"] > 0 and m["joint_speed_margin"] > 0, "within joint and speed limits")
     log = table(os.path.join(out, "sim.csv"))
     check({"t", "q1", "qd7", "ref_x", "tool_z", "f_x", "contact"} <= set(log), "sim.csv columns")
-    try:
-        import matplotlib  # noqa: F401
-
+    # Figures need matplotlib and the build's Python package (not in the sanitizer build): the CLI says
+    # which it did.
+    if "figures skipped" in r.stdout:
+        print("figures not checked:", r.stdout.split("figures skipped:")[1].strip())
+    else:
         for f in ("tool_path.png", "joints.png", "force.png"):
             check(os.path.getsize(os.path.join(out, "figures", f)) > 5000, "figure " + f)
-    except ImportError:
-        print("figures not checked: no matplotlib")
 
     # An intruder into the tool's path at t = 4 s: with the force loop the peak contact force is lower.
     k = int(np.argmin(np.abs(log["t"] - 4.0)))

@@ -120,13 +120,11 @@ with tempfile.TemporaryDirectory() as tmp:
         check(shape["methods"]["lssvm-clf"]["grid_convergence"] == 1.0, "%s: lssvm-clf converges from every start" % name)
         s = shape["methods"]["lssvm-ds1"]["settings"]
         check(s["sigma"] > 0 and s["C"] > 0, "%s: settings reported" % name)
-    try:
-        import matplotlib  # noqa: F401
-
+    if "figures skipped" in r.stdout:  # no matplotlib, or no Python package in this build
+        print("figures not checked:", r.stdout.split("figures skipped:")[1].strip())
+    else:
         for name in ("Angle", "Sine"):
             check(os.path.getsize(os.path.join(out, "figures", name + ".png")) > 10000, "%s figure" % name)
-    except ImportError:
-        print("figures not checked: no matplotlib")
 
 print("%d failed" % len(fails))
 sys.exit(1 if fails else 0)
