@@ -71,6 +71,9 @@ if(LSPBD_BUILD_ROBOT)
   find_package(orocos_kdl REQUIRED)
   find_package(urdfdom REQUIRED)
   find_package(mujoco REQUIRED)
+  # TinyXML: the XML library urdfdom reads with; lspbd checks the joint graph with it first (src/robot/arm.cpp).
+  find_path(TINYXML_INCLUDE_DIR tinyxml.h REQUIRED)
+  find_library(TINYXML_LIBRARY tinyxml REQUIRED)
   add_library(lspbd_robot
     src/robot/arm.cpp
     src/robot/diff_ik.cpp
@@ -79,8 +82,9 @@ if(LSPBD_BUILD_ROBOT)
     src/sim/simulation.cpp
   )
   add_library(lspbd::robot ALIAS lspbd_robot)
-  target_link_libraries(lspbd_robot PUBLIC lspbd PRIVATE ${orocos_kdl_LIBRARIES} ${urdfdom_TARGETS} mujoco::mujoco)
-  target_include_directories(lspbd_robot PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+  target_link_libraries(lspbd_robot PUBLIC lspbd PRIVATE ${orocos_kdl_LIBRARIES} ${urdfdom_TARGETS} mujoco::mujoco
+                                                        ${TINYXML_LIBRARY})
+  target_include_directories(lspbd_robot PRIVATE ${orocos_kdl_INCLUDE_DIRS} ${TINYXML_INCLUDE_DIR})
   # -Wno-array-bounds: g++ 12 false positive on Eigen fixed-size vectors under AVX (GCC bug 106247).
   target_compile_options(lspbd_robot PRIVATE ${LSPBD_ARCH_FLAGS} -Wall -Wextra -Wno-restrict -Wno-array-bounds)
   target_compile_definitions(lspbd_robot PUBLIC LSPBD_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")

@@ -1,17 +1,21 @@
 #include "lspbd/robot/arm.hpp"
 
 #include <console_bridge/console.h>
+#include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/LU>
+#include <functional>
 #include <kdl/chain.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainiksolverpos_lma.hpp>
 #include <kdl/chainjnttojacsolver.hpp>
 #include <kdl/frames.hpp>
 #include <kdl/jntarray.hpp>
+#include <map>
 #include <mutex>
 #include <random>
+#include <set>
 
 #include "../detail/files.hpp"
 #include "../detail/format.hpp"
@@ -54,6 +58,41 @@ class Collect : public console_bridge::OutputHandler {
 };
 std::mutex console_mutex;  // console_bridge's handler is global
 
+// urdfdom links parents and children by shared_ptr; a joint graph with a cycle (a link its own parent,
+// or A -> B -> A) makes a cycle of them that is never freed, whether the parse fails or not. So the joint
+// graph is checked first, with the XML library urdfdom itself reads with. Returns "" or the problem.
+std::string joint_graph_problem(const std::string& xml) {
+  TiXmlDocument doc;
+  doc.Parse(xml.c_str());
+  const TiXmlElement* robot = doc.Error() ? nullptr : doc.FirstChildElement("robot");
+  if (!robot) return {};  // urdfdom reports it, and builds no graph
+  std::map<std::string, std::vector<std::string>> children;
+  for (const TiXmlElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
+    const TiXmlElement* p = j->FirstChildElement("parent");
+    const TiXmlElement* c = j->FirstChildElement("child");
+    const char* pl = p ? p->Attribute("link") : nullptr;
+    const char* cl = c ? c->Attribute("link") : nullptr;
+    if (!pl || !cl) continue;  // urdfdom reports a joint without parent or child
+    const char* name = j->Attribute("name");
+    if (std::string(pl) == cl) return cat("joint '", name ? name : "?", "' has link '", pl, "' as its own parent");
+    children[pl].push_back(cl);
+  }
+  std::map<std::string, int> state;  // 1: on the current path, 2: done
+  std::string cycle;
+  std::function<bool(const std::string&)> visit = [&](const std::string& l) {
+    state[l] = 1;
+    for (const auto& c : children[l]) {
+      if (state[c] == 1) return cycle = c, true;
+      if (state[c] == 0 && visit(c)) return true;
+    }
+    state[l] = 2;
+    return false;
+  };
+  for (const auto& [l, _] : children)
+    if (state[l] == 0 && visit(l)) return cat("the joints form a cycle through link '", cycle, "'");
+  return {};
+}
+
 KDL::Frame to_kdl(const urdf::Pose& p) {
   return KDL::Frame(KDL::Rotation::Quaternion(p.rotation.x, p.rotation.y, p.rotation.z, p.rotation.w),
                     KDL::Vector(p.position.x, p.position.y, p.position.z));
@@ -88,6 +127,8 @@ Arm Arm::from_urdf(const std::filesystem::path& urdf, const std::string& tip_lin
 
 Arm Arm::from_urdf_string(const std::string& xml, const std::string& tip_link, const std::string& base_link,
                           const std::string& where) {
+  if (const std::string problem = joint_graph_problem(xml); !problem.empty())
+    throw InputError(cat(where, ": not a valid URDF (", problem, ")"));
   urdf::ModelInterfaceSharedPtr model;
   Collect collect;
   {
