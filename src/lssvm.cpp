@@ -50,9 +50,21 @@ void check_data(const Eigen::Ref<const MatrixXd>& X, const Eigen::Ref<const Matr
 // failure means 1/C is below round-off of K's spectrum (near-duplicate samples with a huge C).
 constexpr double kMinRcond = 1e-13;  // below it a double-precision solve keeps no digit worth having
 
+// Only the lower triangle: the Cholesky factorisation (and its norm for rcond) reads nothing else (the
+// upper one is zeroed, not computed: half the exp calls of kernel_matrix). Filled
+// a column at a time, so every loop runs down contiguous memory (X and H are column-major).
 MatrixXd regularised_kernel(const Eigen::Ref<const MatrixXd>& X, const LssvmParams& p) {
-  MatrixXd H = kernel_matrix(X, GaussianKernel{p.sigma});
-  H.diagonal().array() += 1.0 / p.C;
+  const Index n = X.rows(), d = X.cols();
+  const double g = 1.0 / (p.sigma * p.sigma);
+  MatrixXd H(n, n);
+  for (Index j = 0; j < n; ++j) {
+    H.col(j).head(j).setZero();  // never read; defined all the same
+    auto col = H.col(j).tail(n - j);
+    col.array() = (X.col(0).tail(n - j).array() - X(j, 0)).square();
+    for (Index r = 1; r < d; ++r) col.array() += (X.col(r).tail(n - j).array() - X(j, r)).square();
+    col.array() = (-g * col.array()).exp();
+    H(j, j) += 1.0 / p.C;
+  }
   return H;
 }
 
