@@ -55,19 +55,11 @@ void run_ik(const IkArgs& a) {
   Eigen::VectorXd prev_q;
   for (Eigen::Index i = 0; i < X.rows(); ++i) {
     const bool new_run = i == 0 || (start && (*start)(i) != (*start)(i - 1));
-    Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
-    target.translation() = frame.to_base(X.row(i).transpose());
-    target.linear() = sim::tool_down();
-    robot::IkResult r;
-    if (new_run) {
-      Eigen::VectorXd seed = sim::preferred_posture(arm);
-      seed(0) = std::atan2(target.translation().y(), target.translation().x());
-      r = arm.inverse(target, seed);
-    } else {
-      robot::IkOptions o;
-      o.restarts = 5;  // continuity first: from the previous sample's joints
-      r = arm.inverse(target, q, o);
-    }
+    const Eigen::Vector3d p = frame.to_base(X.row(i).transpose());
+    robot::IkOptions continuity;
+    continuity.restarts = 5;  // continuity first: from the previous sample's joints
+    const robot::IkResult r =
+        new_run ? sim::tool_down_ik(arm, p, std::nullopt) : sim::tool_down_ik(arm, p, q, continuity);
     q = r.q;
     Eigen::Index c = 0;
     if (start) out(i, c++) = (*start)(i);

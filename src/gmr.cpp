@@ -288,11 +288,7 @@ std::unique_ptr<GmrMotionModel> gmr_from_json(std::vector<std::string> names, Ve
 }
 
 std::unique_ptr<GmrMotionModel> train_gmr(const Demonstrations& demos, const GmrTrainOptions& options) {
-  demos.validate();
-  if (options.stride < 1) throw InvalidArgument(cat("stride must be >= 1, got ", options.stride));
-  const VectorXd goal = options.goal ? *options.goal : demos.mean_final_position();
-  if (goal.size() != demos.dim())
-    throw InvalidArgument(cat("goal has ", goal.size(), " entries for ", demos.dim(), " dimensions"));
+  const VectorXd goal = checked_training_goal(demos, options.goal, options.stride);
   const TrainingPairs p = training_pairs(demos, ModelType::FirstOrderDs, goal, options.stride);
   MatrixXd joint(p.X.rows(), 2 * p.X.cols());
   joint << p.X, p.Y;

@@ -239,8 +239,9 @@ struct Box {
   VectorXd lo, hi;
 };
 Box enlarged_box(const LasaShape& s, double margin) {
-  MatrixXd all(stack(s.train, false).rows() + stack(s.test, false).rows(), s.goal.size());
-  all << stack(s.train, false), stack(s.test, false);
+  const MatrixXd train = stack(s.train, false), test = stack(s.test, false);
+  MatrixXd all(train.rows() + test.rows(), s.goal.size());
+  all << train, test;
   Box b{all.colwise().minCoeff().transpose(), all.colwise().maxCoeff().transpose()};
   const VectorXd w = b.hi - b.lo;
   b.lo -= margin / 2 * w;
@@ -387,6 +388,9 @@ ShapeResult run_lasa_shape(const LasaShape& shape, const LasaOptions& o) {
   ShapeResult res;
   res.shape = shape;
   if (shape.goal.size() > 3) throw InvalidArgument("LASA: grid convergence is defined for 2-D and 3-D shapes only");
+  // The same grid of starts for every method.
+  const std::vector<VectorXd> starts = grid_points(enlarged_box(shape, o.protocol.grid_margin), o.protocol.start_grid);
+  const double reach = o.protocol.reach_share * shape.start_distance;
   for (const auto& name : o.methods) {
     MethodResult m;
     m.method = name;
@@ -398,11 +402,8 @@ ShapeResult run_lasa_shape(const LasaShape& shape, const LasaOptions& o) {
     train_method(m, shape, o, ds1, prior);
     m.train = evaluate_split(m, shape.train, shape, o, m.train_rollouts, nullptr);
     m.test = evaluate_split(m, shape.test, shape, o, m.test_rollouts, &m.test_predictions);
-    const std::vector<VectorXd> starts =
-        grid_points(enlarged_box(shape, o.protocol.grid_margin), o.protocol.start_grid);
     m.grid_rollouts.assign(starts.size(), MatrixXd());
     std::vector<int> ok(starts.size(), 0);
-    const double reach = o.protocol.reach_share * shape.start_distance;
     detail::parallel_for(static_cast<int>(starts.size()), o.threads, [&](int i) {
       const VectorXd& x0 = starts[static_cast<size_t>(i)];
       Rollout ro = lasa_rollout(*m.model, x0, VectorXd::Zero(x0.size()), m.field, o.protocol);

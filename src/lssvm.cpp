@@ -133,8 +133,6 @@ Lssvm Lssvm::fit(const Eigen::Ref<const MatrixXd>& X, const Eigen::Ref<const Mat
   return model;
 }
 
-namespace {}  // namespace
-
 Lssvm Lssvm::fit_nystrom(const Eigen::Ref<const MatrixXd>& X, const Eigen::Ref<const MatrixXd>& Y,
                          const LssvmParams& params, const NystromOptions& options) {
   check_params(params);

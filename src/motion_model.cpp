@@ -185,14 +185,19 @@ DemoSummary summarise_demos(const Demonstrations& demos, const Eigen::Ref<const 
   return s;
 }
 
-std::unique_ptr<LssvmMotionModel> train(const Demonstrations& demos, const TrainOptions& options) {
+VectorXd checked_training_goal(const Demonstrations& demos, const std::optional<VectorXd>& goal, int stride) {
   demos.validate();
-  if (options.stride < 1) throw InvalidArgument(cat("stride must be >= 1, got ", options.stride));
-  const VectorXd goal = options.goal ? *options.goal : demos.mean_final_position();
-  if (goal.size() != demos.dim())
-    throw InvalidArgument(cat("goal has ", goal.size(), " entries, the demonstrations have ", demos.dim(),
-                              " dimensions (", demos.names.size(), " columns)"));
-  if (!goal.allFinite()) throw InvalidArgument("goal has a NaN or infinite entry");
+  if (stride < 1) throw InvalidArgument(cat("stride must be >= 1, got ", stride));
+  VectorXd g = goal ? *goal : demos.mean_final_position();
+  if (g.size() != demos.dim())
+    throw InvalidArgument(cat("goal has ", g.size(), " entries, the demonstrations have ", demos.dim(), " dimensions (",
+                              demos.names.size(), " columns)"));
+  if (!g.allFinite()) throw InvalidArgument("goal has a NaN or infinite entry");
+  return g;
+}
+
+std::unique_ptr<LssvmMotionModel> train(const Demonstrations& demos, const TrainOptions& options) {
+  const VectorXd goal = checked_training_goal(demos, options.goal, options.stride);
   const TrainingPairs pairs = training_pairs(demos, options.type, goal, options.stride);
   return std::make_unique<LssvmMotionModel>(
       options.type, demos.names, goal, summarise_demos(demos, goal, options.stride),

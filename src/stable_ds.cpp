@@ -125,11 +125,7 @@ double median_of(std::vector<double> v) {
 
 std::unique_ptr<StableDsModel> train_stable_ds(const Demonstrations& demos, const StableDsOptions& o,
                                                StableDsReport* report) {
-  demos.validate();
-  if (o.stride < 1) throw InvalidArgument(cat("stride must be >= 1, got ", o.stride));
-  const VectorXd goal = o.goal ? *o.goal : demos.mean_final_position();
-  if (goal.size() != demos.dim())
-    throw InvalidArgument(cat("goal has ", goal.size(), " entries for ", demos.dim(), " dimensions"));
+  const VectorXd goal = checked_training_goal(demos, o.goal, o.stride);
   const TrainingPairs p = training_pairs(demos, ModelType::FirstOrderDs, goal, o.stride);
   const Index d = demos.dim();
   const DemoSummary summary = summarise_demos(demos, goal, o.stride);

@@ -132,6 +132,11 @@ struct TrainingPairs {
 [[nodiscard]] DemoSummary summarise_demos(const Demonstrations& demos, const Eigen::Ref<const Eigen::VectorXd>& goal,
                                           int stride);
 
+//! What every trainer checks first: the demos (validate()), the stride (>= 1), and the goal (default: the
+//! mean of the demos' last positions; one finite entry per dimension). Returns the goal; throws InvalidArgument.
+[[nodiscard]] Eigen::VectorXd checked_training_goal(const Demonstrations& demos,
+                                                    const std::optional<Eigen::VectorXd>& goal, int stride);
+
 //! Trains an LS-SVM motion model (validates demos and options; throws InvalidArgument / NumericalError).
 [[nodiscard]] std::unique_ptr<LssvmMotionModel> train(const Demonstrations& demos, const TrainOptions& options);
 

@@ -45,16 +45,22 @@ Eigen::VectorXd preferred_posture(const robot::Arm& arm) {
   return q;
 }
 
-Eigen::VectorXd start_configuration(const robot::Arm& arm, const robot::TaskFrame& frame, const Vector3d& start) {
-  const Vector3d p = frame.to_base(start);
+robot::IkResult tool_down_ik(const robot::Arm& arm, const Vector3d& p, const std::optional<VectorXd>& seed,
+                             const robot::IkOptions& options) {
   Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
   target.translation() = p;
   target.linear() = tool_down();
-  VectorXd seed = preferred_posture(arm);
-  if (arm.dof() == 7) seed(0) = std::atan2(p.y(), p.x());
+  if (seed) return arm.inverse(target, *seed, options);
+  VectorXd s = preferred_posture(arm);
+  if (arm.dof() == 7) s(0) = std::atan2(p.y(), p.x());  // turned toward the target
+  return arm.inverse(target, s, options);
+}
+
+Eigen::VectorXd start_configuration(const robot::Arm& arm, const robot::TaskFrame& frame, const Vector3d& start) {
+  const Vector3d p = frame.to_base(start);
   robot::IkOptions o;
   o.restarts = 40;
-  const robot::IkResult r = arm.inverse(target, seed, o);
+  const robot::IkResult r = tool_down_ik(arm, p, std::nullopt, o);
   if (!r.ok)
     throw InvalidArgument(cat("start (", start.transpose(), ") is out of the arm's reach with the tool pointing down (",
                               p.transpose(), " m in the base frame; the best joint solution misses it by ",

@@ -78,6 +78,12 @@ struct SimResult {
 [[nodiscard]] Eigen::Matrix3d tool_down() noexcept;
 [[nodiscard]] Eigen::VectorXd preferred_posture(const robot::Arm& arm);
 
+//! IK for the tool at p_base (base frame, m) pointing down: from `seed`, or without one from the preferred
+//! posture turned toward the target.
+[[nodiscard]] robot::IkResult tool_down_ik(const robot::Arm& arm, const Eigen::Vector3d& p_base,
+                                           const std::optional<Eigen::VectorXd>& seed,
+                                           const robot::IkOptions& options = {});
+
 //! Joints that put the tool at `start` (task frame) pointing down, near the preferred posture; throws
 //! InvalidArgument naming the start when it is out of reach.
 [[nodiscard]] Eigen::VectorXd start_configuration(const robot::Arm& arm, const robot::TaskFrame& frame,
