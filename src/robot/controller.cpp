@@ -9,8 +9,7 @@ using detail::cat;
 ArmController::ArmController(const Arm& arm, const MotionModel& model, const ReproductionOptions& options,
                              const TaskFrame& frame, const ControllerParams& params,
                              const Eigen::Ref<const Eigen::VectorXd>& preferred, const Eigen::Matrix3d& R_tool)
-    : arm_(arm),
-      gen_(model, options),
+    : gen_(model, options),
       ik_(arm, params.ik, preferred),
       admittance_(params.admittance),
       frame_(frame),
@@ -27,19 +26,18 @@ ArmController::ArmController(const Arm& arm, const MotionModel& model, const Rep
 }
 
 void ArmController::reset(const Eigen::Ref<const Eigen::VectorXd>& q) {
-  if (q.size() != arm_.dof()) throw InvalidArgument(cat("arm controller: ", q.size(), " joints for ", arm_.dof()));
+  if (q.size() != ik_.arm().dof())
+    throw InvalidArgument(cat("arm controller: ", q.size(), " joints for ", ik_.arm().dof()));
   q_ref_ = q;
   qdot_ref_.setZero();
   admittance_.reset();
-  arm_.forward(q, tip_);
-  x_meas_ = x_ref_ = tip_.translation();
+  x_meas_ = x_ref_ = ik_.measure(q).translation();
   gen_.reset(frame_.to_task(x_meas_));
 }
 
 ControlStep ArmController::step(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Vector3d& F) noexcept {
   ControlStep out;
-  arm_.forward(q, tip_);
-  x_meas_ = tip_.translation();
+  x_meas_ = ik_.measure(q).translation();  // the IK step below reuses this pose and its Jacobian
   // Force loop: the correction x_c yields along an excessive external force and decays without one.
   if (params_.force_loop) {
     out.force_active = F.norm() > params_.admittance.threshold;
@@ -51,7 +49,7 @@ ControlStep ArmController::step(const Eigen::Ref<const Eigen::VectorXd>& q, cons
   const Eigen::Vector3d x_task = gen_.position(), v_task = gen_.velocity();
   x_ref_ = frame_.to_base(x_task) + admittance_.offset();
   const Eigen::Vector3d v_ref = frame_.pose.linear() * (frame_.unit * v_task) + admittance_.velocity();
-  out.events = ik_.step(x_ref_, v_ref, R_tool_, dt_, q, q_ref_, qdot_ref_);
+  out.events = ik_.step_measured(x_ref_, v_ref, R_tool_, dt_, q, q_ref_, qdot_ref_);
   return out;
 }
 

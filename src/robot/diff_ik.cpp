@@ -25,16 +25,21 @@ DiffIk::DiffIk(const Arm& arm, const DiffIkParams& p, const Eigen::Ref<const Eig
   preferred_ = preferred;
 }
 
-DiffIkEvents DiffIk::step(const Eigen::Vector3d& x_ref, const Eigen::Vector3d& v_ref, const Eigen::Matrix3d& R_ref,
-                          double dt, const Eigen::Ref<const Eigen::VectorXd>& q_meas, Eigen::Ref<Eigen::VectorXd> q,
-                          Eigen::Ref<Eigen::VectorXd> qdot) noexcept {
+const Eigen::Isometry3d& DiffIk::measure(const Eigen::Ref<const Eigen::VectorXd>& q_meas) noexcept {
+  arm_.forward(q_meas, tip_);
+  arm_.jacobian(q_meas, J_);
+  return tip_;
+}
+
+DiffIkEvents DiffIk::step_measured(const Eigen::Vector3d& x_ref, const Eigen::Vector3d& v_ref,
+                                   const Eigen::Matrix3d& R_ref, double dt,
+                                   const Eigen::Ref<const Eigen::VectorXd>& q_meas, Eigen::Ref<Eigen::VectorXd> q,
+                                   Eigen::Ref<Eigen::VectorXd> qdot) noexcept {
   using Mat6 = Eigen::Matrix<double, 6, 6>;
   using NMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxJoints, kMaxJoints>;
   using NxSix = Eigen::Matrix<double, Eigen::Dynamic, 6, 0, kMaxJoints, 6>;
   const Eigen::Index n = q.size();
   const JointLimits& lim = arm_.limits();
-  arm_.forward(q_meas, tip_);
-  arm_.jacobian(q_meas, J_);
   Eigen::Matrix<double, 6, 1> e;
   e.head<3>() = v_ref + params_.position_gain * (x_ref - tip_.translation());
   e.tail<3>() = params_.orientation_gain * orientation_error(R_ref, tip_.linear());

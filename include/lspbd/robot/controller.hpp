@@ -62,7 +62,6 @@ class ArmController {
   [[nodiscard]] double dt() const noexcept { return dt_; }
 
  private:
-  Arm arm_;
   MotionGenerator gen_;
   DiffIk ik_;
   Admittance admittance_;
@@ -73,7 +72,6 @@ class ArmController {
   Eigen::VectorXd q_ref_, qdot_ref_;
   Eigen::Vector3d x_ref_ = Eigen::Vector3d::Zero(), x_meas_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d nominal_task_ = Eigen::Vector3d::Zero();
-  Eigen::Isometry3d tip_ = Eigen::Isometry3d::Identity();
 };
 
 }  // namespace lspbd::robot

@@ -41,7 +41,18 @@ class DiffIk {
   //! Allocates nothing, throws nothing.
   DiffIkEvents step(const Eigen::Vector3d& x_ref, const Eigen::Vector3d& v_ref, const Eigen::Matrix3d& R_ref, double dt,
                     const Eigen::Ref<const Eigen::VectorXd>& q_meas, Eigen::Ref<Eigen::VectorXd> q_ref,
-                    Eigen::Ref<Eigen::VectorXd> qdot) noexcept;
+                    Eigen::Ref<Eigen::VectorXd> qdot) noexcept {
+    (void)measure(q_meas);
+    return step_measured(x_ref, v_ref, R_ref, dt, q_meas, q_ref, qdot);
+  }
+
+  //! The two halves of step(), for a caller that needs the measured tip before it has the reference (the
+  //! controller feeds it to the reproduction): measure() computes the tip pose and the Jacobian at q_meas,
+  //! step_measured() uses them (q_meas must be the same joints). Allocate nothing, throw nothing.
+  const Eigen::Isometry3d& measure(const Eigen::Ref<const Eigen::VectorXd>& q_meas) noexcept;
+  DiffIkEvents step_measured(const Eigen::Vector3d& x_ref, const Eigen::Vector3d& v_ref, const Eigen::Matrix3d& R_ref,
+                             double dt, const Eigen::Ref<const Eigen::VectorXd>& q_meas,
+                             Eigen::Ref<Eigen::VectorXd> q_ref, Eigen::Ref<Eigen::VectorXd> qdot) noexcept;
 
   [[nodiscard]] const Arm& arm() const noexcept { return arm_; }
   [[nodiscard]] const DiffIkParams& params() const noexcept { return params_; }
