@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "bench_data.hpp"
+#include "call_times.hpp"
 #include "lspbd/lssvm.hpp"
 
 namespace {
@@ -29,8 +30,7 @@ void BM_Query(benchmark::State& state) {
   const auto data = lspbd::bench::smooth_curves(state.range(0));
   const Lssvm m = Lssvm::fit(data.X, data.Y, kParams);
   Eigen::VectorXd out(6);
-  std::vector<double> ns;
-  ns.reserve(1 << 20);
+  lspbd::bench::CallTimes times;
   Eigen::Index i = 0;
   for (auto _ : state) {
     const Eigen::VectorXd& x = data.X.row(i % data.X.rows()).transpose();
@@ -38,15 +38,10 @@ void BM_Query(benchmark::State& state) {
     m.predict(x, out);
     const auto t1 = std::chrono::steady_clock::now();
     benchmark::DoNotOptimize(out.data());
-    if (ns.size() < ns.capacity()) ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count());
+    times.add(t0, t1);
     ++i;
   }
-  std::sort(ns.begin(), ns.end());
-  auto pct = [&](double q) {
-    return ns.empty() ? 0.0 : ns[static_cast<size_t>(q * static_cast<double>(ns.size() - 1))];
-  };
-  state.counters["p50_us"] = pct(0.50) / 1e3;
-  state.counters["p99_us"] = pct(0.99) / 1e3;
+  times.report(state);
   state.counters["N"] = static_cast<double>(state.range(0));
 }
 BENCHMARK(BM_Query)->Arg(500)->Arg(2000)->Arg(8000)->Unit(benchmark::kMicrosecond);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "bench_data.hpp"
+#include "call_times.hpp"
 #include "lspbd/gmr.hpp"
 #include "lspbd/reproduction.hpp"
 #include "lspbd/stable_ds.hpp"
@@ -43,21 +44,15 @@ void BM_Step(benchmark::State& state) {
   MotionGenerator gen(*model, o);
   const Eigen::VectorXd start = demos.demos[0].x.row(0).transpose();
   gen.reset(start);
-  std::vector<double> ns;
-  ns.reserve(1 << 20);
+  lspbd::bench::CallTimes times;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
     const Status s = gen.step();
     const auto t1 = std::chrono::steady_clock::now();
     if (s != Status::Running) gen.reset(start);
-    if (ns.size() < ns.capacity()) ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count());
+    times.add(t0, t1);
   }
-  std::sort(ns.begin(), ns.end());
-  auto pct = [&](double q) {
-    return ns.empty() ? 0.0 : ns[static_cast<size_t>(q * static_cast<double>(ns.size() - 1))];
-  };
-  state.counters["p50_us"] = pct(0.50) / 1e3;
-  state.counters["p99_us"] = pct(0.99) / 1e3;
+  times.report(state);
   state.counters["N"] = static_cast<double>(model->regressor().size());
   state.SetLabel(to_string(type));
 }
@@ -86,22 +81,16 @@ void BM_QueryLearner(benchmark::State& state) {
     label = "gmr K=8";
   }
   Eigen::VectorXd x = demos.demos[1].x.row(100).transpose(), out(3);
-  std::vector<double> ns;
-  ns.reserve(1 << 20);
+  lspbd::bench::CallTimes times;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
     model->evaluate(x, out);
     const auto t1 = std::chrono::steady_clock::now();
     benchmark::DoNotOptimize(out.data());
     x(0) += 1e-9;  // a new query each time
-    if (ns.size() < ns.capacity()) ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count());
+    times.add(t0, t1);
   }
-  std::sort(ns.begin(), ns.end());
-  auto pct = [&](double q) {
-    return ns.empty() ? 0.0 : ns[static_cast<size_t>(q * static_cast<double>(ns.size() - 1))];
-  };
-  state.counters["p50_us"] = pct(0.50) / 1e3;
-  state.counters["p99_us"] = pct(0.99) / 1e3;
+  times.report(state);
   state.SetLabel(label);
 }
 BENCHMARK(BM_QueryLearner)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);

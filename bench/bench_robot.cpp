@@ -6,6 +6,7 @@
 #include <chrono>
 #include <vector>
 
+#include "call_times.hpp"
 #include "lspbd/robot/controller.hpp"
 #include "lspbd/sim/simulation.hpp"
 #include "lspbd/task.hpp"
@@ -35,22 +36,16 @@ void BM_ControlStep(benchmark::State& state) {
   c.reset(q0);
   Eigen::VectorXd q = q0;
   const Eigen::Vector3d F(12, 0, 0);  // above the threshold: the admittance works every step
-  std::vector<double> ns;
-  ns.reserve(1 << 20);
+  lspbd::bench::CallTimes times;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
     const robot::ControlStep st = c.step(q, F);
     const auto t1 = std::chrono::steady_clock::now();
     q = c.q_ref();  // an ideal position loop
     if (st.status != Status::Running) c.reset(q0), q = q0;
-    if (ns.size() < ns.capacity()) ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count());
+    times.add(t0, t1);
   }
-  std::sort(ns.begin(), ns.end());
-  auto pct = [&](double x) {
-    return ns.empty() ? 0.0 : ns[static_cast<size_t>(x * static_cast<double>(ns.size() - 1))];
-  };
-  state.counters["p50_us"] = pct(0.5) / 1e3;
-  state.counters["p99_us"] = pct(0.99) / 1e3;
+  times.report(state);
   state.SetLabel(p.force_loop ? "generator + force loop + IK" : "generator + IK");
 }
 BENCHMARK(BM_ControlStep)->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);

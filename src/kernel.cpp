@@ -1,5 +1,7 @@
 #include "lspbd/kernel.hpp"
 
+#include "detail/kernel_column.hpp"
+
 namespace lspbd {
 
 Eigen::MatrixXd kernel_matrix(const Eigen::Ref<const Eigen::MatrixXd>& X, const GaussianKernel& kernel) {
@@ -10,11 +12,7 @@ Eigen::MatrixXd kernel_matrix(const Eigen::Ref<const Eigen::MatrixXd>& A, const 
                               const GaussianKernel& kernel) {
   const double g = 1.0 / (kernel.sigma * kernel.sigma);
   Eigen::MatrixXd K(A.rows(), B.rows());
-  // Differences, not |a|^2 - 2ab + |b|^2: the expanded form loses digits for nearby points.
-  const Eigen::MatrixXd Bt = B.transpose();
-  for (Eigen::Index i = 0; i < A.rows(); ++i) {
-    K.row(i) = (-g * (Bt.colwise() - A.row(i).transpose()).colwise().squaredNorm().array()).exp().matrix();
-  }
+  for (Eigen::Index j = 0; j < B.rows(); ++j) detail::kernel_column(A, 0, B, j, g, K.col(j));
   return K;
 }
 

@@ -9,6 +9,7 @@
 #include <random>
 
 #include "detail/format.hpp"
+#include "detail/kernel_column.hpp"
 #include "detail/kmeanspp.hpp"
 #include "lspbd/error.hpp"
 
@@ -51,18 +52,14 @@ void check_data(const Eigen::Ref<const MatrixXd>& X, const Eigen::Ref<const Matr
 constexpr double kMinRcond = 1e-13;  // below it a double-precision solve keeps no digit worth having
 
 // Only the lower triangle: the Cholesky factorisation (and its norm for rcond) reads nothing else (the
-// upper one is zeroed, not computed: half the exp calls of kernel_matrix). Filled
-// a column at a time, so every loop runs down contiguous memory (X and H are column-major).
+// upper one is zeroed, not computed: half the exp calls of kernel_matrix).
 MatrixXd regularised_kernel(const Eigen::Ref<const MatrixXd>& X, const LssvmParams& p) {
-  const Index n = X.rows(), d = X.cols();
+  const Index n = X.rows();
   const double g = 1.0 / (p.sigma * p.sigma);
   MatrixXd H(n, n);
   for (Index j = 0; j < n; ++j) {
     H.col(j).head(j).setZero();  // never read; defined all the same
-    auto col = H.col(j).tail(n - j);
-    col.array() = (X.col(0).tail(n - j).array() - X(j, 0)).square();
-    for (Index r = 1; r < d; ++r) col.array() += (X.col(r).tail(n - j).array() - X(j, r)).square();
-    col.array() = (-g * col.array()).exp();
+    detail::kernel_column(X, j, X, j, g, H.col(j).tail(n - j));
     H(j, j) += 1.0 / p.C;
   }
   return H;

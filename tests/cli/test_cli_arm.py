@@ -4,35 +4,17 @@ inputs (exit code 3 with a message that names the problem).
 
     test_cli_arm.py LSPBD_CLI EXAMPLES_DIR
 """
-import csv
 import json
 import os
-import subprocess
 import sys
 import tempfile
 
 import numpy as np
+from clilib import check, finish, runner, table
 
 cli, examples = sys.argv[1], sys.argv[2]
 task = os.path.join(examples, "paper_task.yaml")
-fails = []
-
-
-def check(ok, what):
-    if not ok:
-        fails.append(what)
-        print("FAIL:", what)
-
-
-def run(*args):
-    return subprocess.run([cli, *args], capture_output=True, text=True)
-
-
-def table(path):
-    with open(path) as f:
-        rows = list(csv.reader(f))
-    data = np.array(rows[1:], dtype=float)
-    return {h: data[:, i] for i, h in enumerate(rows[0])}
+run = runner(cli)
 
 
 with tempfile.TemporaryDirectory() as tmp:
@@ -118,5 +100,4 @@ with tempfile.TemporaryDirectory() as tmp:
     check(r.returncode == 3, "arm ik with a missing trajectory: %s" % r.stderr)
     check(not os.path.exists(bad), "nothing written on error")
 
-print("%d failed" % len(fails))
-sys.exit(1 if fails else 0)
+finish()

@@ -7,11 +7,11 @@ grid rollouts.
 """
 import json
 import os
-import subprocess
 import sys
 import tempfile
 
 import numpy as np
+from clilib import check, finish, runner, table
 
 cli, default_dir = sys.argv[1], sys.argv[2]
 lasa = os.environ.get("LSPBD_LASA_DIR") or default_dir
@@ -19,24 +19,7 @@ if not os.path.exists(os.path.join(lasa, "Angle.mat")):
     print("SKIP: no LASA copy at %s (set LSPBD_LASA_DIR)" % lasa)
     sys.exit(77)
 
-fails = []
-
-
-def check(ok, what):
-    if not ok:
-        fails.append(what)
-        print("FAIL:", what)
-
-
-def run(*args):
-    return subprocess.run([cli, *args], capture_output=True, text=True)
-
-
-def table(path):
-    with open(path) as f:
-        header = f.readline().strip().split(",")
-    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
-    return {h: data[:, i] for i, h in enumerate(header)}
+run = runner(cli)
 
 
 def dtw(a, b):
@@ -126,5 +109,4 @@ with tempfile.TemporaryDirectory() as tmp:
         for name in ("Angle", "Sine"):
             check(os.path.getsize(os.path.join(out, "figures", name + ".png")) > 10000, "%s figure" % name)
 
-print("%d failed" % len(fails))
-sys.exit(1 if fails else 0)
+finish()
