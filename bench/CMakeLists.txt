@@ -1,6 +1,7 @@
 find_package(benchmark REQUIRED)
 add_executable(lspbd_bench_lssvm bench_lssvm.cpp)
 target_link_libraries(lspbd_bench_lssvm PRIVATE lspbd::lspbd benchmark::benchmark)
+target_include_directories(lspbd_bench_lssvm PRIVATE ${PROJECT_SOURCE_DIR}/src)  # detail/vexp.hpp: the floor
 target_compile_options(lspbd_bench_lssvm PRIVATE ${LSPBD_ARCH_FLAGS})
 add_executable(lspbd_bench_data write_bench_data.cpp)
 target_link_libraries(lspbd_bench_data PRIVATE lspbd::lspbd)

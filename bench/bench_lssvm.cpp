@@ -7,6 +7,7 @@
 
 #include "bench_data.hpp"
 #include "call_times.hpp"
+#include "detail/vexp.hpp"
 #include "lspbd/lssvm.hpp"
 
 namespace {
@@ -25,7 +26,70 @@ void BM_Fit(benchmark::State& state) {
 }
 BENCHMARK(BM_Fit)->Arg(500)->Arg(1000)->Arg(2000)->Arg(4000)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
-// Per-call wall time of predict(x, out), reported as percentiles (Google Benchmark gives means only).
+// The cost floor of one query (issue 8): N exponentials plus 2d + m multiply-adds per sample (d
+// subtractions and d FMAs for the distance, m FMAs for the dot products), at this machine's throughput
+// of the vectorised exp and of independent FMAs, measured in the same run (best of 50 repeats).
+struct Floor {
+  double exp_ns = 0;  // one exp, in a long independent stream
+  double fma_ns = 0;  // one double FMA lane at full throughput
+};
+
+Floor measure_floor() {
+  using Clock = std::chrono::steady_clock;
+  constexpr int kN = 2048;
+  alignas(64) static double in[kN], out[kN];
+  for (int i = 0; i < kN; ++i) in[i] = -20.0 * i / kN;
+  auto best_ns = [](auto&& fn, int repeats) {
+    double best = 1e300;
+    for (int k = 0; k < repeats; ++k) {
+      const auto t0 = Clock::now();
+      fn();
+      best = std::min(best, std::chrono::duration<double, std::nano>(Clock::now() - t0).count());
+    }
+    return best;
+  };
+  Floor f;
+  f.exp_ns = best_ns(
+                 [&] {
+                   for (int rep = 0; rep < 16; ++rep) {
+                     for (int i = 0; i < kN; i += 4)
+                       _mm256_store_pd(out + i, lspbd::detail::exp4(_mm256_load_pd(in + i)));
+                     benchmark::DoNotOptimize(out);
+                     benchmark::ClobberMemory();
+                   }
+                 },
+                 50) /
+             (16.0 * kN);
+  // Ten independent accumulators hide the FMA latency; the loop is long enough for the clock to ramp up.
+  constexpr int kIters = 100000, kAcc = 10;
+  f.fma_ns = best_ns(
+                 [&] {
+                   __m256d acc[kAcc];
+                   for (int a = 0; a < kAcc; ++a) acc[a] = _mm256_set1_pd(1.0 + a);
+                   const __m256d mul = _mm256_set1_pd(0.9999999), add = _mm256_set1_pd(1e-9);
+                   for (int it = 0; it < kIters; ++it)
+                     for (int a = 0; a < kAcc; ++a) acc[a] = _mm256_fmadd_pd(acc[a], mul, add);
+                   for (int a = 0; a < kAcc; ++a) benchmark::DoNotOptimize(acc[a]);
+                 },
+                 50) /
+             (4.0 * kIters * kAcc);
+  return f;
+}
+
+const Floor& machine_floor() {
+  static const Floor f = measure_floor();
+  return f;
+}
+
+void BM_ExpThroughput(benchmark::State& state) {
+  for (auto _ : state) benchmark::DoNotOptimize(machine_floor());
+  state.counters["exp_ns"] = machine_floor().exp_ns;
+  state.counters["fma_lane_ns"] = machine_floor().fma_ns;
+}
+BENCHMARK(BM_ExpThroughput)->Iterations(1);
+
+// Per-call wall time of predict(x, out), reported as percentiles (Google Benchmark gives means only),
+// and the ratio of the median to the cost floor above.
 void BM_Query(benchmark::State& state) {
   const auto data = lspbd::bench::smooth_curves(state.range(0));
   const Lssvm m = Lssvm::fit(data.X, data.Y, kParams);
@@ -42,7 +106,11 @@ void BM_Query(benchmark::State& state) {
     ++i;
   }
   times.report(state);
-  state.counters["N"] = static_cast<double>(state.range(0));
+  const double n = static_cast<double>(state.range(0)), d = 6, mo = 6;
+  const double floor_us = n * (machine_floor().exp_ns + (2 * d + mo) * machine_floor().fma_ns) / 1e3;
+  state.counters["floor_us"] = floor_us;
+  state.counters["p50/floor"] = state.counters["p50_us"] / floor_us;
+  state.counters["N"] = n;
 }
 BENCHMARK(BM_Query)->Arg(500)->Arg(2000)->Arg(8000)->Unit(benchmark::kMicrosecond);
 

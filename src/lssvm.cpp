@@ -10,6 +10,7 @@
 
 #include "detail/format.hpp"
 #include "detail/kernel_column.hpp"
+#include "detail/kernel_row.hpp"
 #include "detail/kmeanspp.hpp"
 #include "lspbd/error.hpp"
 
@@ -214,22 +215,11 @@ Lssvm Lssvm::from_parts(const LssvmParams& params, MatrixXd support, MatrixXd al
 
 void Lssvm::predict(const Eigen::Ref<const VectorXd>& x, Eigen::Ref<VectorXd> out) const noexcept {
   assert(x.size() == input_dim() && out.size() == output_dim());
-  // Eq. 4 in chunks of B samples: the squared distances and the kernel row live on the stack, and
-  // every loop runs along samples (columns of contiguous memory), so it vectorises whatever d and m are.
-  // No heap, no shared scratch: thread-safe and real-time safe.
-  constexpr Index kChunk = 256;
-  alignas(64) double buffer[kChunk];
-  const double g = 1.0 / (params_.sigma * params_.sigma);
-  const Index n = size(), d = input_dim(), m = output_dim();
+  // Eq. 4 fused in one pass over the samples (detail/kernel_row.hpp): no kernel row is stored, nothing is
+  // allocated, no shared scratch, so it is thread-safe and real-time safe. Both Refs are contiguous.
   out = bias_;
-  for (Index j = 0; j < n; j += kChunk) {
-    const Index b = std::min(kChunk, n - j);
-    Eigen::Map<VectorXd, Eigen::Aligned64> k(buffer, b);
-    k.array() = (support_.col(0).segment(j, b).array() - x(0)).square();
-    for (Index r = 1; r < d; ++r) k.array() += (support_.col(r).segment(j, b).array() - x(r)).square();
-    k.array() = (-g * k.array()).exp();
-    for (Index c = 0; c < m; ++c) out(c) += alpha_.col(c).segment(j, b).dot(k);
-  }
+  detail::kernel_row_dot(support_.data(), size(), input_dim(), x.data(), 1.0 / (params_.sigma * params_.sigma),
+                         alpha_.data(), output_dim(), out.data());
 }
 
 MatrixXd Lssvm::predict(const Eigen::Ref<const MatrixXd>& X) const {

@@ -24,8 +24,10 @@ add_executable(lspbd_tests
   test_gmr.cpp
   test_stable_ds.cpp
   test_lasa.cpp
+  test_vexp.cpp
 )
 target_link_libraries(lspbd_tests PRIVATE lspbd_test_support PkgConfig::MATIO_T)
+target_include_directories(lspbd_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)  # test_vexp: the private kernels
 target_compile_options(lspbd_tests PRIVATE ${LSPBD_ARCH_FLAGS} -Wno-restrict)
 target_compile_definitions(lspbd_tests PRIVATE
   LSPBD_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"

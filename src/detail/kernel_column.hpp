@@ -4,6 +4,9 @@
 // Column-wise, so every loop runs down contiguous memory (A and the result are column-major).
 // Differences, not |a|^2 - 2ab + |b|^2: the expanded form loses digits for nearby points.
 #include <Eigen/Core>
+#include <cassert>
+
+#include "detail/vexp.hpp"
 
 namespace lspbd::detail {
 
@@ -11,9 +14,11 @@ inline void kernel_column(const Eigen::Ref<const Eigen::MatrixXd>& A, Eigen::Ind
                           const Eigen::Ref<const Eigen::MatrixXd>& B, Eigen::Index j, double g,
                           Eigen::Ref<Eigen::VectorXd> out) {
   const Eigen::Index n = A.rows() - first;
+  assert(out.innerStride() == 1 && out.size() == n);
   out.array() = (A.col(0).tail(n).array() - B(j, 0)).square();
   for (Eigen::Index r = 1; r < A.cols(); ++r) out.array() += (A.col(r).tail(n).array() - B(j, r)).square();
-  out.array() = (-g * out.array()).exp();
+  out.array() *= -g;
+  exp_in_place(out.data(), n);  // out is a contiguous column (asserted)
 }
 
 }  // namespace lspbd::detail
