@@ -4,6 +4,8 @@ project(lspbd VERSION 0.1.0 DESCRIPTION "Programming by demonstration with LS-SV
 option(LSPBD_BUILD_APPS "Build the lspbd command-line tool" ON)
 option(LSPBD_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
 option(LSPBD_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
+# The exact fit's Cholesky factorisation on every core through OpenBLAS's LAPACK (OFF: Eigen, one core).
+option(LSPBD_USE_OPENBLAS "Factorise large LS-SVM systems with OpenBLAS's threaded LAPACK" ON)
 # Portable by default: x86-64-v3 (AVX2, FMA) runs on this project's machines and under their valgrind,
 # which lacks AVX-512 (so not -march=native). Override with -DLSPBD_ARCH_FLAGS=... (empty for none).
 set(LSPBD_ARCH_FLAGS "-march=x86-64-v3" CACHE STRING "Architecture flags for lspbd's own targets")
@@ -26,6 +28,10 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(yaml-cpp 0.7 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+if(LSPBD_USE_OPENBLAS)
+  set(BLA_VENDOR OpenBLAS)  # OpenBLAS carries LAPACK; Debian's libopenblas-dev (scripts/install-deps)
+  find_package(LAPACK REQUIRED)
+endif()
 
 add_library(lspbd
   src/demonstrations.cpp
@@ -48,6 +54,7 @@ add_library(lspbd
   src/reproduction.cpp
   src/velocity_field.cpp
   src/detail/json.cpp
+  src/detail/lapack.cpp
 )
 add_library(lspbd::lspbd ALIAS lspbd)
 target_compile_features(lspbd PUBLIC cxx_std_20)
@@ -55,6 +62,10 @@ target_include_directories(lspbd
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(lspbd PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE PkgConfig::MATIO yaml-cpp)
+if(LSPBD_USE_OPENBLAS)
+  target_link_libraries(lspbd PRIVATE LAPACK::LAPACK)
+  target_compile_definitions(lspbd PRIVATE LSPBD_HAVE_LAPACK=1)
+endif()
 # ABI between lspbd (built with AVX) and code built without it: Eigen would align fixed-size members
 # (Isometry3d, Matrix4d) to 32 bytes with AVX and 16 without, so a struct such as lspbd::Task would have two
 # sizes (a fuzzer found the overflow). Static alignment is capped at 16 everywhere; heap blocks are aligned

@@ -12,6 +12,8 @@
 #include "detail/kernel_column.hpp"
 #include "detail/kernel_row.hpp"
 #include "detail/kmeanspp.hpp"
+#include "detail/lapack.hpp"
+#include "detail/parallel.hpp"
 #include "lspbd/error.hpp"
 
 namespace lspbd {
@@ -53,33 +55,66 @@ void check_data(const Eigen::Ref<const MatrixXd>& X, const Eigen::Ref<const Matr
 constexpr double kMinRcond = 1e-13;  // below it a double-precision solve keeps no digit worth having
 
 // Only the lower triangle: the Cholesky factorisation (and its norm for rcond) reads nothing else (the
-// upper one is zeroed, not computed: half the exp calls of kernel_matrix).
-MatrixXd regularised_kernel(const Eigen::Ref<const MatrixXd>& X, const LssvmParams& p) {
+// upper one is zeroed, not computed: half the exp calls of kernel_matrix). Columns are filled on `threads`
+// threads (each column is one job, so the result does not depend on their number).
+MatrixXd regularised_kernel(const Eigen::Ref<const MatrixXd>& X, const LssvmParams& p, int threads) {
   const Index n = X.rows();
   const double g = 1.0 / (p.sigma * p.sigma);
   MatrixXd H(n, n);
-  for (Index j = 0; j < n; ++j) {
+  detail::parallel_for(static_cast<int>(n), threads, [&](int jj) {
+    const Index j = jj;
     H.col(j).head(j).setZero();  // never read; defined all the same
     detail::kernel_column(X, j, X, j, g, H.col(j).tail(n - j));
     H(j, j) += 1.0 / p.C;
-  }
+  });
   return H;
 }
 
+// Below this N one thread fills and factorises faster than two start (and the BLAS's threads wake).
+constexpr Index kParallelFitMin = 768;
+
+// H = K + I/C and its Cholesky factor L (H = L L^T) in H's lower triangle, in place: no second N x N matrix.
+// The factorisation: LAPACK dpotrf on every core (OpenBLAS) for a large fit made outside lspbd's own
+// parallel loops; Eigen's LLT on one core otherwise (small systems, and the fits a threaded grid search
+// makes, which must not oversubscribe the cores nor depend on their number).
 struct Factorised {
-  MatrixXd H;                            // overwritten by its Cholesky factor
-  Eigen::LLT<Eigen::Ref<MatrixXd>> llt;  // in place: no second N x N matrix
-  explicit Factorised(const Eigen::Ref<const MatrixXd>& X, const LssvmParams& p) : H(regularised_kernel(X, p)), llt(H) {
-    if (llt.info() != Eigen::Success)
+  MatrixXd H;
+  double rcond = 0;
+  bool lapack = false;
+
+  Factorised(const Eigen::Ref<const MatrixXd>& X, const LssvmParams& p) {
+    const Index n = X.rows();
+    lapack = detail::lapack_available() && n >= kParallelFitMin && !detail::in_parallel_for();
+    H = regularised_kernel(X, p, lapack ? detail::lapack_threads() : 1);
+    bool ok = false;
+    if (lapack) {
+      ok = detail::cholesky_lower_in_place(H, rcond);
+    } else {
+      Eigen::LLT<Eigen::Ref<MatrixXd>> llt(H);
+      ok = llt.info() == Eigen::Success;
+      if (ok) rcond = llt.rcond();
+    }
+    if (!ok)
       throw NumericalError(cat("LS-SVM: K + I/C is not positive definite for sigma=", p.sigma, ", C=", p.C,
                                " (N=", X.rows(), "); try a smaller C or a smaller sigma, or remove duplicate samples"));
     // Its smallest eigenvalue is at least 1/C, so this only trips for an extreme C: then the solution would
     // be round-off, not a model.
-    const double rcond = llt.rcond();
     if (!(rcond > kMinRcond))
       throw NumericalError(cat("LS-SVM: K + I/C is numerically singular for sigma=", p.sigma, ", C=", p.C,
                                " (N=", X.rows(), ", reciprocal condition ", rcond,
                                "); try a smaller C or a smaller sigma, or remove duplicate samples"));
+  }
+  [[nodiscard]] auto L() const { return H.triangularView<Eigen::Lower>(); }
+  // H^-1 B.
+  [[nodiscard]] MatrixXd solve(const Eigen::Ref<const MatrixXd>& B) const {
+    MatrixXd Z = B;
+    if (lapack) {
+      detail::cholesky_solve_in_place(H, Z);
+    } else {
+      L().solveInPlace(Z);
+      L().adjoint().solveInPlace(Z);
+    }
+    return Z;
   }
 };
 
@@ -96,14 +131,14 @@ Dual solve_dual(const Factorised& f, const Eigen::Ref<const MatrixXd>& Y, bool w
   const Index n = Y.rows(), m = Y.cols();
   if (!with_bias) {
     Dual d;
-    d.alpha = f.llt.solve(Y);
+    d.alpha = f.solve(Y);
     d.bias = VectorXd::Zero(m);
     return d;
   }
   MatrixXd rhs(n, m + 1);
   rhs.leftCols(m) = Y;
   rhs.col(m).setOnes();
-  MatrixXd Z = f.llt.solve(rhs);
+  MatrixXd Z = f.solve(rhs);
   Dual d;
   d.u = Z.col(m);
   d.s = d.u.sum();
@@ -124,7 +159,7 @@ Lssvm Lssvm::fit(const Eigen::Ref<const MatrixXd>& X, const Eigen::Ref<const Mat
         cat("LS-SVM: the solution overflowed for sigma=", params.sigma, ", C=", params.C, " (rescale the data)"));
   Lssvm model;
   model.params_ = params;
-  model.info_.rcond = f.llt.rcond();
+  model.info_.rcond = f.rcond;
   model.support_ = X;
   model.alpha_ = std::move(d.alpha);
   model.bias_ = std::move(d.bias);
@@ -256,7 +291,7 @@ MatrixXd inverse_kkt_block(const MatrixXd& Linv, const Dual& d, const std::vecto
 MatrixXd lower_inverse(const Factorised& f) {
   const Index n = f.H.rows();
   MatrixXd Linv = MatrixXd::Identity(n, n);
-  f.llt.matrixL().solveInPlace(Linv);
+  f.L().solveInPlace(Linv);
   return Linv;
 }
 

@@ -5,6 +5,7 @@
 #include <Eigen/LU>
 #include <random>
 
+#include "detail/parallel.hpp"
 #include "lspbd/error.hpp"
 #include "lspbd/lssvm.hpp"
 #include "support/alloc_counter.hpp"
@@ -364,4 +365,24 @@ TEST(LssvmNoBias, NystromWithEveryLandmarkIsTheExactModel) {
   EXPECT_EQ(full.bias()(0), 0.0);
   const MatrixXd Q = random_matrix(rng, 20, 2, 1.2);
   EXPECT_TRUE(near(full.predict(Q), exact.predict(Q), 1e-7, 1e-7));
+}
+
+// A fit large enough for the threaded LAPACK factorisation, against the bordered KKT system by LU, and the
+// same fit made inside lspbd's parallel loop (where it takes Eigen's one-core LLT instead).
+TEST(Lssvm, LargeFitMatchesKktByEitherFactorisation) {
+  std::mt19937 rng(17);
+  const MatrixXd X = random_matrix(rng, 900, 3, 1.0);
+  const MatrixXd Y = random_matrix(rng, 900, 2, 1.0);
+  const LssvmParams p{0.8, 50.0};
+  const Lssvm top = Lssvm::fit(X, Y, p);
+  Lssvm inner;
+  lspbd::detail::parallel_for(1, 1, [&](int) { inner = Lssvm::fit(X, Y, p); });
+  const KktSolution kkt = solve_kkt(X, Y, p.sigma, p.C);
+  const double scale = kkt.alpha.cwiseAbs().maxCoeff();
+  EXPECT_LT((top.alpha() - kkt.alpha).cwiseAbs().maxCoeff(), 1e-9 * scale);
+  EXPECT_LT((inner.alpha() - kkt.alpha).cwiseAbs().maxCoeff(), 1e-9 * scale);
+  EXPECT_LT((top.bias() - kkt.bias).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((inner.bias() - kkt.bias).cwiseAbs().maxCoeff(), 1e-9);
+  // Both estimate the same condition number (LAPACK's dpocon and Eigen's LLT::rcond: the same estimator).
+  EXPECT_NEAR(top.fit_info().rcond / inner.fit_info().rcond, 1.0, 0.05);
 }

@@ -11,6 +11,11 @@
 
 namespace lspbd::detail {
 
+// True on a thread while it runs parallel_for's jobs (with any thread count, so what a job does never
+// depends on the count): code that could start threads of its own (the BLAS) stays on one core there.
+inline thread_local bool t_in_parallel_for = false;
+[[nodiscard]] inline bool in_parallel_for() noexcept { return t_in_parallel_for; }
+
 template <class Job>
 void parallel_for(int count, int threads, Job&& job) {
   std::atomic<int> next{0};
@@ -18,6 +23,8 @@ void parallel_for(int count, int threads, Job&& job) {
   std::exception_ptr error;
   std::mutex error_mutex;
   auto worker = [&] {
+    const bool outer = t_in_parallel_for;
+    t_in_parallel_for = true;
     for (int i = next++; i < count && !failed; i = next++) {
       try {
         job(i);
@@ -27,6 +34,7 @@ void parallel_for(int count, int threads, Job&& job) {
         failed = true;
       }
     }
+    t_in_parallel_for = outer;
   };
   const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int n = std::max(1, std::min(count, threads > 0 ? threads : hw));

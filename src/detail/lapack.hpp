@@ -1,0 +1,19 @@
+#pragma once
+// The exact fit's Cholesky factorisation through LAPACK (OpenBLAS: blocked, and threaded over every core),
+// when lspbd was built with it (LSPBD_USE_OPENBLAS, the default). Eigen's LLT runs on one core only: its
+// blocked algorithm updates the trailing matrix with kernels Eigen does not parallelise.
+#include <Eigen/Core>
+
+namespace lspbd::detail {
+
+//! Built with LAPACK.
+[[nodiscard]] bool lapack_available() noexcept;
+//! The threads the BLAS will use for one call (OpenBLAS honours OPENBLAS_NUM_THREADS); 1 without LAPACK.
+[[nodiscard]] int lapack_threads() noexcept;
+//! H = L L^T from H's lower triangle, L written over it (dpotrf), and the reciprocal condition number of H
+//! in the 1-norm (dpocon, as Eigen's LLT::rcond). False when H is not positive definite.
+[[nodiscard]] bool cholesky_lower_in_place(Eigen::MatrixXd& H, double& rcond);
+//! B = H^-1 B with H's factor L in the lower triangle of `factor` (dpotrs).
+void cholesky_solve_in_place(const Eigen::MatrixXd& factor, Eigen::MatrixXd& B);
+
+}  // namespace lspbd::detail
