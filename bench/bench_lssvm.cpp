@@ -9,6 +9,7 @@
 #include "call_times.hpp"
 #include "detail/vexp.hpp"
 #include "lspbd/lssvm.hpp"
+#include "lspbd/model_selection.hpp"
 
 namespace {
 using lspbd::Lssvm;
@@ -137,6 +138,37 @@ void BM_BatchPredict(benchmark::State& state) {
   state.counters["N"] = static_cast<double>(state.range(0));
 }
 BENCHMARK(BM_BatchPredict)->Arg(2000)->Unit(benchmark::kMillisecond);
+
+// Grid throughput of leave-one-block-out model selection: 5 sigmas x 9 Cs on the first 3 input and output
+// columns (a first-order DS on positions), N pairs in four demonstrations (range(1) = 0) or one block per
+// sample (leave-one-out, range(1) = 1), per point (range(2) = 0) or one eigendecomposition per sigma (1).
+void BM_GridCv(benchmark::State& state) {
+  const auto data = lspbd::bench::smooth_curves(state.range(0));
+  const Eigen::MatrixXd X = data.X.leftCols(3), Y = data.Y.leftCols(3);
+  std::vector<int> block(static_cast<size_t>(X.rows()));
+  const Eigen::Index per = (X.rows() + 3) / 4;  // smooth_curves' four curves
+  for (Eigen::Index i = 0; i < X.rows(); ++i)
+    block[static_cast<size_t>(i)] = state.range(1) ? static_cast<int>(i) : static_cast<int>(i / per);
+  lspbd::GridSearchOptions o;
+  o.sigmas = lspbd::geometric_grid(100.0, 1000.0, 5);
+  o.Cs = lspbd::geometric_grid(1.0, 1e4, 9);
+  o.max_extensions = 0;
+  o.method = state.range(2) ? lspbd::GridCv::SharedEigen : lspbd::GridCv::PerPoint;
+  size_t points = 0;
+  for (auto _ : state) {
+    const lspbd::GridSearchResult r = lspbd::select_by_block_cv(X, Y, block, o);
+    points += r.points.size();
+    benchmark::DoNotOptimize(r.best_score);
+  }
+  state.counters["points_per_s"] = benchmark::Counter(static_cast<double>(points), benchmark::Counter::kIsRate);
+  state.counters["N"] = static_cast<double>(state.range(0));
+}
+BENCHMARK(BM_GridCv)
+    ->ArgNames({"N", "loo", "shared_eigen"})
+    ->ArgsProduct({{1500}, {0, 1}, {0, 1}})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->UseRealTime();
 
 }  // namespace
 

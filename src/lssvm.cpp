@@ -57,15 +57,15 @@ constexpr double kMinRcond = 1e-13;  // below it a double-precision solve keeps 
 // Only the lower triangle: the Cholesky factorisation (and its norm for rcond) reads nothing else (the
 // upper one is zeroed, not computed: half the exp calls of kernel_matrix). Columns are filled on `threads`
 // threads (each column is one job, so the result does not depend on their number).
-MatrixXd regularised_kernel(const Eigen::Ref<const MatrixXd>& X, const LssvmParams& p, int threads) {
+MatrixXd regularised_kernel(const Eigen::Ref<const MatrixXd>& X, double sigma, double ridge, int threads) {
   const Index n = X.rows();
-  const double g = 1.0 / (p.sigma * p.sigma);
+  const double g = 1.0 / (sigma * sigma);
   MatrixXd H(n, n);
   detail::parallel_for(static_cast<int>(n), threads, [&](int jj) {
     const Index j = jj;
     H.col(j).head(j).setZero();  // never read; defined all the same
     detail::kernel_column(X, j, X, j, g, H.col(j).tail(n - j));
-    H(j, j) += 1.0 / p.C;
+    H(j, j) += ridge;
   });
   return H;
 }
@@ -85,7 +85,7 @@ struct Factorised {
   Factorised(const Eigen::Ref<const MatrixXd>& X, const LssvmParams& p) {
     const Index n = X.rows();
     lapack = detail::lapack_available() && n >= kParallelFitMin && !detail::in_parallel_for();
-    H = regularised_kernel(X, p, lapack ? detail::lapack_threads() : 1);
+    H = regularised_kernel(X, p.sigma, 1.0 / p.C, lapack ? detail::lapack_threads() : 1);
     bool ok = false;
     if (lapack) {
       ok = detail::cholesky_lower_in_place(H, rcond);
@@ -127,24 +127,31 @@ struct Dual {
   double s = 0;    // 1^T H^-1 1
 };
 
-Dual solve_dual(const Factorised& f, const Eigen::Ref<const MatrixXd>& Y, bool with_bias) {
-  const Index n = Y.rows(), m = Y.cols();
+// Eq. 5 from Z = H^-1 [Y 1] (Z = H^-1 Y without bias).
+Dual dual_from(MatrixXd Z, Index m, bool with_bias) {
+  Dual d;
   if (!with_bias) {
-    Dual d;
-    d.alpha = f.solve(Y);
+    d.alpha = std::move(Z);
     d.bias = VectorXd::Zero(m);
     return d;
   }
-  MatrixXd rhs(n, m + 1);
-  rhs.leftCols(m) = Y;
-  rhs.col(m).setOnes();
-  MatrixXd Z = f.solve(rhs);
-  Dual d;
   d.u = Z.col(m);
   d.s = d.u.sum();
   d.bias = Z.leftCols(m).colwise().sum().transpose() / d.s;  // eq. 5, b
   d.alpha = Z.leftCols(m) - d.u * d.bias.transpose();        // eq. 5, alpha
   return d;
+}
+
+// [Y 1] (Y alone without bias): the right-hand sides of eq. 5.
+MatrixXd dual_rhs(const Eigen::Ref<const MatrixXd>& Y, bool with_bias) {
+  MatrixXd rhs(Y.rows(), Y.cols() + (with_bias ? 1 : 0));
+  rhs.leftCols(Y.cols()) = Y;
+  if (with_bias) rhs.col(Y.cols()).setOnes();
+  return rhs;
+}
+
+Dual solve_dual(const Factorised& f, const Eigen::Ref<const MatrixXd>& Y, bool with_bias) {
+  return dual_from(f.solve(dual_rhs(Y, with_bias)), Y.cols(), with_bias);
 }
 
 }  // namespace
@@ -272,20 +279,40 @@ MatrixXd Lssvm::predict(const Eigen::Ref<const MatrixXd>& X) const {
 
 namespace {
 
-// Lower-right block of A^-1 for A = [[0, 1^T], [1, H]] (Schur complement of H):
-// H^-1 - u u^T / s with u = H^-1 1 and s = 1^T u. Its rows/cols `idx` are returned.
-// H^-1 restricted to idx is Linv(:, idx)^T Linv(:, idx) with H = L L^T.
-MatrixXd inverse_kkt_block(const MatrixXd& Linv, const Dual& d, const std::vector<Index>& idx) {
-  const Index b = static_cast<Index>(idx.size());
-  MatrixXd cols(Linv.rows(), b);
-  VectorXd ub(b);
-  for (Index k = 0; k < b; ++k) {
-    cols.col(k) = Linv.col(idx[k]);
-    if (d.u.size() > 0) ub(k) = d.u(idx[k]);
+using Members = std::map<int, std::vector<Index>>;
+
+Members block_members(const Eigen::Ref<const MatrixXd>& X, const std::vector<int>& block) {
+  if (static_cast<Index>(block.size()) != X.rows())
+    throw InvalidArgument(cat("LS-SVM: ", block.size(), " block labels for ", X.rows(), " samples"));
+  Members members;
+  for (Index i = 0; i < X.rows(); ++i) members[block[static_cast<size_t>(i)]].push_back(i);
+  if (members.size() < 2)
+    throw InvalidArgument("LS-SVM: leave-one-block-out needs at least 2 blocks (e.g. 2 demonstrations)");
+  return members;
+}
+
+// The residuals of every block B, ((A^-1)_BB)^-1 alpha_B, with A = [[0, 1^T], [1, H]] and its lower-right
+// block H^-1 - u u^T / s (Schur complement of H; u = H^-1 1, s = 1^T u; H^-1 alone without bias).
+// h_inverse_block(idx) gives (H^-1) restricted to the rows and columns idx (its lower triangle suffices).
+template <class HInverseBlock>
+MatrixXd residuals_from_blocks(const Members& members, const Dual& d, Index n, HInverseBlock&& h_inverse_block,
+                               const LssvmParams& params) {
+  MatrixXd R(n, d.alpha.cols());
+  for (const auto& [label, idx] : members) {
+    MatrixXd M = h_inverse_block(idx);
+    if (d.u.size() > 0) {
+      const VectorXd ub = d.u(idx);
+      M.noalias() -= ub * ub.transpose() / d.s;
+    }
+    const MatrixXd aB = d.alpha(idx, Eigen::all);
+    Eigen::LDLT<MatrixXd> ldlt(M);
+    if (ldlt.info() != Eigen::Success)
+      throw NumericalError(
+          cat("LS-SVM: leave-one-block-out failed for block ", label, " at sigma=", params.sigma, ", C=", params.C));
+    const MatrixXd rB = ldlt.solve(aB);
+    R(idx, Eigen::all) = rB;
   }
-  MatrixXd M = cols.transpose() * cols;
-  if (d.u.size() > 0) M.noalias() -= ub * ub.transpose() / d.s;
-  return M;
+  return R;
 }
 
 MatrixXd lower_inverse(const Factorised& f) {
@@ -314,12 +341,7 @@ MatrixXd block_residuals(const Eigen::Ref<const MatrixXd>& X, const Eigen::Ref<c
                          const std::vector<int>& block, const LssvmParams& params, BlockCvMethod method) {
   check_params(params);
   check_data(X, Y);
-  if (static_cast<Index>(block.size()) != X.rows())
-    throw InvalidArgument(cat("LS-SVM: ", block.size(), " block labels for ", X.rows(), " samples"));
-  std::map<int, std::vector<Index>> members;
-  for (Index i = 0; i < X.rows(); ++i) members[block[static_cast<size_t>(i)]].push_back(i);
-  if (members.size() < 2)
-    throw InvalidArgument("LS-SVM: leave-one-block-out needs at least 2 blocks (e.g. 2 demonstrations)");
+  const Members members = block_members(X, block);
   // Flops: the closed form costs a factorisation, the inverse factor and one product per block,
   // about N^3/3 + N^3/3 + sum_B N b^2; refitting costs sum_B (N - b)^3 / 3. Few large blocks (one per
   // demonstration) favour refits; many small ones the closed form.
@@ -347,19 +369,69 @@ MatrixXd block_residuals(const Eigen::Ref<const MatrixXd>& X, const Eigen::Ref<c
   const Factorised f(X, params);
   const Dual d = solve_dual(f, Y, params.bias);
   const MatrixXd Linv = lower_inverse(f);
-  MatrixXd R(Y.rows(), Y.cols());
-  for (const auto& [label, idx] : members) {
-    const MatrixXd M = inverse_kkt_block(Linv, d, idx);
-    MatrixXd aB(static_cast<Index>(idx.size()), Y.cols());
-    for (size_t k = 0; k < idx.size(); ++k) aB.row(static_cast<Index>(k)) = d.alpha.row(idx[k]);
-    Eigen::LDLT<MatrixXd> ldlt(M);
-    if (ldlt.info() != Eigen::Success)
-      throw NumericalError(
-          cat("LS-SVM: leave-one-block-out failed for block ", label, " at sigma=", params.sigma, ", C=", params.C));
-    const MatrixXd rB = ldlt.solve(aB);
-    for (size_t k = 0; k < idx.size(); ++k) R.row(idx[k]) = rB.row(static_cast<Index>(k));
+  // (H^-1)_BB = Linv(:, B)^T Linv(:, B) with H = L L^T.
+  return residuals_from_blocks(
+      members, d, X.rows(),
+      [&](const std::vector<Index>& idx) {
+        const MatrixXd cols = Linv(Eigen::all, idx);
+        return MatrixXd(cols.transpose() * cols);
+      },
+      params);
+}
+
+BlockResidualsForEachC block_residuals_for_each_C(const Eigen::Ref<const MatrixXd>& X,
+                                                  const Eigen::Ref<const MatrixXd>& Y, const std::vector<int>& block,
+                                                  double sigma, const std::vector<double>& Cs, bool bias, int threads) {
+  for (double C : Cs) check_params({sigma, C, bias});
+  check_data(X, Y);
+  const Members members = block_members(X, block);
+  const Index n = X.rows(), m = Y.cols();
+  // K = Q diag(lambda) Q^T once; then H(C)^-1 = Q diag(1 / (lambda + 1/C)) Q^T for every C.
+  MatrixXd Q = regularised_kernel(X, sigma, 0.0, detail::in_parallel_for() ? 1 : detail::lapack_threads());
+  VectorXd lambda;
+  if (detail::lapack_available() && !detail::in_parallel_for()) {
+    if (!detail::symmetric_eigen_in_place(Q, lambda))
+      throw NumericalError(cat("LS-SVM: the eigendecomposition of K did not converge for sigma=", sigma));
+  } else {
+    Eigen::SelfAdjointEigenSolver<MatrixXd> eig(Q);  // reads the lower triangle
+    if (eig.info() != Eigen::Success)
+      throw NumericalError(cat("LS-SVM: the eigendecomposition of K did not converge for sigma=", sigma));
+    lambda = eig.eigenvalues();
+    Q = eig.eigenvectors();
   }
-  return R;
+  const MatrixXd QtR = Q.transpose() * dual_rhs(Y, bias);
+  BlockResidualsForEachC out;
+  out.residuals.resize(Cs.size());
+  out.errors.resize(Cs.size());
+  detail::parallel_for(static_cast<int>(Cs.size()), threads, [&](int k) {
+    const LssvmParams params{sigma, Cs[static_cast<size_t>(k)], bias};
+    const VectorXd shifted = lambda.array() + 1.0 / params.C;  // the spectrum of H = K + I/C
+    // K is positive semi-definite, so H's spectrum is >= 1/C up to round-off of K's.
+    const double rcond = shifted.minCoeff() / shifted.maxCoeff();
+    if (!(rcond > kMinRcond)) {
+      out.errors[static_cast<size_t>(k)] =
+          cat("LS-SVM: K + I/C is numerically singular for sigma=", sigma, ", C=", params.C, " (N=", n,
+              ", reciprocal condition ", rcond, "); try a smaller C or a smaller sigma, or remove duplicate samples");
+      return;
+    }
+    const VectorXd inv = shifted.cwiseInverse();
+    const Dual d = dual_from(Q * (inv.asDiagonal() * QtR), m, bias);
+    const VectorXd root = inv.cwiseSqrt();
+    try {
+      out.residuals[static_cast<size_t>(k)] = residuals_from_blocks(
+          members, d, n,
+          [&](const std::vector<Index>& idx) {  // (H^-1)_BB = W W^T with W = Q(B, :) diag(inv)^1/2
+            const MatrixXd W = Q(idx, Eigen::all) * root.asDiagonal();
+            MatrixXd M = MatrixXd::Zero(W.rows(), W.rows());
+            M.selfadjointView<Eigen::Lower>().rankUpdate(W);
+            return MatrixXd(M.selfadjointView<Eigen::Lower>());
+          },
+          params);
+    } catch (const NumericalError& e) {
+      out.errors[static_cast<size_t>(k)] = e.what();
+    }
+  });
+  return out;
 }
 
 double rms(const Eigen::Ref<const MatrixXd>& residuals) noexcept {

@@ -1,11 +1,13 @@
 #include "lspbd/model_selection.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
 #include <utility>
 
 #include "detail/format.hpp"
+#include "detail/lapack.hpp"
 #include "detail/parallel.hpp"
 #include "lspbd/error.hpp"
 
@@ -36,6 +38,26 @@ double beyond(const std::vector<double>& v, bool upper) {
   return upper ? v.back() * (v.back() / v[v.size() - 2]) : v.front() / (v[1] / v[0]);
 }
 
+// Cost estimates in units of one Cholesky factorisation of the N x N system (N^3 / 3 flops), with factors
+// measured by bench BM_GridCv (N = 1500, 2 cores, bench/README.md): the closed form runs at about 1.8x its
+// flop count, the eigendecomposition (LAPACK dsyevd) costs about 14 factorisations (Eigen's one-core solver
+// about three times that) and the work per C about 2x its flop count.
+double per_point_cost(const std::vector<double>& sizes, double n) {
+  double closed = 2 * n * n * n / 3, refit = 0;  // the flops of block_residuals' two ways
+  for (double b : sizes) {
+    closed += n * b * b;
+    refit += (n - b) * (n - b) * (n - b) / 3;
+  }
+  return std::min(1.8 * closed, refit) / (n * n * n / 3);
+}
+
+double shared_eigen_cost(const std::vector<double>& sizes, double n, double outputs, int count) {
+  const double eig = detail::lapack_available() ? 14.0 : 40.0;
+  double per_c = 2 * n * n * (outputs + 1);
+  for (double b : sizes) per_c += n * b * b / 2;
+  return eig + count * 2 * per_c / (n * n * n / 3);
+}
+
 }  // namespace
 
 GridSearchResult select_by_block_cv(const Eigen::Ref<const Eigen::MatrixXd>& X,
@@ -45,11 +67,43 @@ GridSearchResult select_by_block_cv(const Eigen::Ref<const Eigen::MatrixXd>& X,
     throw InvalidArgument("grid search: sigmas and Cs must be non-empty, positive and increasing");
   std::vector<double> sigmas = options.sigmas, Cs = options.Cs;
   std::map<std::pair<double, double>, GridPoint> done;
+  std::vector<double> sizes;  // samples per block
+  {
+    std::map<int, double> count;
+    for (int b : block) count[b] += 1;
+    for (const auto& [label, c] : count) sizes.push_back(c);
+  }
+  const double n = static_cast<double>(X.rows());
   auto evaluate_missing = [&] {
     std::vector<GridPoint> todo;
-    for (double s : sigmas)
+    for (double s : sigmas) {
+      std::vector<double> missing;
       for (double c : Cs)
-        if (!done.count({s, c})) todo.push_back({LssvmParams{s, c, options.bias}, 0.0, {}});
+        if (!done.count({s, c})) missing.push_back(c);
+      if (missing.empty()) continue;
+      const int k = static_cast<int>(missing.size());
+      const bool shared = options.method == GridCv::SharedEigen ||
+                          (options.method == GridCv::Auto && shared_eigen_cost(sizes, n, static_cast<double>(Y.cols()),
+                                                                               k) < k * per_point_cost(sizes, n));
+      if (!shared) {
+        for (double c : missing) todo.push_back({LssvmParams{s, c, options.bias}, 0.0, {}});
+        continue;
+      }
+      // One sigma at a time: the eigendecomposition uses the BLAS's threads, the C values lspbd's.
+      std::vector<GridPoint> points;
+      for (double c : missing) points.push_back({LssvmParams{s, c, options.bias}, 0.0, {}});
+      try {
+        const BlockResidualsForEachC r =
+            block_residuals_for_each_C(X, Y, block, s, missing, options.bias, options.threads);
+        for (size_t i = 0; i < points.size(); ++i) {
+          points[i].error = r.errors[i];
+          points[i].score = r.errors[i].empty() ? rms(r.residuals[i]) : std::numeric_limits<double>::infinity();
+        }
+      } catch (const NumericalError& e) {
+        for (auto& p : points) p.score = std::numeric_limits<double>::infinity(), p.error = e.what();
+      }
+      for (auto& p : points) done[{p.params.sigma, p.params.C}] = std::move(p);
+    }
     detail::parallel_for(static_cast<int>(todo.size()), options.threads, [&](int i) {
       GridPoint& p = todo[static_cast<size_t>(i)];
       try {

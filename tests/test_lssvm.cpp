@@ -386,3 +386,52 @@ TEST(Lssvm, LargeFitMatchesKktByEitherFactorisation) {
   // Both estimate the same condition number (LAPACK's dpocon and Eigen's LLT::rcond: the same estimator).
   EXPECT_NEAR(top.fit_info().rcond / inner.fit_info().rcond, 1.0, 0.05);
 }
+
+// One eigendecomposition per sigma for every C: against refits (one block per demonstration) and the
+// leave-one-out closed form (one block per sample), with and without bias, by LAPACK at the top level and
+// by Eigen's solver inside lspbd's parallel loop.
+TEST(CrossValidation, OneEigendecompositionServesEveryC) {
+  std::mt19937 rng(23);
+  const MatrixXd X = random_matrix(rng, 120, 2, 1.0);
+  const MatrixXd Y = random_matrix(rng, 120, 3, 1.0);
+  std::vector<int> demo(120), sample(120);
+  for (int i = 0; i < 120; ++i) demo[i] = i / 30, sample[i] = i;
+  const std::vector<double> Cs = {0.01, 1.0, 100.0, 1e4};
+  for (bool bias : {true, false})
+    for (bool inner : {false, true}) {
+      BlockResidualsForEachC by_demo, by_sample;
+      auto run = [&] {
+        by_demo = block_residuals_for_each_C(X, Y, demo, 0.7, Cs, bias, 2);
+        by_sample = block_residuals_for_each_C(X, Y, sample, 0.7, Cs, bias, 1);
+      };
+      if (inner) {
+        lspbd::detail::parallel_for(1, 1, [&](int) { run(); });
+      } else {
+        run();
+      }
+      for (size_t k = 0; k < Cs.size(); ++k) {
+        const LssvmParams p{0.7, Cs[k], bias};
+        ASSERT_TRUE(by_demo.errors[k].empty()) << by_demo.errors[k];
+        const MatrixXd refit = block_residuals(X, Y, demo, p, BlockCvMethod::Refit);
+        EXPECT_LT((by_demo.residuals[k] - refit).cwiseAbs().maxCoeff(), 1e-8 * refit.cwiseAbs().maxCoeff())
+            << "C=" << Cs[k] << " bias=" << bias << " inner=" << inner;
+        const MatrixXd loo = loo_residuals(X, Y, p);
+        EXPECT_LT((by_sample.residuals[k] - loo).cwiseAbs().maxCoeff(), 1e-8 * loo.cwiseAbs().maxCoeff())
+            << "C=" << Cs[k] << " bias=" << bias << " inner=" << inner;
+      }
+    }
+}
+
+TEST(CrossValidation, OneEigendecompositionReportsASingularC) {
+  std::mt19937 rng(29);
+  MatrixXd X = random_matrix(rng, 40, 2, 1.0);
+  X.row(1) = X.row(0);  // a duplicate: K is singular, so K + I/C is too for a huge C
+  const MatrixXd Y = random_matrix(rng, 40, 1, 1.0);
+  std::vector<int> demo(40);
+  for (int i = 0; i < 40; ++i) demo[i] = i / 10;
+  const BlockResidualsForEachC r = block_residuals_for_each_C(X, Y, demo, 1.0, {1.0, 1e15}, true, 1);
+  EXPECT_TRUE(r.errors[0].empty());
+  EXPECT_EQ(r.residuals[0].rows(), 40);
+  EXPECT_NE(r.errors[1].find("numerically singular for sigma=1, C=1e+15"), std::string::npos) << r.errors[1];
+  EXPECT_EQ(r.residuals[1].size(), 0);
+}

@@ -92,3 +92,24 @@ TEST(GridSearch, RejectsBadGrids) {
   o.sigmas = {};
   EXPECT_THROW((void)select_by_block_cv(d.X, d.Y, d.block, o), InvalidArgument);
 }
+
+TEST(GridSearch, OneEigendecompositionPerSigmaGivesThePerPointScores) {
+  const Data d = sine_demos(5);
+  GridSearchOptions o;
+  o.sigmas = geometric_grid(0.1, 10.0, 5);
+  o.Cs = geometric_grid(0.01, 1e4, 9);
+  o.max_extensions = 0;
+  o.method = GridCv::PerPoint;
+  const GridSearchResult per_point = select_by_block_cv(d.X, d.Y, d.block, o);
+  o.method = GridCv::SharedEigen;
+  const GridSearchResult shared = select_by_block_cv(d.X, d.Y, d.block, o);
+  ASSERT_EQ(per_point.points.size(), shared.points.size());
+  for (size_t i = 0; i < shared.points.size(); ++i) {
+    EXPECT_EQ(per_point.points[i].params.sigma, shared.points[i].params.sigma);
+    EXPECT_EQ(per_point.points[i].params.C, shared.points[i].params.C);
+    EXPECT_NEAR(shared.points[i].score / per_point.points[i].score, 1.0, 1e-8)
+        << "sigma=" << shared.points[i].params.sigma << " C=" << shared.points[i].params.C;
+  }
+  EXPECT_EQ(shared.best.sigma, per_point.best.sigma);
+  EXPECT_EQ(shared.best.C, per_point.best.C);
+}

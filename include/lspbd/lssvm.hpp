@@ -3,6 +3,7 @@
 // eq. 6 and the dual solution with bias of eq. 5. Multi-output: one Cholesky factorisation of K + I/C
 // serves every output column (identical to fitting each output on its own).
 #include <Eigen/Core>
+#include <string>
 #include <vector>
 
 #include "lspbd/kernel.hpp"
@@ -96,6 +97,22 @@ enum class BlockCvMethod { Auto, ClosedForm, Refit };
 [[nodiscard]] Eigen::MatrixXd block_residuals(const Eigen::Ref<const Eigen::MatrixXd>& X,
                                               const Eigen::Ref<const Eigen::MatrixXd>& Y, const std::vector<int>& block,
                                               const LssvmParams& params, BlockCvMethod method = BlockCvMethod::Auto);
+
+//! Leave-one-block-out residuals at one sigma for several C from one eigendecomposition K = Q diag(lambda) Q^T:
+//! (K + I/C)^-1 = Q diag(1 / (lambda + 1/C)) Q^T serves every C. The eigendecomposition costs about 14
+//! Cholesky factorisations of K (measured: bench/README.md), then each C costs about sum_B N b^2 / 2 flops
+//! plus N^2 (m + 1): it pays over many C values, and at once for leave-one-out (one block per sample).
+//! residuals[k] is for Cs[k] (as block_residuals returns it) or empty with the reason in errors[k] when
+//! that C is numerically singular. The C values run on `threads` threads (0 = every core).
+struct BlockResidualsForEachC {
+  std::vector<Eigen::MatrixXd> residuals;
+  std::vector<std::string> errors;
+};
+[[nodiscard]] BlockResidualsForEachC block_residuals_for_each_C(const Eigen::Ref<const Eigen::MatrixXd>& X,
+                                                                const Eigen::Ref<const Eigen::MatrixXd>& Y,
+                                                                const std::vector<int>& block, double sigma,
+                                                                const std::vector<double>& Cs, bool bias = true,
+                                                                int threads = 0);
 
 //! Root mean square of every entry of a residual matrix.
 [[nodiscard]] double rms(const Eigen::Ref<const Eigen::MatrixXd>& residuals) noexcept;

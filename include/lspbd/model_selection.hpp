@@ -13,6 +13,13 @@ namespace lspbd {
 //! `count` values from lo to hi, evenly spaced in log scale (count >= 1; lo, hi > 0).
 [[nodiscard]] std::vector<double> geometric_grid(double lo, double hi, int count);
 
+//! How a grid's leave-one-block-out errors are computed. PerPoint: block_residuals at every point (refits
+//! or the closed form, whichever costs fewer flops). SharedEigen: one eigendecomposition per sigma serves
+//! every C (block_residuals_for_each_C). Auto: SharedEigen for a sigma when its estimated cost, about 14
+//! Cholesky factorisations plus a little per C, is below PerPoint's for the C values it has to evaluate:
+//! leave-one-out (many small blocks) takes it, a few demonstrations with under ~15 C values do not.
+enum class GridCv { Auto, PerPoint, SharedEigen };
+
 //! The grid and the rule.
 struct GridSearchOptions {
   std::vector<double> sigmas;  //!< candidate kernel widths, increasing
@@ -22,6 +29,7 @@ struct GridSearchOptions {
   //! at most this many times per side.
   int max_extensions = 3;
   int threads = 0;  //!< worker threads; 0 = every core
+  GridCv method = GridCv::Auto;
 };
 
 //! One grid point's leave-one-demonstration-out error (RMS over samples and outputs).

@@ -1,6 +1,7 @@
 #include "lspbd/lasa.hpp"
 
 #include "bindings.hpp"
+#include "lspbd/error.hpp"
 #include "lspbd/gmr.hpp"
 #include "lspbd/model_selection.hpp"
 #include "lspbd/stable_ds.hpp"
@@ -76,8 +77,19 @@ void bind_lasa(py::module_& m) {
   m.def(
       "select_by_block_cv",
       [](const Eigen::Ref<const Eigen::MatrixXd>& X, const Eigen::Ref<const Eigen::MatrixXd>& Y,
-         const std::vector<int>& block, std::vector<double> sigmas, std::vector<double> Cs, bool bias, int threads) {
+         const std::vector<int>& block, std::vector<double> sigmas, std::vector<double> Cs, bool bias, int threads,
+         const std::string& method) {
         GridSearchOptions o;
+        if (method == "auto") {
+          o.method = GridCv::Auto;
+        } else if (method == "per-point") {
+          o.method = GridCv::PerPoint;
+        } else if (method == "shared-eigen") {
+          o.method = GridCv::SharedEigen;
+        } else {
+          throw lspbd::InvalidArgument("select_by_block_cv: method must be auto, per-point or shared-eigen, got '" +
+                                       method + "'");
+        }
         o.sigmas = std::move(sigmas);
         o.Cs = std::move(Cs);
         o.bias = bias;
@@ -97,7 +109,7 @@ void bind_lasa(py::module_& m) {
         return d;
       },
       py::arg("X"), py::arg("Y"), py::arg("block"), py::kw_only(), py::arg("sigmas"), py::arg("Cs"),
-      py::arg("bias") = true, py::arg("threads") = 0,
+      py::arg("bias") = true, py::arg("threads") = 0, py::arg("method") = "auto",
       "sigma and C by leave-one-block-out error over a grid that grows past an edge; {best, best_score, on_edge, "
       "points: [(sigma, C, score)]}.");
 

@@ -1,6 +1,8 @@
 #include "detail/lapack.hpp"
 
+#include <algorithm>
 #include <cassert>
+#include <cmath>
 #include <cstddef>
 #include <limits>
 #include <vector>
@@ -16,6 +18,8 @@ void dpotrs_(const char* uplo, const int* n, const int* nrhs, const double* a, c
              const int* ldb, int* info, std::size_t uplo_len);
 void dpocon_(const char* uplo, const int* n, const double* a, const int* lda, const double* anorm, double* rcond,
              double* work, int* iwork, int* info, std::size_t uplo_len);
+void dsyevd_(const char* jobz, const char* uplo, const int* n, double* a, const int* lda, double* w, double* work,
+             const int* lwork, int* iwork, const int* liwork, int* info, std::size_t jobz_len, std::size_t uplo_len);
 int openblas_get_num_threads(void);
 }
 #endif
@@ -62,6 +66,22 @@ void cholesky_solve_in_place(const Eigen::MatrixXd& factor, Eigen::MatrixXd& B) 
   int info = 0;
   dpotrs_("L", &n, &nrhs, factor.data(), &n, B.data(), &n, &info, 1);
   assert(info == 0);
+}
+
+bool symmetric_eigen_in_place(Eigen::MatrixXd& A, Eigen::VectorXd& w) {
+  assert(A.rows() == A.cols());
+  const int n = lapack_int(A.rows());
+  w.resize(n);
+  int info = 0, lwork = -1, liwork = -1, iwork_size = 0;
+  double work_size = 0;
+  dsyevd_("V", "L", &n, A.data(), &n, w.data(), &work_size, &lwork, &iwork_size, &liwork, &info, 1, 1);  // sizes
+  if (info != 0) return false;
+  lwork = static_cast<int>(work_size) + 1;
+  liwork = iwork_size;
+  std::vector<double> work(static_cast<std::size_t>(lwork));
+  std::vector<int> iwork(static_cast<std::size_t>(std::max(1, liwork)));
+  dsyevd_("V", "L", &n, A.data(), &n, w.data(), work.data(), &lwork, iwork.data(), &liwork, &info, 1, 1);
+  return info == 0;
 }
 
 #else

@@ -13,6 +13,9 @@ namespace lspbd::detail {
 //! H = L L^T from H's lower triangle, L written over it (dpotrf), and the reciprocal condition number of H
 //! in the 1-norm (dpocon, as Eigen's LLT::rcond). False when H is not positive definite.
 [[nodiscard]] bool cholesky_lower_in_place(Eigen::MatrixXd& H, double& rcond);
+//! A = Q diag(w) Q^T from A's lower triangle: eigenvalues w ascending, eigenvectors written over A (dsyevd,
+//! divide and conquer). False when LAPACK reports a failure to converge.
+[[nodiscard]] bool symmetric_eigen_in_place(Eigen::MatrixXd& A, Eigen::VectorXd& w);
 //! B = H^-1 B with H's factor L in the lower triangle of `factor` (dpotrs).
 void cholesky_solve_in_place(const Eigen::MatrixXd& factor, Eigen::MatrixXd& B);
 

@@ -56,3 +56,17 @@ def test_grid_search_from_python():
     r = lspbd.select_by_block_cv(X, Y, block, sigmas=[0.3, 1.0, 3.0], Cs=[1.0, 100.0])
     assert r["best"].sigma in (0.3, 1.0, 3.0) or r["on_edge"] is False
     assert r["best_score"] == min(s for _, _, s in r["points"])
+
+
+def test_grid_search_methods_agree_and_bad_method_is_refused():
+    rng = np.random.default_rng(4)
+    X = np.linspace(-3, 3, 120)[:, None]
+    Y = np.sin(X) + 0.05 * rng.normal(size=X.shape)
+    block = [i // 30 for i in range(120)]
+    grid = dict(sigmas=[0.3, 1.0, 3.0], Cs=[1.0, 10.0, 100.0])
+    a = lspbd.select_by_block_cv(X, Y, block, method="per-point", **grid)
+    b = lspbd.select_by_block_cv(X, Y, block, method="shared-eigen", **grid)
+    assert (a["best"].sigma, a["best"].C) == (b["best"].sigma, b["best"].C)
+    np.testing.assert_allclose([s for *_, s in a["points"]], [s for *_, s in b["points"]], rtol=1e-8)
+    with pytest.raises(ValueError, match="per-point or shared-eigen"):
+        lspbd.select_by_block_cv(X, Y, block, method="eigen", **grid)
