@@ -36,7 +36,7 @@ test-sanitize: deps
 	$(CMAKE) --preset sanitize
 	$(CMAKE) --build build-sanitize -j $(JOBS)
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-	  ctest --test-dir build-sanitize --output-on-failure -j $(JOBS) -E 'consumer_package|python|_py$$|error_catalogue|valgrind|cli_lasa'
+	  ctest --test-dir build-sanitize --output-on-failure -j $(JOBS) -E 'consumer_package|python|_py$$|error_catalogue|valgrind|callgrind|cli_lasa'
 
 # Every libFuzzer target for FUZZ_SECONDS each (default 60); corpus and crashes under fuzz/.
 FUZZ_SECONDS ?= 60

@@ -9,6 +9,8 @@ target_compile_options(lspbd_bench_data PRIVATE ${LSPBD_ARCH_FLAGS} -Wno-restric
 add_executable(lspbd_bench_reproduction bench_reproduction.cpp)
 target_link_libraries(lspbd_bench_reproduction PRIVATE lspbd::lspbd benchmark::benchmark)
 target_compile_options(lspbd_bench_reproduction PRIVATE ${LSPBD_ARCH_FLAGS})
+target_include_directories(lspbd_bench_reproduction PRIVATE ${PROJECT_SOURCE_DIR}/src)  # detail/parallel.hpp
+target_compile_definitions(lspbd_bench_reproduction PRIVATE LSPBD_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 if(LSPBD_BUILD_ROBOT)
   add_executable(lspbd_bench_robot bench_robot.cpp)
   target_link_libraries(lspbd_bench_robot PRIVATE lspbd::robot benchmark::benchmark)
@@ -18,3 +20,16 @@ endif()
 add_executable(lspbd_bench_fit fit_once.cpp)
 target_link_libraries(lspbd_bench_fit PRIVATE lspbd::lspbd)
 target_compile_options(lspbd_bench_fit PRIVATE ${LSPBD_ARCH_FLAGS})
+add_executable(lspbd_bench_hotpath hotpath.cpp)
+target_link_libraries(lspbd_bench_hotpath PRIVATE lspbd::lspbd)
+target_compile_options(lspbd_bench_hotpath PRIVATE ${LSPBD_ARCH_FLAGS})
+# The instruction-count guard runs with the tests where its baseline means something: the Release build
+# with the default architecture flags, with valgrind present (scripts/install-deps installs it).
+find_program(LSPBD_VALGRIND valgrind)
+if(LSPBD_BUILD_TESTS AND LSPBD_VALGRIND AND CMAKE_BUILD_TYPE STREQUAL "Release" AND LSPBD_ARCH_FLAGS STREQUAL
+                                                                                  "-march=x86-64-v3")
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME callgrind_guard COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/callgrind-guard
+                                        $<TARGET_FILE_DIR:lspbd_bench_hotpath>)
+  set_tests_properties(callgrind_guard PROPERTIES LABELS "callgrind;valgrind" TIMEOUT 300)
+endif()

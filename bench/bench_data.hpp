@@ -4,6 +4,8 @@
 #include <Eigen/Core>
 #include <cmath>
 
+#include "lspbd/demonstrations.hpp"
+
 namespace lspbd::bench {
 
 struct Pairs {
@@ -25,6 +27,25 @@ inline Pairs smooth_curves(Eigen::Index n, int curves = 4) {
     p.Y.row(i) << v.transpose(), acc.transpose();
   }
   return p;
+}
+
+// 4 demos of 500 samples at 100 Hz along smooth 3-D curves ending at rest near the origin: ds1 and ds2
+// then have about 2000 training pairs.
+inline Demonstrations bench_demos() {
+  Demonstrations d;
+  d.names = {"x", "y", "z"};
+  for (int c = 0; c < 4; ++c) {
+    Demonstration demo;
+    demo.id = c;
+    demo.t = Eigen::VectorXd::LinSpaced(502, 0.0, 5.01);
+    demo.x.resize(502, 3);
+    for (int i = 0; i < 502; ++i) {
+      const double s = 1.0 - demo.t(i) / 5.01, a = 300.0 + 40.0 * c;
+      demo.x.row(i) << a * s * std::cos(2.0 * s + 0.7 * c), a * s * std::sin(2.0 * s + 0.7 * c), 200.0 * s * s;
+    }
+    d.demos.push_back(demo);
+  }
+  return d;
 }
 
 }  // namespace lspbd::bench

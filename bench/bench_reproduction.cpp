@@ -8,35 +8,19 @@
 
 #include "bench_data.hpp"
 #include "call_times.hpp"
+#include "detail/parallel.hpp"
+#include "lspbd/experiment.hpp"
 #include "lspbd/gmr.hpp"
+#include "lspbd/metrics.hpp"
 #include "lspbd/reproduction.hpp"
 #include "lspbd/stable_ds.hpp"
 
 namespace {
 using namespace lspbd;
 
-// 4 demos of 500 samples at 100 Hz along smooth 3-D curves ending at rest near the origin: ds1 and ds2
-// then have about 2000 training pairs.
-Demonstrations bench_demos() {
-  Demonstrations d;
-  d.names = {"x", "y", "z"};
-  for (int c = 0; c < 4; ++c) {
-    Demonstration demo;
-    demo.id = c;
-    demo.t = Eigen::VectorXd::LinSpaced(502, 0.0, 5.01);
-    demo.x.resize(502, 3);
-    for (int i = 0; i < 502; ++i) {
-      const double s = 1.0 - demo.t(i) / 5.01, a = 300.0 + 40.0 * c;
-      demo.x.row(i) << a * s * std::cos(2.0 * s + 0.7 * c), a * s * std::sin(2.0 * s + 0.7 * c), 200.0 * s * s;
-    }
-    d.demos.push_back(demo);
-  }
-  return d;
-}
-
 void BM_Step(benchmark::State& state) {
   const auto type = static_cast<ModelType>(state.range(0));
-  const Demonstrations demos = bench_demos();
+  const Demonstrations demos = lspbd::bench::bench_demos();
   const auto model = train(demos, {type, {300.0, 16.0}, std::nullopt, 1});
   ReproductionOptions o;
   if (type != ModelType::PositionRecursion) o.dt = 0.001;  // a 1 kHz loop; the recursion steps at its own period
@@ -65,7 +49,7 @@ BENCHMARK(BM_Step)
 // One query of the benchmark's other learners at about 2000 training pairs: the stabilised DS (attractor
 // + residual LS-SVM, and + the CLF correction) and GMR, with p50/p99.
 void BM_QueryLearner(benchmark::State& state) {
-  const Demonstrations demos = bench_demos();
+  const Demonstrations demos = lspbd::bench::bench_demos();
   std::unique_ptr<MotionModel> model;
   const char* label = "";
   if (state.range(0) < 2) {
@@ -94,6 +78,43 @@ void BM_QueryLearner(benchmark::State& state) {
   state.SetLabel(label);
 }
 BENCHMARK(BM_QueryLearner)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+
+// The paper's sweep: one of its configurations (range(1): 0 = the position recursion, 1 = the second-order
+// DS; sigma = 300, C = 16, the task's training rate) reproduced and evaluated from the task's 50 starts, on
+// range(0) threads; reproductions per second.
+void BM_Sweep(benchmark::State& state) {
+  const Task task = load_task(LSPBD_EXAMPLES_DIR "/paper_task.yaml");
+  const std::vector<ExperimentConfig> configs = paper_configs(task);
+  const ExperimentConfig& c = configs.at(static_cast<size_t>(state.range(1)));
+  ExperimentOptions eo;
+  eo.draws = 1;
+  eo.threads = 1;
+  const ExperimentResult demos = run_experiment(task, {c}, eo);  // the draw-0 demonstrations as the sweep sees them
+  const auto model = train(demos.demos.front(), c.model);
+  const TaskSpace space = task_space(task);
+  const int threads = static_cast<int>(state.range(0));
+  std::vector<TrajectoryMetrics> metrics(task.starts.size());
+  size_t runs = 0, steps = 0;
+  for (auto _ : state) {
+    std::vector<size_t> n(task.starts.size());
+    detail::parallel_for(static_cast<int>(task.starts.size()), threads, [&](int i) {
+      const Reproduction rep = reproduce(*model, task.starts[static_cast<size_t>(i)], c.reproduction);
+      metrics[static_cast<size_t>(i)] = evaluate(rep, space);
+      n[static_cast<size_t>(i)] = static_cast<size_t>(rep.steps);
+    });
+    runs += task.starts.size();
+    for (size_t k : n) steps += k;
+  }
+  state.counters["reproductions_per_s"] = benchmark::Counter(static_cast<double>(runs), benchmark::Counter::kIsRate);
+  state.counters["steps_per_run"] = static_cast<double>(steps) / static_cast<double>(std::max<size_t>(runs, 1));
+  state.counters["N"] = static_cast<double>(model->regressor().size());
+  state.SetLabel(c.name);
+}
+BENCHMARK(BM_Sweep)
+    ->ArgNames({"threads", "config"})
+    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 
