@@ -126,6 +126,27 @@ void BM_FitNystrom(benchmark::State& state) {
 }
 BENCHMARK(BM_FitNystrom)->Arg(4000)->Arg(100000)->Unit(benchmark::kMillisecond)->Iterations(1);
 
+// One query of a fixed-size model: m = 500 landmarks (fitted on 100,000 pairs; the query only sees m).
+void BM_QueryNystrom(benchmark::State& state) {
+  const auto data = lspbd::bench::smooth_curves(100000, 10);
+  const Lssvm m = Lssvm::fit_nystrom(data.X, data.Y, kParams, {500, 1});
+  Eigen::VectorXd out(6);
+  lspbd::bench::CallTimes times;
+  Eigen::Index i = 0;
+  for (auto _ : state) {
+    const Eigen::VectorXd& x = data.X.row((i * 7919) % data.X.rows()).transpose();
+    const auto t0 = std::chrono::steady_clock::now();
+    m.predict(x, out);
+    const auto t1 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(out.data());
+    times.add(t0, t1);
+    ++i;
+  }
+  times.report(state);
+  state.counters["landmarks"] = static_cast<double>(m.size());
+}
+BENCHMARK(BM_QueryNystrom)->Unit(benchmark::kMicrosecond);
+
 void BM_BatchPredict(benchmark::State& state) {
   const auto data = lspbd::bench::smooth_curves(state.range(0));
   const Lssvm m = Lssvm::fit(data.X, data.Y, kParams);
