@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <vector>
 
 #include "bench_data.hpp"
@@ -31,7 +32,9 @@ BENCHMARK(BM_Fit)->Arg(500)->Arg(1000)->Arg(2000)->Arg(4000)->Unit(benchmark::kM
 // subtractions and d FMAs for the distance, m FMAs for the dot products), at this machine's throughput
 // of the vectorised exp and of independent FMAs, measured in the same run (best of 50 repeats).
 struct Floor {
-  double exp_ns = 0;  // one exp, in a long independent stream
+  double exp_ns = 0;        // one exp, in a long independent stream
+  double eigen_exp_ns = 0;  // the same through Eigen's array exp, for comparison
+  double std_exp_ns = 0;    // and std::exp one at a time
   double fma_ns = 0;  // one double FMA lane at full throughput
 };
 
@@ -61,6 +64,27 @@ Floor measure_floor() {
                  },
                  50) /
              (16.0 * kN);
+  f.eigen_exp_ns = best_ns(
+                      [&] {
+                        Eigen::Map<Eigen::ArrayXd> a(in, kN), b(out, kN);
+                        for (int rep = 0; rep < 16; ++rep) {
+                          b = a.exp();
+                          benchmark::DoNotOptimize(out);
+                          benchmark::ClobberMemory();
+                        }
+                      },
+                      50) /
+                  (16.0 * kN);
+  f.std_exp_ns = best_ns(
+                     [&] {
+                       for (int rep = 0; rep < 16; ++rep) {
+                         for (int i = 0; i < kN; ++i) out[i] = std::exp(in[i]);
+                         benchmark::DoNotOptimize(out);
+                         benchmark::ClobberMemory();
+                       }
+                     },
+                     50) /
+                 (16.0 * kN);
   // Ten independent accumulators hide the FMA latency; the loop is long enough for the clock to ramp up.
   constexpr int kIters = 100000, kAcc = 10;
   f.fma_ns = best_ns(
@@ -85,6 +109,8 @@ const Floor& machine_floor() {
 void BM_ExpThroughput(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(machine_floor());
   state.counters["exp_ns"] = machine_floor().exp_ns;
+  state.counters["eigen_exp_ns"] = machine_floor().eigen_exp_ns;
+  state.counters["std_exp_ns"] = machine_floor().std_exp_ns;
   state.counters["fma_lane_ns"] = machine_floor().fma_ns;
 }
 BENCHMARK(BM_ExpThroughput)->Iterations(1);
