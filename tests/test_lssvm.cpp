@@ -202,6 +202,14 @@ TEST(Lssvm, FailedFactorisationNamesSigmaAndC) {
   } catch (const NumericalError& e) {
     EXPECT_NE(std::string(e.what()).find("sigma=1, C=1e+150"), std::string::npos) << e.what();
   }
+  // The same through the threaded LAPACK factorisation (N >= 768): the same error, not a crash.
+  MatrixXd Xl = MatrixXd::Ones(1000, 2), Yl = MatrixXd::Random(1000, 1);
+  try {
+    (void)Lssvm::fit(Xl, Yl, {1.0, 1e150});
+    FAIL() << "expected NumericalError";
+  } catch (const NumericalError& e) {
+    EXPECT_NE(std::string(e.what()).find("sigma=1, C=1e+150 (N=1000)"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Lssvm, ValuesThatWouldOverflowAreRefused) {
