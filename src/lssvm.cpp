@@ -293,7 +293,7 @@ Members block_members(const Eigen::Ref<const MatrixXd>& X, const std::vector<int
 
 // The residuals of every block B, ((A^-1)_BB)^-1 alpha_B, with A = [[0, 1^T], [1, H]] and its lower-right
 // block H^-1 - u u^T / s (Schur complement of H; u = H^-1 1, s = 1^T u; H^-1 alone without bias).
-// h_inverse_block(idx) gives (H^-1) restricted to the rows and columns idx (its lower triangle suffices).
+// h_inverse_block(idx) gives (H^-1) restricted to the rows and columns idx.
 template <class HInverseBlock>
 MatrixXd residuals_from_blocks(const Members& members, const Dual& d, Index n, HInverseBlock&& h_inverse_block,
                                const LssvmParams& params) {

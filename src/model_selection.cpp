@@ -52,7 +52,8 @@ double per_point_cost(const std::vector<double>& sizes, double n) {
 }
 
 double shared_eigen_cost(const std::vector<double>& sizes, double n, double outputs, int count) {
-  const double eig = detail::lapack_available() ? 14.0 : 40.0;
+  // Inside lspbd's own parallel loops the decomposition runs on Eigen's solver (see block_residuals_for_each_C).
+  const double eig = detail::lapack_available() && !detail::in_parallel_for() ? 14.0 : 40.0;
   double per_c = 2 * n * n * (outputs + 1);
   for (double b : sizes) per_c += n * b * b / 2;
   return eig + count * 2 * per_c / (n * n * n / 3);
