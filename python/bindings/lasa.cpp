@@ -111,7 +111,8 @@ void bind_lasa(py::module_& m) {
       py::arg("X"), py::arg("Y"), py::arg("block"), py::kw_only(), py::arg("sigmas"), py::arg("Cs"),
       py::arg("bias") = true, py::arg("threads") = 0, py::arg("method") = "auto",
       "sigma and C by leave-one-block-out error over a grid that grows past an edge; {best, best_score, on_edge, "
-      "points: [(sigma, C, score)]}.");
+      "points: [(sigma, C, score)]}. method: 'per-point' (refits or the closed form at every point), 'shared-eigen' "
+      "(one eigendecomposition of K per sigma serves every C) or 'auto' (the cheaper by a cost model).");
 
   m.def("velocity_rmse", &velocity_rmse, py::arg("pred"), py::arg("ref"),
         "Mean over rows of sqrt(mean over columns of (pred - ref)^2).");
