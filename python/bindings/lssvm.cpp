@@ -79,6 +79,29 @@ void bind_lssvm(py::module_& m) {
          const std::vector<int>& block, const LssvmParams& p) { return block_residuals(X, Y, block, p); },
       py::arg("X"), py::arg("Y"), py::arg("block"), py::arg("params"),
       "Closed-form leave-one-block-out residuals (a block = a demonstration).");
+  m.def(
+      "block_residuals_for_each_C",
+      [](const Eigen::Ref<const Eigen::MatrixXd>& X, const Eigen::Ref<const Eigen::MatrixXd>& Y,
+         const std::vector<int>& block, double sigma, const std::vector<double>& Cs, bool bias, int threads) {
+        BlockResidualsForEachC r;
+        {
+          py::gil_scoped_release release;
+          r = block_residuals_for_each_C(X, Y, block, sigma, Cs, bias, threads);
+        }
+        py::list residuals;
+        for (size_t k = 0; k < r.residuals.size(); ++k) {
+          if (r.errors[k].empty()) {
+            residuals.append(py::cast(r.residuals[k]));
+          } else {
+            residuals.append(py::none());
+          }
+        }
+        return py::make_tuple(residuals, r.errors);
+      },
+      py::arg("X"), py::arg("Y"), py::arg("block"), py::arg("sigma"), py::arg("Cs"), py::kw_only(),
+      py::arg("bias") = true, py::arg("threads") = 0,
+      "Leave-one-block-out residuals at one sigma for every C in Cs from one eigendecomposition of K: "
+      "(residuals, errors), residuals[k] None where errors[k] says why that C is numerically singular.");
   m.def("rms", &rms, py::arg("residuals"));
   m.def(
       "save_lssvm",

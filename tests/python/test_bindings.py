@@ -67,6 +67,31 @@ def test_lssvm_against_numpy_kkt_solve():
     np.testing.assert_allclose(m.alpha[:, 0], sol[1:], atol=1e-9)
 
 
+def test_residuals_for_every_C_equal_numpy_refits():
+    # Leave-one-block-out by brute force: refit the bordered KKT system without each block, in numpy.
+    rng = np.random.default_rng(5)
+    X, Y = rng.normal(size=(40, 2)), rng.normal(size=(40, 2))
+    block = [i // 10 for i in range(40)]
+    sigma, Cs = 0.9, [0.5, 20.0, 1e16]
+    X[1] = X[0]  # a duplicate sample: K is singular, so C = 1e16 is refused
+    residuals, errors = lspbd.block_residuals_for_each_C(X, Y, block, sigma, Cs)
+    assert "numerically singular" in errors[2] and residuals[2] is None
+    for C, R in zip(Cs[:2], residuals[:2]):
+        expected = np.zeros_like(Y)
+        for b in range(4):
+            inside = np.array(block) != b
+            Xi, Yi = X[inside], Y[inside]
+            n = len(Xi)
+            K = np.exp(-((Xi[:, None, :] - Xi[None, :, :]) ** 2).sum(-1) / sigma**2)
+            A = np.zeros((n + 1, n + 1))
+            A[0, 1:] = A[1:, 0] = 1
+            A[1:, 1:] = K + np.eye(n) / C
+            sol = np.linalg.solve(A, np.vstack([np.zeros((1, 2)), Yi]))
+            Ko = np.exp(-((X[~inside][:, None, :] - Xi[None, :, :]) ** 2).sum(-1) / sigma**2)
+            expected[~inside] = Y[~inside] - (Ko @ sol[1:] + sol[0])
+        np.testing.assert_allclose(R, expected, atol=1e-8)
+
+
 def test_errors_are_the_documented_exceptions_with_the_cpp_messages(tmp_path):
     with pytest.raises(lspbd.InputError, match="nope.csv: no such file"):
         lspbd.read_demonstrations(str(tmp_path / "nope.csv"))
