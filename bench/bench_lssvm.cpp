@@ -35,7 +35,7 @@ struct Floor {
   double exp_ns = 0;        // one exp, in a long independent stream
   double eigen_exp_ns = 0;  // the same through Eigen's array exp, for comparison
   double std_exp_ns = 0;    // and std::exp one at a time
-  double fma_ns = 0;  // one double FMA lane at full throughput
+  double fma_ns = 0;        // one double FMA lane at full throughput
 };
 
 Floor measure_floor() {
@@ -53,38 +53,26 @@ Floor measure_floor() {
     return best;
   };
   Floor f;
-  f.exp_ns = best_ns(
-                 [&] {
-                   for (int rep = 0; rep < 16; ++rep) {
-                     for (int i = 0; i < kN; i += 4)
-                       _mm256_store_pd(out + i, lspbd::detail::exp4(_mm256_load_pd(in + i)));
-                     benchmark::DoNotOptimize(out);
-                     benchmark::ClobberMemory();
-                   }
-                 },
-                 50) /
-             (16.0 * kN);
-  f.eigen_exp_ns = best_ns(
-                      [&] {
-                        Eigen::Map<Eigen::ArrayXd> a(in, kN), b(out, kN);
-                        for (int rep = 0; rep < 16; ++rep) {
-                          b = a.exp();
-                          benchmark::DoNotOptimize(out);
-                          benchmark::ClobberMemory();
-                        }
-                      },
-                      50) /
-                  (16.0 * kN);
-  f.std_exp_ns = best_ns(
-                     [&] {
-                       for (int rep = 0; rep < 16; ++rep) {
-                         for (int i = 0; i < kN; ++i) out[i] = std::exp(in[i]);
-                         benchmark::DoNotOptimize(out);
-                         benchmark::ClobberMemory();
-                       }
-                     },
-                     50) /
-                 (16.0 * kN);
+  // ns per value of one exp-of-the-array pass, repeated 16 times per timing.
+  auto per_value = [&](auto&& pass) {
+    return best_ns(
+               [&] {
+                 for (int rep = 0; rep < 16; ++rep) {
+                   pass();
+                   benchmark::DoNotOptimize(out);
+                   benchmark::ClobberMemory();
+                 }
+               },
+               50) /
+           (16.0 * kN);
+  };
+  f.exp_ns = per_value([&] {
+    for (int i = 0; i < kN; i += 4) _mm256_store_pd(out + i, lspbd::detail::exp4(_mm256_load_pd(in + i)));
+  });
+  f.eigen_exp_ns = per_value([&] { Eigen::Map<Eigen::ArrayXd>(out, kN) = Eigen::Map<Eigen::ArrayXd>(in, kN).exp(); });
+  f.std_exp_ns = per_value([&] {
+    for (int i = 0; i < kN; ++i) out[i] = std::exp(in[i]);
+  });
   // Ten independent accumulators hide the FMA latency; the loop is long enough for the clock to ramp up.
   constexpr int kIters = 100000, kAcc = 10;
   f.fma_ns = best_ns(
