@@ -1,8 +1,8 @@
 #pragma once
 // A vectorised exp for the Gaussian kernel's arguments (x <= 0), four doubles per AVX2 register.
 // Why not Eigen's: its double exp is a rational approximation with a division, about twice the cost of
-// this polynomial on AVX2 machines (bench: BM_ExpThroughput). Accuracy: Cody-Waite reduction
-// x = n ln2 + r, |r| <= ln2/2, and a degree-11 polynomial of e^r (mpmath's Chebyshev fit, near minimax:
+// this polynomial on AVX2 machines (bench: BM_ExpThroughput; SLEEF and libmvec: docs/design.md). Accuracy: Cody-Waite
+// reduction x = n ln2 + r, |r| <= ln2/2, and a degree-11 polynomial of e^r (mpmath's Chebyshev fit, near minimax:
 // 1.7e-17 relative with its coefficients rounded to doubles; scripts/exp-coefficients), evaluated by
 // Estrin's scheme (short dependency chains, so the loop's iterations overlap); within 2 ulp of
 // std::exp over [-745, 0] (tested), exactly 0 below -745.2 as std::exp, NaN for NaN.
