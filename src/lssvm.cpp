@@ -156,6 +156,9 @@ Dual solve_dual(const Factorised& f, const Eigen::Ref<const MatrixXd>& Y, bool w
 
 }  // namespace
 
+void set_fit_threads(int threads) noexcept { detail::set_lapack_threads(threads); }
+int fit_threads() noexcept { return detail::lapack_threads(); }
+
 Lssvm Lssvm::fit(const Eigen::Ref<const MatrixXd>& X, const Eigen::Ref<const MatrixXd>& Y, const LssvmParams& params) {
   check_params(params);
   check_data(X, Y);

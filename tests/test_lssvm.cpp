@@ -443,3 +443,19 @@ TEST(CrossValidation, OneEigendecompositionReportsASingularC) {
   EXPECT_NE(r.errors[1].find("numerically singular for sigma=1, C=1e+15"), std::string::npos) << r.errors[1];
   EXPECT_EQ(r.residuals[1].size(), 0);
 }
+
+TEST(Lssvm, FitThreadsCanBeLimitedAndRestored) {
+  std::mt19937 rng(31);
+  const MatrixXd X = random_matrix(rng, 800, 2, 1.0);
+  const MatrixXd Y = random_matrix(rng, 800, 1, 1.0);
+  const int initial = fit_threads();
+  EXPECT_GE(initial, 1);
+  set_fit_threads(1);
+  EXPECT_EQ(fit_threads(), 1);
+  const Lssvm one = Lssvm::fit(X, Y, {0.8, 50.0});
+  set_fit_threads(0);
+  EXPECT_EQ(fit_threads(), initial);
+  const Lssvm all = Lssvm::fit(X, Y, {0.8, 50.0});
+  // The thread count changes how the factorisation's sums are split, not what they are.
+  EXPECT_LT((one.alpha() - all.alpha()).cwiseAbs().maxCoeff(), 1e-9 * all.alpha().cwiseAbs().maxCoeff());
+}

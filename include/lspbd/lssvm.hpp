@@ -31,6 +31,14 @@ struct NystromOptions {
   unsigned seed = 1;             //!< for the k-means++ choice of the landmarks
 };
 
+//! Threads an exact fit may use when it runs outside lspbd's own parallel loops (the kernel fill and the
+//! threaded LAPACK factorisation, from N = 768 on): 0 = OpenBLAS's own count (every core, or
+//! OPENBLAS_NUM_THREADS), the default. Process-wide, as OpenBLAS's setting is: e.g. 1 in a controller
+//! process whose other core must stay free. Fits inside lspbd's parallel loops always use one core each.
+void set_fit_threads(int threads) noexcept;
+//! The threads an exact fit uses now (1 when lspbd was built without LAPACK).
+[[nodiscard]] int fit_threads() noexcept;
+
 //! A trained LS-SVM regressor. Immutable after fit; every const member is thread-safe.
 class Lssvm {
  public:

@@ -102,6 +102,10 @@ void bind_lssvm(py::module_& m) {
       py::arg("bias") = true, py::arg("threads") = 0,
       "Leave-one-block-out residuals at one sigma for every C in Cs from one eigendecomposition of K: "
       "(residuals, errors), residuals[k] None where errors[k] says why that C is numerically singular.");
+  m.def("set_fit_threads", &set_fit_threads, py::arg("threads"),
+        "Threads an exact fit may use (N >= 768, outside lspbd's parallel loops); 0 = OpenBLAS's own count. "
+        "Process-wide.");
+  m.def("fit_threads", &fit_threads, "The threads an exact fit uses now.");
   m.def("rms", &rms, py::arg("residuals"));
   m.def(
       "save_lssvm",

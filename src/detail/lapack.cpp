@@ -21,6 +21,7 @@ void dpocon_(const char* uplo, const int* n, const double* a, const int* lda, co
 void dsyevd_(const char* jobz, const char* uplo, const int* n, double* a, const int* lda, double* w, double* work,
              const int* lwork, int* iwork, const int* liwork, int* info, std::size_t jobz_len, std::size_t uplo_len);
 int openblas_get_num_threads(void);
+void openblas_set_num_threads(int num_threads);
 }
 #endif
 
@@ -38,6 +39,11 @@ int lapack_int(Eigen::Index n) {
 
 bool lapack_available() noexcept { return true; }
 int lapack_threads() noexcept { return std::max(1, openblas_get_num_threads()); }
+
+void set_lapack_threads(int threads) noexcept {
+  static const int initial = lapack_threads();  // OpenBLAS's own choice: every core, or OPENBLAS_NUM_THREADS
+  openblas_set_num_threads(threads > 0 ? threads : initial);
+}
 
 bool cholesky_lower_in_place(Eigen::MatrixXd& H, double& rcond) {
   assert(H.rows() == H.cols());
@@ -88,6 +94,7 @@ bool symmetric_eigen_in_place(Eigen::MatrixXd& A, Eigen::VectorXd& w) {
 
 bool lapack_available() noexcept { return false; }
 int lapack_threads() noexcept { return 1; }
+void set_lapack_threads(int) noexcept {}
 bool cholesky_lower_in_place(Eigen::MatrixXd&, double&) { throw Error("lspbd was built without LAPACK"); }
 void cholesky_solve_in_place(const Eigen::MatrixXd&, Eigen::MatrixXd&) {
   throw Error("lspbd was built without LAPACK");

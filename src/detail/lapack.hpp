@@ -10,6 +10,8 @@ namespace lspbd::detail {
 [[nodiscard]] bool lapack_available() noexcept;
 //! The threads the BLAS will use for one call (OpenBLAS honours OPENBLAS_NUM_THREADS); 1 without LAPACK.
 [[nodiscard]] int lapack_threads() noexcept;
+//! Sets them for the whole process (OpenBLAS has one setting); 0 restores the count it started with.
+void set_lapack_threads(int threads) noexcept;
 //! H = L L^T from H's lower triangle, L written over it (dpotrf), and the reciprocal condition number of H
 //! in the 1-norm (dpocon, as Eigen's LLT::rcond). False when H is not positive definite.
 [[nodiscard]] bool cholesky_lower_in_place(Eigen::MatrixXd& H, double& rcond);

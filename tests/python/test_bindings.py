@@ -92,6 +92,14 @@ def test_residuals_for_every_C_equal_numpy_refits():
         np.testing.assert_allclose(R, expected, atol=1e-8)
 
 
+def test_fit_threads_can_be_limited_and_restored():
+    initial = lspbd.fit_threads()
+    lspbd.set_fit_threads(1)
+    assert lspbd.fit_threads() == 1
+    lspbd.set_fit_threads(0)
+    assert lspbd.fit_threads() == initial
+
+
 def test_errors_are_the_documented_exceptions_with_the_cpp_messages(tmp_path):
     with pytest.raises(lspbd.InputError, match="nope.csv: no such file"):
         lspbd.read_demonstrations(str(tmp_path / "nope.csv"))
