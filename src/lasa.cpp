@@ -387,6 +387,7 @@ SplitMetrics evaluate_split(const MethodResult& m, const Demonstrations& demos, 
 ShapeResult run_lasa_shape(const LasaShape& shape, const LasaOptions& o) {
   ShapeResult res;
   res.shape = shape;
+  res.grid_margin = o.protocol.grid_margin;
   if (shape.goal.size() > 3) throw InvalidArgument("LASA: grid convergence is defined for 2-D and 3-D shapes only");
   // The same grid of starts for every method.
   const std::vector<VectorXd> starts = grid_points(enlarged_box(shape, o.protocol.grid_margin), o.protocol.start_grid);
@@ -640,7 +641,7 @@ void write_lasa_rollouts(const std::filesystem::path& out, const ShapeResult& r)
     for (size_t i = 0; i < rows.size(); ++i) M.row(static_cast<Index>(i)) = rows[i];
     write_matrix_csv(dir / "demos.csv", {cols, M});
   }
-  const Box box = enlarged_box(r.shape, 0.5);
+  const Box box = enlarged_box(r.shape, r.grid_margin);  // the field over the box of the grid starts
   for (const auto& m : r.methods) {
     // kind 0: the DTWD rollouts of the train (split 0) and test (split 1) demos; kind 1: grid starts.
     std::vector<std::string> cols = {"kind", "split", "index", "step"};

@@ -126,6 +126,7 @@ struct MethodResult {
 struct ShapeResult {
   LasaShape shape;
   std::vector<MethodResult> methods;
+  double grid_margin = 0.5;  //!< the protocol's grid margin the starts were drawn with (the field's box too)
 };
 
 //! Runs the methods on one shape.
