@@ -11,6 +11,7 @@
 #include "detail/format.hpp"
 #include "detail/json.hpp"
 #include "lspbd/error.hpp"
+#include "lspbd/metrics.hpp"
 #include "lspbd/model_file.hpp"
 
 namespace lspbd {
@@ -114,15 +115,6 @@ std::unique_ptr<StableDsModel> stable_ds_from_json(std::vector<std::string> name
   }
 }
 
-namespace {
-double median_of(std::vector<double> v) {
-  if (v.empty()) return 0;
-  const size_t mid = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid), v.end());
-  return v[mid];
-}
-}  // namespace
-
 std::unique_ptr<StableDsModel> train_stable_ds(const Demonstrations& demos, const StableDsOptions& o,
                                                StableDsReport* report) {
   const VectorXd goal = checked_training_goal(demos, o.goal, o.stride);
@@ -137,7 +129,7 @@ std::unique_ptr<StableDsModel> train_stable_ds(const Demonstrations& demos, cons
     speeds.push_back(s);
     if (r > 1e-9 * summary.extent) rates.push_back(s / r);
   }
-  const double rate = median_of(rates), speed = median_of(speeds);
+  const double rate = median(rates), speed = median(speeds);
   if (!(rate > 0) || !(speed > 0)) throw InvalidArgument("stable DS: the demonstrations do not move");
 
   StableDsReport rep;
