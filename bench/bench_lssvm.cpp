@@ -105,14 +105,13 @@ BENCHMARK(BM_ExpThroughput)->Iterations(1);
 
 // Per-call wall time of predict(x, out), reported as percentiles (Google Benchmark gives means only),
 // and the ratio of the median to the cost floor above.
-void BM_Query(benchmark::State& state) {
-  const auto data = lspbd::bench::smooth_curves(state.range(0));
-  const Lssvm m = Lssvm::fit(data.X, data.Y, kParams);
-  Eigen::VectorXd out(6);
+// Times predict(x, out) call by call over the rows of X (row i * stride), p50/p99 into the state's counters.
+void time_queries(benchmark::State& state, const Lssvm& m, const Eigen::MatrixXd& X, Eigen::Index stride) {
+  Eigen::VectorXd out(m.output_dim());
   lspbd::bench::CallTimes times;
   Eigen::Index i = 0;
   for (auto _ : state) {
-    const Eigen::VectorXd& x = data.X.row(i % data.X.rows()).transpose();
+    const Eigen::VectorXd& x = X.row((i * stride) % X.rows()).transpose();
     const auto t0 = std::chrono::steady_clock::now();
     m.predict(x, out);
     const auto t1 = std::chrono::steady_clock::now();
@@ -121,6 +120,11 @@ void BM_Query(benchmark::State& state) {
     ++i;
   }
   times.report(state);
+}
+
+void BM_Query(benchmark::State& state) {
+  const auto data = lspbd::bench::smooth_curves(state.range(0));
+  time_queries(state, Lssvm::fit(data.X, data.Y, kParams), data.X, 1);
   const double n = static_cast<double>(state.range(0)), d = 6, mo = 6;
   const double floor_us = n * (machine_floor().exp_ns + (2 * d + mo) * machine_floor().fma_ns) / 1e3;
   state.counters["floor_us"] = floor_us;
@@ -144,19 +148,7 @@ BENCHMARK(BM_FitNystrom)->Arg(4000)->Arg(100000)->Unit(benchmark::kMillisecond)-
 void BM_QueryNystrom(benchmark::State& state) {
   const auto data = lspbd::bench::smooth_curves(100000, 10);
   const Lssvm m = Lssvm::fit_nystrom(data.X, data.Y, kParams, {500, 1});
-  Eigen::VectorXd out(6);
-  lspbd::bench::CallTimes times;
-  Eigen::Index i = 0;
-  for (auto _ : state) {
-    const Eigen::VectorXd& x = data.X.row((i * 7919) % data.X.rows()).transpose();
-    const auto t0 = std::chrono::steady_clock::now();
-    m.predict(x, out);
-    const auto t1 = std::chrono::steady_clock::now();
-    benchmark::DoNotOptimize(out.data());
-    times.add(t0, t1);
-    ++i;
-  }
-  times.report(state);
+  time_queries(state, m, data.X, 7919);  // a stride that visits the ten curves in turn
   state.counters["landmarks"] = static_cast<double>(m.size());
 }
 BENCHMARK(BM_QueryNystrom)->Unit(benchmark::kMicrosecond);
