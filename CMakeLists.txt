@@ -33,28 +33,33 @@ if(LSPBD_USE_OPENBLAS)
   find_package(LAPACK REQUIRED)
 endif()
 
+# One library, its sources by layer (lower before higher; docs/design.md, cmake/layers.txt).
 add_library(lspbd
-  src/demonstrations.cpp
-  src/experiment.cpp
-  src/geometry.cpp
-  src/kinesthetic.cpp
-  src/metrics.cpp
-  src/task.cpp
-  src/io.cpp
-  src/kernel.cpp
-  src/lasa.cpp
-  src/lasa_mat.cpp
-  src/lssvm.cpp
-  src/gmr.cpp
-  src/clf.cpp
-  src/stable_ds.cpp
-  src/model_selection.cpp
-  src/model_file.cpp
-  src/motion_model.cpp
-  src/reproduction.cpp
-  src/velocity_field.cpp
-  src/detail/json.cpp
-  src/detail/lapack.cpp
+  src/core/kernel.cpp
+  src/core/geometry.cpp
+  src/core/statistics.cpp
+  src/core/detail/json.cpp
+  src/core/detail/lapack.cpp
+  src/io/demonstrations.cpp
+  src/io/io.cpp
+  src/io/kinesthetic.cpp
+  src/io/lasa_mat.cpp
+  src/io/model_file.cpp
+  src/learn/lssvm.cpp
+  src/learn/model_selection.cpp
+  src/learn/clf.cpp
+  src/learn/lssvm_file.cpp
+  src/motion/motion_model.cpp
+  src/learn/gmm.cpp
+  src/motion/gmr.cpp
+  src/motion/stable_ds.cpp
+  src/motion/velocity_field.cpp
+  src/reproduce/reproduction.cpp
+  src/evaluate/metrics.cpp
+  src/evaluate/similarity.cpp
+  src/task/task.cpp
+  src/task/experiment.cpp
+  src/benchmark/lasa.cpp
 )
 add_library(lspbd::lspbd ALIAS lspbd)
 target_compile_features(lspbd PUBLIC cxx_std_20)
@@ -95,7 +100,7 @@ if(LSPBD_BUILD_ROBOT)
   add_library(lspbd::robot ALIAS lspbd_robot)
   target_link_libraries(lspbd_robot PUBLIC lspbd PRIVATE ${orocos_kdl_LIBRARIES} ${urdfdom_TARGETS} mujoco::mujoco
                                                         ${TINYXML_LIBRARY})
-  target_include_directories(lspbd_robot PRIVATE ${orocos_kdl_INCLUDE_DIRS} ${TINYXML_INCLUDE_DIR})
+  target_include_directories(lspbd_robot PRIVATE ${PROJECT_SOURCE_DIR}/src ${orocos_kdl_INCLUDE_DIRS} ${TINYXML_INCLUDE_DIR})
   # -Wno-array-bounds: g++ 12 false positive on Eigen fixed-size vectors under AVX (GCC bug 106247).
   target_compile_options(lspbd_robot PRIVATE ${LSPBD_ARCH_FLAGS} -Wall -Wextra -Wno-restrict -Wno-array-bounds)
   target_compile_definitions(lspbd_robot PUBLIC LSPBD_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")

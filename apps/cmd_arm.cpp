@@ -7,11 +7,11 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "lspbd/error.hpp"
-#include "lspbd/io.hpp"
+#include "lspbd/core/error.hpp"
+#include "lspbd/io/io.hpp"
 #include "lspbd/robot/arm.hpp"
 #include "lspbd/sim/simulation.hpp"
-#include "lspbd/task.hpp"
+#include "lspbd/task/task.hpp"
 
 namespace lspbd::cli {
 namespace {

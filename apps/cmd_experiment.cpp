@@ -5,9 +5,9 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "lspbd/error.hpp"
-#include "lspbd/experiment.hpp"
-#include "lspbd/io.hpp"
+#include "lspbd/core/error.hpp"
+#include "lspbd/task/experiment.hpp"
+#include "lspbd/io/io.hpp"
 #include "progress.hpp"
 
 namespace lspbd::cli {

@@ -3,10 +3,10 @@
 #include <memory>
 
 #include "commands.hpp"
-#include "lspbd/error.hpp"
-#include "lspbd/io.hpp"
-#include "lspbd/kinesthetic.hpp"
-#include "lspbd/task.hpp"
+#include "lspbd/core/error.hpp"
+#include "lspbd/io/io.hpp"
+#include "lspbd/io/kinesthetic.hpp"
+#include "lspbd/task/task.hpp"
 
 namespace lspbd::cli {
 namespace {

@@ -3,9 +3,10 @@
 #include <memory>
 
 #include "commands.hpp"
-#include "lspbd/error.hpp"
-#include "lspbd/io.hpp"
-#include "lspbd/model_file.hpp"
+#include "lspbd/core/error.hpp"
+#include "lspbd/io/io.hpp"
+#include "lspbd/io/model_file.hpp"
+#include "lspbd/learn/lssvm_file.hpp"
 
 namespace lspbd::cli {
 namespace {

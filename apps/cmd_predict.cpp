@@ -2,8 +2,8 @@
 #include <memory>
 
 #include "commands.hpp"
-#include "lspbd/io.hpp"
-#include "lspbd/motion_model.hpp"
+#include "lspbd/io/io.hpp"
+#include "lspbd/motion/motion_model.hpp"
 
 namespace lspbd::cli {
 namespace {

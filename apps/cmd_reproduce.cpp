@@ -4,9 +4,9 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "lspbd/error.hpp"
-#include "lspbd/io.hpp"
-#include "lspbd/reproduction.hpp"
+#include "lspbd/core/error.hpp"
+#include "lspbd/io/io.hpp"
+#include "lspbd/reproduce/reproduction.hpp"
 
 namespace lspbd::cli {
 namespace {

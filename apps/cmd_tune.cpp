@@ -7,9 +7,9 @@
 #include <sstream>
 
 #include "commands.hpp"
-#include "lspbd/error.hpp"
-#include "lspbd/experiment.hpp"
-#include "lspbd/io.hpp"
+#include "lspbd/core/error.hpp"
+#include "lspbd/task/experiment.hpp"
+#include "lspbd/io/io.hpp"
 #include "progress.hpp"
 
 namespace lspbd::cli {

@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "lspbd/io.hpp"
-#include "lspbd/lssvm.hpp"
-#include "lspbd/reproduction.hpp"
+#include "lspbd/io/io.hpp"
+#include "lspbd/learn/lssvm.hpp"
+#include "lspbd/reproduce/reproduction.hpp"
 
 namespace lspbd::cli {
 

@@ -10,7 +10,7 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "lspbd/error.hpp"
+#include "lspbd/core/error.hpp"
 
 extern char** environ;
 

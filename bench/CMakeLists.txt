@@ -1,7 +1,7 @@
 find_package(benchmark REQUIRED)
 add_executable(lspbd_bench_lssvm bench_lssvm.cpp)
 target_link_libraries(lspbd_bench_lssvm PRIVATE lspbd::lspbd benchmark::benchmark)
-target_include_directories(lspbd_bench_lssvm PRIVATE ${PROJECT_SOURCE_DIR}/src)  # detail/vexp.hpp: the floor
+target_include_directories(lspbd_bench_lssvm PRIVATE ${PROJECT_SOURCE_DIR}/src)  # core/detail/vexp.hpp: the floor
 target_compile_options(lspbd_bench_lssvm PRIVATE ${LSPBD_ARCH_FLAGS})
 add_executable(lspbd_bench_data write_bench_data.cpp)
 target_link_libraries(lspbd_bench_data PRIVATE lspbd::lspbd)
@@ -9,7 +9,7 @@ target_compile_options(lspbd_bench_data PRIVATE ${LSPBD_ARCH_FLAGS} -Wno-restric
 add_executable(lspbd_bench_reproduction bench_reproduction.cpp)
 target_link_libraries(lspbd_bench_reproduction PRIVATE lspbd::lspbd benchmark::benchmark)
 target_compile_options(lspbd_bench_reproduction PRIVATE ${LSPBD_ARCH_FLAGS})
-target_include_directories(lspbd_bench_reproduction PRIVATE ${PROJECT_SOURCE_DIR}/src)  # detail/parallel.hpp
+target_include_directories(lspbd_bench_reproduction PRIVATE ${PROJECT_SOURCE_DIR}/src)  # core/detail/parallel.hpp
 target_compile_definitions(lspbd_bench_reproduction PRIVATE LSPBD_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 if(LSPBD_BUILD_ROBOT)
   add_executable(lspbd_bench_robot bench_robot.cpp)

@@ -4,7 +4,7 @@
 #include <Eigen/Core>
 #include <cmath>
 
-#include "lspbd/demonstrations.hpp"
+#include "lspbd/io/demonstrations.hpp"
 
 namespace lspbd::bench {
 

@@ -8,9 +8,9 @@
 
 #include "bench_data.hpp"
 #include "call_times.hpp"
-#include "detail/vexp.hpp"
-#include "lspbd/lssvm.hpp"
-#include "lspbd/model_selection.hpp"
+#include "core/detail/vexp.hpp"
+#include "lspbd/learn/lssvm.hpp"
+#include "lspbd/learn/model_selection.hpp"
 
 namespace {
 using lspbd::Lssvm;

@@ -8,12 +8,12 @@
 
 #include "bench_data.hpp"
 #include "call_times.hpp"
-#include "detail/parallel.hpp"
-#include "lspbd/experiment.hpp"
-#include "lspbd/gmr.hpp"
-#include "lspbd/metrics.hpp"
-#include "lspbd/reproduction.hpp"
-#include "lspbd/stable_ds.hpp"
+#include "core/detail/parallel.hpp"
+#include "lspbd/task/experiment.hpp"
+#include "lspbd/motion/gmr.hpp"
+#include "lspbd/evaluate/metrics.hpp"
+#include "lspbd/reproduce/reproduction.hpp"
+#include "lspbd/motion/stable_ds.hpp"
 
 namespace {
 using namespace lspbd;

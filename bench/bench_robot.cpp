@@ -9,7 +9,7 @@
 #include "call_times.hpp"
 #include "lspbd/robot/controller.hpp"
 #include "lspbd/sim/simulation.hpp"
-#include "lspbd/task.hpp"
+#include "lspbd/task/task.hpp"
 
 namespace {
 using namespace lspbd;

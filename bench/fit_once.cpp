@@ -9,7 +9,7 @@
 #include <string>
 
 #include "bench_data.hpp"
-#include "lspbd/lssvm.hpp"
+#include "lspbd/learn/lssvm.hpp"
 
 namespace {
 double status_mb(const std::string& key) {  // a /proc/self/status field, in MB

@@ -6,8 +6,8 @@
 #include <iostream>
 
 #include "bench_data.hpp"
-#include "lspbd/lssvm.hpp"
-#include "lspbd/reproduction.hpp"
+#include "lspbd/learn/lssvm.hpp"
+#include "lspbd/reproduce/reproduction.hpp"
 
 using namespace lspbd;
 

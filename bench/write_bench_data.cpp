@@ -4,7 +4,7 @@
 #include <string>
 
 #include "bench_data.hpp"
-#include "lspbd/io.hpp"
+#include "lspbd/io/io.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 3) {

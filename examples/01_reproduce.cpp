@@ -1,7 +1,7 @@
 // The README's example: learn the bundled 2-D task with the second-order DS and reproduce it from a new start.
 #include <cstdio>
-#include <lspbd/io.hpp>
-#include <lspbd/reproduction.hpp>
+#include <lspbd/io/io.hpp>
+#include <lspbd/reproduce/reproduction.hpp>
 
 int main(int argc, char** argv) {
   const char* file = argc > 1 ? argv[1] : "examples/demos_2d.csv";

@@ -1,8 +1,8 @@
 // The velocity field (eq. 9-10) on the paper's replica: from each demonstration's start, the second-order DS
 // stops short of the target without it (the tremble of the demonstrations) and reaches it with it.
 #include <cstdio>
-#include <lspbd/reproduction.hpp>
-#include <lspbd/task.hpp>
+#include <lspbd/reproduce/reproduction.hpp>
+#include <lspbd/task/task.hpp>
 
 int main(int argc, char** argv) {
   const auto task = lspbd::load_task(argc > 1 ? argv[1] : "examples/paper_task.yaml");

@@ -1,6 +1,6 @@
 // The paper's comparisons on its bundled replica, one demonstration draw (make demo runs ten).
 #include <cstdio>
-#include <lspbd/experiment.hpp>
+#include <lspbd/task/experiment.hpp>
 
 int main(int argc, char** argv) {
   const auto task = lspbd::load_task(argc > 1 ? argv[1] : "examples/paper_task.yaml");

@@ -3,8 +3,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <lspbd/io.hpp>
-#include <lspbd/reproduction.hpp>
+#include <lspbd/io/io.hpp>
+#include <lspbd/reproduce/reproduction.hpp>
 
 int main(int argc, char** argv) {
   const char* env = std::getenv("LSPBD_LASA_DIR");

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <cstring>
 
-#include "lspbd/error.hpp"
-#include "lspbd/lssvm.hpp"
+#include "lspbd/core/error.hpp"
+#include "lspbd/learn/lssvm.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 4) return 0;

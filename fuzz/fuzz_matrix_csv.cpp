@@ -1,7 +1,7 @@
 // The matrix CSV reader on arbitrary bytes, and the write-read round trip of what it accepts.
-#include "detail/csv.hpp"
-#include "lspbd/error.hpp"
-#include "lspbd/io.hpp"
+#include "core/detail/csv.hpp"
+#include "lspbd/core/error.hpp"
+#include "lspbd/io/io.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {

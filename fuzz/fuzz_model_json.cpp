@@ -2,9 +2,10 @@
 #include <Eigen/Core>
 
 #include "fuzz_util.hpp"
-#include "lspbd/error.hpp"
-#include "lspbd/model_file.hpp"
-#include "lspbd/motion_model.hpp"
+#include "lspbd/core/error.hpp"
+#include "lspbd/io/model_file.hpp"
+#include "lspbd/learn/lssvm_file.hpp"
+#include "lspbd/motion/motion_model.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string path = lspbd::fuzz::scratch_file("model.json", data, size);

@@ -2,8 +2,8 @@
 #include <fstream>
 
 #include "fuzz_util.hpp"
-#include "lspbd/error.hpp"
-#include "lspbd/task.hpp"
+#include "lspbd/core/error.hpp"
+#include "lspbd/task/task.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const bool demos = [] {

@@ -3,7 +3,7 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "lspbd/error.hpp"
+#include "lspbd/core/error.hpp"
 #include "lspbd/robot/arm.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

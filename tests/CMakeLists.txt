@@ -8,23 +8,23 @@ target_link_libraries(lspbd_test_support PUBLIC lspbd::lspbd GTest::gtest GTest:
 
 pkg_check_modules(MATIO_T REQUIRED IMPORTED_TARGET matio)
 add_executable(lspbd_tests
-  test_lssvm.cpp
-  test_demonstrations.cpp
-  test_io.cpp
-  test_model_file.cpp
-  test_motion_model.cpp
-  test_reproduction.cpp
-  test_velocity_field.cpp
-  test_geometry.cpp
-  test_metrics.cpp
-  test_task.cpp
-  test_safety.cpp
-  test_atomic_write.cpp
-  test_model_selection.cpp
-  test_gmr.cpp
-  test_stable_ds.cpp
-  test_lasa.cpp
-  test_vexp.cpp
+  learn/test_lssvm.cpp
+  io/test_demonstrations.cpp
+  io/test_io.cpp
+  learn/test_model_file.cpp
+  motion/test_motion_model.cpp
+  reproduce/test_reproduction.cpp
+  motion/test_velocity_field.cpp
+  core/test_geometry.cpp
+  evaluate/test_metrics.cpp
+  task/test_task.cpp
+  reproduce/test_safety.cpp
+  io/test_atomic_write.cpp
+  learn/test_model_selection.cpp
+  motion/test_gmr.cpp
+  motion/test_stable_ds.cpp
+  benchmark/test_lasa.cpp
+  core/test_vexp.cpp
 )
 target_link_libraries(lspbd_tests PRIVATE lspbd_test_support PkgConfig::MATIO_T)
 target_include_directories(lspbd_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)  # test_vexp: the private kernels
@@ -37,7 +37,7 @@ gtest_discover_tests(lspbd_tests DISCOVERY_TIMEOUT 60)
 
 # The arm layer (kinematics, control loops, MuJoCo simulation).
 if(LSPBD_BUILD_ROBOT)
-  add_executable(lspbd_robot_tests test_arm.cpp test_sim.cpp)
+  add_executable(lspbd_robot_tests robot/test_arm.cpp sim/test_sim.cpp)
   target_link_libraries(lspbd_robot_tests PRIVATE lspbd_test_support lspbd::robot)
   target_compile_options(lspbd_robot_tests PRIVATE ${LSPBD_ARCH_FLAGS} -Wno-restrict -Wno-array-bounds)
   target_compile_definitions(lspbd_robot_tests PRIVATE LSPBD_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
@@ -112,3 +112,6 @@ if(LSPBD_BUILD_PYTHON)
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(make_demo PROPERTIES PASS_REGULAR_EXPRESSION "figures: out/experiment/figures/" RUN_SERIAL TRUE)
 endif()
+
+# The layers (scripts/layers.txt): no include goes up; a planted back-edge of each kind is caught.
+add_test(NAME layer_check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layers/test_check_layers.sh ${PROJECT_SOURCE_DIR})

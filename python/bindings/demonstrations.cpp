@@ -1,7 +1,7 @@
-#include "lspbd/demonstrations.hpp"
+#include "lspbd/io/demonstrations.hpp"
 
 #include "bindings.hpp"
-#include "lspbd/io.hpp"
+#include "lspbd/io/io.hpp"
 
 namespace lspbd::python {
 

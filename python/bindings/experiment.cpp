@@ -1,4 +1,4 @@
-#include "lspbd/experiment.hpp"
+#include "lspbd/task/experiment.hpp"
 
 #include "bindings.hpp"
 

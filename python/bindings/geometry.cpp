@@ -1,4 +1,4 @@
-#include "lspbd/geometry.hpp"
+#include "lspbd/core/geometry.hpp"
 
 #include "bindings.hpp"
 

@@ -1,10 +1,10 @@
-#include "lspbd/lasa.hpp"
+#include "lspbd/benchmark/lasa.hpp"
 
 #include "bindings.hpp"
-#include "lspbd/error.hpp"
-#include "lspbd/gmr.hpp"
-#include "lspbd/model_selection.hpp"
-#include "lspbd/stable_ds.hpp"
+#include "lspbd/core/error.hpp"
+#include "lspbd/motion/gmr.hpp"
+#include "lspbd/learn/model_selection.hpp"
+#include "lspbd/motion/stable_ds.hpp"
 
 namespace lspbd::python {
 

@@ -1,7 +1,8 @@
-#include "lspbd/lssvm.hpp"
+#include "lspbd/learn/lssvm.hpp"
 
 #include "bindings.hpp"
-#include "lspbd/model_file.hpp"
+#include "lspbd/io/model_file.hpp"
+#include "lspbd/learn/lssvm_file.hpp"
 
 namespace lspbd::python {
 

@@ -1,4 +1,4 @@
-#include "lspbd/metrics.hpp"
+#include "lspbd/evaluate/metrics.hpp"
 
 #include "bindings.hpp"
 

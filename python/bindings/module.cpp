@@ -1,7 +1,7 @@
 // The compiled part of the `lspbd` Python package: `lspbd._lspbd`. C++ exceptions become lspbd.Error
 // (a ValueError) and its subclasses, with the same messages.
 #include "bindings.hpp"
-#include "lspbd/error.hpp"
+#include "lspbd/core/error.hpp"
 
 namespace py = pybind11;
 

@@ -1,7 +1,7 @@
-#include "lspbd/motion_model.hpp"
+#include "lspbd/motion/motion_model.hpp"
 
 #include "bindings.hpp"
-#include "lspbd/error.hpp"
+#include "lspbd/core/error.hpp"
 
 namespace lspbd::python {
 

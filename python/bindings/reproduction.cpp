@@ -1,4 +1,4 @@
-#include "lspbd/reproduction.hpp"
+#include "lspbd/reproduce/reproduction.hpp"
 
 #include "bindings.hpp"
 

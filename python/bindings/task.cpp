@@ -1,7 +1,7 @@
-#include "lspbd/task.hpp"
+#include "lspbd/task/task.hpp"
 
 #include "bindings.hpp"
-#include "lspbd/kinesthetic.hpp"
+#include "lspbd/io/kinesthetic.hpp"
 
 namespace lspbd::python {
 

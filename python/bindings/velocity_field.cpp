@@ -1,4 +1,4 @@
-#include "lspbd/velocity_field.hpp"
+#include "lspbd/motion/velocity_field.hpp"
 
 #include "bindings.hpp"
 

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "lspbd/error.hpp"
+#include "lspbd/core/error.hpp"
 
 namespace lspbd::robot {
 

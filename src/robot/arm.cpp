@@ -17,10 +17,10 @@
 #include <random>
 #include <set>
 
-#include "../detail/files.hpp"
-#include "../detail/format.hpp"
-#include "lspbd/error.hpp"
-#include "lspbd/io.hpp"
+#include "core/detail/files.hpp"
+#include "core/detail/format.hpp"
+#include "lspbd/core/error.hpp"
+#include "lspbd/io/io.hpp"
 
 namespace lspbd::robot {
 using detail::cat;

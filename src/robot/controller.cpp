@@ -1,7 +1,7 @@
 #include "lspbd/robot/controller.hpp"
 
-#include "../detail/format.hpp"
-#include "lspbd/error.hpp"
+#include "core/detail/format.hpp"
+#include "lspbd/core/error.hpp"
 
 namespace lspbd::robot {
 using detail::cat;

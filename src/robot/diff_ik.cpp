@@ -3,8 +3,8 @@
 #include <Eigen/Cholesky>
 #include <cmath>
 
-#include "../detail/format.hpp"
-#include "lspbd/error.hpp"
+#include "core/detail/format.hpp"
+#include "lspbd/core/error.hpp"
 
 namespace lspbd::robot {
 using detail::cat;

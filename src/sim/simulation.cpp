@@ -9,10 +9,10 @@
 #include <set>
 #include <sstream>
 
-#include "../detail/files.hpp"
-#include "../detail/format.hpp"
-#include "lspbd/error.hpp"
-#include "lspbd/task.hpp"
+#include "core/detail/files.hpp"
+#include "core/detail/format.hpp"
+#include "lspbd/core/error.hpp"
+#include "lspbd/task/task.hpp"
 
 namespace lspbd::sim {
 using detail::cat;

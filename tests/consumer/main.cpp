@@ -1,7 +1,7 @@
 // Fits y = x^2 on a few points through the installed lspbd and checks an interpolated value.
 #include <cmath>
 #include <cstdio>
-#include <lspbd/lssvm.hpp>
+#include <lspbd/learn/lssvm.hpp>
 
 int main() {
   Eigen::MatrixXd X = Eigen::VectorXd::LinSpaced(21, -1.0, 1.0);

@@ -2,8 +2,8 @@
 // Hand-written motion models with known solutions, to test integration apart from learning.
 #include <ostream>
 
-#include "lspbd/motion_model.hpp"
-#include "lspbd/reproduction.hpp"
+#include "lspbd/motion/motion_model.hpp"
+#include "lspbd/reproduce/reproduction.hpp"
 
 namespace lspbd::test {
 

@@ -5,8 +5,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "lspbd/motion_model.hpp"
-#include "lspbd/reproduction.hpp"
+#include "lspbd/motion/motion_model.hpp"
+#include "lspbd/reproduce/reproduction.hpp"
 #include "lspbd/robot/admittance.hpp"
 #include "lspbd/robot/diff_ik.hpp"
 

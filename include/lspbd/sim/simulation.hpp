@@ -8,11 +8,11 @@
 #include <string>
 #include <vector>
 
-#include "lspbd/io.hpp"
-#include "lspbd/motion_model.hpp"
+#include "lspbd/io/io.hpp"
+#include "lspbd/motion/motion_model.hpp"
 #include "lspbd/robot/arm.hpp"
 #include "lspbd/robot/controller.hpp"
-#include "lspbd/task.hpp"
+#include "lspbd/task/task.hpp"
 
 namespace lspbd::sim {
 

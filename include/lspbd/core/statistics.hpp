@@ -1,0 +1,10 @@
+#pragma once
+// Small statistics every layer needs.
+#include <vector>
+
+namespace lspbd {
+
+//! Median of a set of numbers (0 for none; the mean of the two middle ones for an even count).
+[[nodiscard]] double median(std::vector<double> v);
+
+}  // namespace lspbd

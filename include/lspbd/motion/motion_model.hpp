@@ -1,0 +1,151 @@
+#pragma once
+// Motion models learned from demonstrations (paper section 2.1): the position recursion xi_{i+1} = f(xi_i)
+// (eq. 1), the first-order DS xdot = f(x) (eq. 2), and the paper's second-order DS
+// [x, xdot] -> [xdot, xddot] (eq. 2, 7). Every model is learned in a frame at the goal, so the goal can be
+// moved at run time without retraining: the public evaluate() converts to and from that frame once, and
+// each model only computes f in the goal frame.
+#include <Eigen/Core>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json_fwd.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "lspbd/core/limits.hpp"
+#include "lspbd/io/demonstrations.hpp"
+#include "lspbd/learn/lssvm.hpp"
+
+namespace lspbd {
+
+//! Which formalism a model encodes.
+enum class ModelType {
+  PositionRecursion,  //!< eq. 1: next position from the current one; step = the training sampling period
+  FirstOrderDs,       //!< eq. 2: xdot = f(x)
+  SecondOrderDs,      //!< eq. 2, 7: [xdot, xddot] = f(x, xdot), integrated by eq. 8
+};
+
+//! "position", "ds1", "ds2".
+[[nodiscard]] const char* to_string(ModelType type) noexcept;
+//! Inverse of to_string; throws InvalidArgument naming the accepted values.
+[[nodiscard]] ModelType model_type_from_string(const std::string& name);
+
+//! How a model is trained.
+struct TrainOptions {
+  ModelType type = ModelType::SecondOrderDs;
+  LssvmParams lssvm{};                   //!< sigma (position units; for ds2 it spans [x, xdot] alike) and C
+  std::optional<Eigen::VectorXd> goal;   //!< default: the mean of the demos' last positions
+  int stride = 1;                        //!< keep every stride-th sample after differencing
+  std::optional<NystromOptions> approx;  //!< a fixed-size (Nystrom) LS-SVM instead of the exact one
+};
+
+//! What the demonstrations said about scale and timing, kept with the model for reproduction defaults.
+struct DemoSummary {
+  double sample_period = 0;     //!< mean sampling period of the demos, s (before the stride)
+  int stride = 1;               //!< training stride
+  double longest_duration = 0;  //!< longest demo, s
+  double mean_speed = 0;        //!< mean speed along the demos, units/s
+  double extent = 0;            //!< largest distance of a demo sample from the goal, units
+};
+
+//! A trained motion model. Immutable; const members are thread-safe.
+class MotionModel {
+ public:
+  virtual ~MotionModel() = default;
+
+  [[nodiscard]] ModelType type() const noexcept { return type_; }
+  [[nodiscard]] Eigen::Index dim() const noexcept { return static_cast<Eigen::Index>(names_.size()); }
+  //! dim() for the position recursion and the first-order DS, 2 dim() for the second-order DS.
+  [[nodiscard]] Eigen::Index state_dim() const noexcept;
+  //! f's output size: dim() (next position or xdot) or 2 dim() ([xdot, xddot]).
+  [[nodiscard]] Eigen::Index output_dim() const noexcept { return state_dim(); }
+  [[nodiscard]] const std::vector<std::string>& names() const noexcept { return names_; }
+  //! The goal the model was trained towards (absolute coordinates).
+  [[nodiscard]] const Eigen::VectorXd& goal() const noexcept { return goal_; }
+  [[nodiscard]] const DemoSummary& demos() const noexcept { return summary_; }
+  //! Step of the position recursion: the training sampling period (sample_period * stride), s.
+  [[nodiscard]] double recursion_step() const noexcept { return summary_.sample_period * summary_.stride; }
+
+  //! Input column names in absolute coordinates (ds2: positions then d_<name>).
+  [[nodiscard]] std::vector<std::string> input_names() const;
+  //! Output column names (position: next_<name>; ds1: d_<name>; ds2: d_<name> then dd_<name>).
+  [[nodiscard]] std::vector<std::string> output_names() const;
+
+  //! f at `state` (absolute coordinates, size state_dim()) towards `goal` (size dim()), into `out`
+  //! (size output_dim()): the next position in absolute coordinates, or the derivatives.
+  //! Allocates nothing, throws nothing; sizes are the caller's to get right (asserted in debug).
+  void evaluate(const Eigen::Ref<const Eigen::VectorXd>& state, const Eigen::Ref<const Eigen::VectorXd>& goal,
+                Eigen::Ref<Eigen::VectorXd> out) const noexcept;
+  //! The same towards the trained goal.
+  void evaluate(const Eigen::Ref<const Eigen::VectorXd>& state, Eigen::Ref<Eigen::VectorXd> out) const noexcept {
+    evaluate(state, goal_, out);
+  }
+  //! f at every row of X (absolute coordinates), towards the trained goal. Throws on a size mismatch.
+  [[nodiscard]] Eigen::MatrixXd evaluate_rows(const Eigen::Ref<const Eigen::MatrixXd>& X) const;
+
+  //! The model as JSON (the "model" part of a model file).
+  [[nodiscard]] virtual nlohmann::json to_json() const;
+
+ protected:
+  MotionModel(ModelType type, std::vector<std::string> names, Eigen::VectorXd goal, DemoSummary summary);
+  //! f in the goal frame: s_G is the state with the goal subtracted from its positions.
+  virtual void compute(const Eigen::Ref<const Eigen::VectorXd>& s_G,
+                       Eigen::Ref<Eigen::VectorXd> out) const noexcept = 0;
+
+ private:
+  ModelType type_;
+  std::vector<std::string> names_;
+  Eigen::VectorXd goal_;
+  DemoSummary summary_;
+};
+
+//! A motion model whose f is an LS-SVM (the paper's method), of any of the three formalisms.
+class LssvmMotionModel final : public MotionModel {
+ public:
+  LssvmMotionModel(ModelType type, std::vector<std::string> names, Eigen::VectorXd goal, DemoSummary summary,
+                   Lssvm regressor);
+  [[nodiscard]] const Lssvm& regressor() const noexcept { return regressor_; }
+  [[nodiscard]] nlohmann::json to_json() const override;
+
+ protected:
+  void compute(const Eigen::Ref<const Eigen::VectorXd>& s_G, Eigen::Ref<Eigen::VectorXd> out) const noexcept override;
+
+ private:
+  Lssvm regressor_;
+};
+
+//! Training pairs of a formalism in the goal frame, all demos concatenated (see docs/design.md):
+//! position x_i -> x_{i+1} (i = 0..n-2), ds1 x_i -> xdot_i (i = 1..n-1), ds2 [x_i, xdot_i] -> [xdot_i, xddot_i]
+//! (i = 2..n-1), where n counts the samples kept after the stride. block[k] is the demo index of pair k.
+struct TrainingPairs {
+  Eigen::MatrixXd X;
+  Eigen::MatrixXd Y;
+  std::vector<int> block;
+};
+[[nodiscard]] TrainingPairs training_pairs(const Demonstrations& demos, ModelType type,
+                                           const Eigen::Ref<const Eigen::VectorXd>& goal, int stride = 1);
+
+//! The summary kept with a model trained on `demos` towards `goal` with `stride`.
+[[nodiscard]] DemoSummary summarise_demos(const Demonstrations& demos, const Eigen::Ref<const Eigen::VectorXd>& goal,
+                                          int stride);
+
+//! What every trainer checks first: the demos (validate()), the stride (>= 1), and the goal (default: the
+//! mean of the demos' last positions; one finite entry per dimension). Returns the goal; throws InvalidArgument.
+[[nodiscard]] Eigen::VectorXd checked_training_goal(const Demonstrations& demos,
+                                                    const std::optional<Eigen::VectorXd>& goal, int stride);
+
+//! Trains an LS-SVM motion model (validates demos and options; throws InvalidArgument / NumericalError).
+[[nodiscard]] std::unique_ptr<LssvmMotionModel> train(const Demonstrations& demos, const TrainOptions& options);
+
+inline constexpr const char* kMotionModelFormat = "lspbd-motion-model";
+inline constexpr int kMotionModelVersion = 1;
+
+//! Saves atomically as a versioned JSON file.
+void save_motion_model(const std::filesystem::path& path, const MotionModel& model);
+//! Loads a file written by save_motion_model; throws InputError naming the file and key.
+[[nodiscard]] std::unique_ptr<MotionModel> load_motion_model(const std::filesystem::path& path);
+//! A model from its JSON object (MotionModel::to_json()); `where` prefixes error messages.
+[[nodiscard]] std::unique_ptr<MotionModel> motion_model_from_json(const nlohmann::json& model,
+                                                                  const std::string& where);
+
+}  // namespace lspbd

@@ -1,0 +1,84 @@
+#pragma once
+// The paper's comparisons (section 3.2) on a task: formalism, sigma, C and the velocity field, each
+// repeated over K seeded demonstration draws, run on all cores with results independent of the thread count.
+#include <functional>
+#include <nlohmann/json_fwd.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "lspbd/evaluate/metrics.hpp"
+#include "lspbd/task/task.hpp"
+
+namespace lspbd {
+
+//! A figure the paper reports for a configuration (fractions; unset = not reported).
+struct PaperFigure {
+  std::optional<double> con, suc;
+};
+
+//! One configuration of a comparison.
+struct ExperimentConfig {
+  std::string name;   //!< e.g. "ds2-sigma210"
+  std::string about;  //!< what it varies, for the report
+  TrainOptions model;
+  ReproductionOptions reproduction;
+  PaperFigure paper;
+  std::optional<double> training_rate;  //!< Hz; default the task's (demonstrations.training_rate)
+};
+
+//! The paper's configurations on `task`: formalisms, sigma in {210, 300, 1166} at C = 16, C in {0.2, 16, 50}
+//! at sigma = 300, the velocity field off, a soft start, the per-axis field, and other training rates.
+[[nodiscard]] std::vector<ExperimentConfig> paper_configs(const Task& task);
+
+//! One configuration on one demonstration draw.
+struct DrawResult {
+  int draw = 0;  //!< 0 = the task's demonstration file, k > 0 = generated with seed base + k
+  bool trained = false;
+  std::string error;    //!< why training failed, if it did
+  double lodo_rms = 0;  //!< leave-one-demonstration-out RMS error of the fit
+  AggregateMetrics aggregate;
+  std::vector<TrajectoryMetrics> starts;
+  std::vector<Reproduction> reproductions;  //!< kept for draw 0 only (trajectory files, figures)
+};
+
+struct ConfigResult {
+  ExperimentConfig config;
+  std::vector<DrawResult> draws;
+};
+
+//! How a paper trend fared over the draws.
+struct TrendResult {
+  std::string claim;
+  int holds = 0, draws = 0;
+};
+
+struct ExperimentResult {
+  std::vector<ConfigResult> configs;
+  std::vector<TrendResult> trends;
+  std::vector<Demonstrations> demos;     //!< each draw's demonstrations at the task's training rate
+  std::vector<Demonstrations> recorded;  //!< each draw's demonstrations as recorded
+};
+
+struct ExperimentOptions {
+  int draws = 10;                                     //!< K
+  int threads = 0;                                    //!< 0 = every core
+  std::function<void(int done, int total)> progress;  //!< called from worker threads, serialised
+};
+
+//! Runs every configuration on every draw. Deterministic whatever the thread count.
+[[nodiscard]] ExperimentResult run_experiment(const Task& task, const std::vector<ExperimentConfig>& configs,
+                                              const ExperimentOptions& options);
+
+//! The paper's trends, evaluated per draw on a result of paper_configs().
+[[nodiscard]] std::vector<TrendResult> paper_trends(const std::vector<ConfigResult>& configs);
+
+//! The judging space of a task (obstacles, boundary, tool radius, limits).
+[[nodiscard]] TaskSpace task_space(const Task& task);
+
+//! Results as JSON (every config, per draw, per start).
+[[nodiscard]] nlohmann::json to_json(const ExperimentResult& r, const Task& task);
+//! The summary table beside the paper's figures, and the trends, as Markdown.
+[[nodiscard]] std::string summary_markdown(const ExperimentResult& r, const Task& task);
+
+}  // namespace lspbd

@@ -1,0 +1,72 @@
+#pragma once
+// Task files (YAML): everything an experiment of the paper's kind needs -- the goal frame, obstacles, the
+// workspace boundary, the tool, the velocity-characteristic limits, the start set, reproduction options,
+// the demonstrations (and how they were generated), and the model. Errors name the file, line and key.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <filesystem>
+#include <nlohmann/json_fwd.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "lspbd/core/geometry.hpp"
+#include "lspbd/io/kinesthetic.hpp"
+#include "lspbd/motion/motion_model.hpp"
+#include "lspbd/reproduce/reproduction.hpp"
+
+namespace lspbd {
+
+//! The paper's velocity characteristic: |v| < speed and |a| < acceleration.
+struct Limits {
+  double speed = 50.0;         //!< units/s (paper: 50 mm/s)
+  double acceleration = 20.0;  //!< units/s^2 (paper: 20 mm/s^2)
+};
+
+//! Where the demonstrations come from and how they are prepared for training.
+struct DemoSource {
+  std::filesystem::path file;        //!< CSV (relative paths are relative to the task file)
+  std::vector<std::string> columns;  //!< the three task-frame axes' columns in the file (x', y', z')
+  //! Training rate, Hz: the recording is downsampled to it before differencing (0 = as recorded).
+  double training_rate = 0;
+  std::optional<KinestheticGenerator> generator;  //!< how `file` was made; the experiment's draws use it
+};
+
+//! A task, as read from a task file.
+struct Task {
+  std::string name;
+  std::filesystem::path path;                              //!< the task file
+  Eigen::Isometry3d X_BG = Eigen::Isometry3d::Identity();  //!< the goal frame's pose in the robot base (task units, mm)
+  std::vector<Obstacle> obstacles;
+  Boundary boundary;
+  double tool_diameter = 0;  //!< obstacles are inflated by half of it
+  Limits limits;
+  std::vector<Eigen::Vector3d> starts;  //!< in the goal frame
+  DemoSource demos;
+  TrainOptions model;
+  ReproductionOptions reproduction;
+  int draws = 10;             //!< K seeded demonstration draws per comparison
+  double start_window = 2.0;  //!< s: the velocity characteristic is also reported after it
+};
+
+//! Whether load_task insists that the demonstrations file exists (generate-demos makes it).
+enum class TaskLoad { RequireDemos, AllowMissingDemos };
+
+//! The task's geometry as JSON (obstacles, boundary, tool, axes, starts, tol, field radius), as the result
+//! files carry it for plotting.
+[[nodiscard]] nlohmann::json geometry_json(const Task& task);
+
+//! Reads and checks a task file; throws InputError "<file> line L, key 'a.b[2].c': <reason>".
+[[nodiscard]] Task load_task(const std::filesystem::path& path, TaskLoad mode = TaskLoad::RequireDemos);
+
+//! The task's demonstrations as recorded: read from its file, or, with a seed, drawn by its generator.
+[[nodiscard]] Demonstrations recorded_demonstrations(const Task& task, std::optional<unsigned> seed = std::nullopt);
+//! Downsampled to `rate` Hz (the nearest whole factor of the recording rate); rate <= 0: as recorded.
+[[nodiscard]] Demonstrations at_training_rate(const Demonstrations& recorded, double rate);
+//! The task's demonstrations prepared for training: recorded_demonstrations at the task's training rate.
+[[nodiscard]] Demonstrations task_demonstrations(const Task& task, std::optional<unsigned> seed = std::nullopt);
+
+//! Keeps samples 0, factor, 2 factor, ... (a uniform training rate), recorded derivatives dropped.
+[[nodiscard]] Demonstrations downsample(const Demonstrations& demos, int factor);
+
+}  // namespace lspbd

@@ -1,0 +1,98 @@
+#include "lspbd/io/demonstrations.hpp"
+
+#include <algorithm>
+
+#include "core/detail/format.hpp"
+#include "lspbd/core/error.hpp"
+
+namespace lspbd {
+using detail::cat;
+using Eigen::Index;
+
+double Demonstrations::mean_sampling_period() const {
+  double sum = 0;
+  for (const auto& d : demos) sum += (d.t(d.samples() - 1) - d.t(0)) / static_cast<double>(d.samples() - 1);
+  return demos.empty() ? 0.0 : sum / static_cast<double>(demos.size());
+}
+
+double Demonstrations::longest_duration() const {
+  double longest = 0;
+  for (const auto& d : demos) longest = std::max(longest, d.t(d.samples() - 1) - d.t(0));
+  return longest;
+}
+
+Eigen::VectorXd Demonstrations::mean_final_position() const {
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(dim());
+  for (const auto& d : demos) g += d.x.row(d.samples() - 1).transpose();
+  return demos.empty() ? g : Eigen::VectorXd(g / static_cast<double>(demos.size()));
+}
+
+void Demonstrations::validate() const {
+  if (demos.empty()) throw InvalidArgument("demonstrations: the set is empty");
+  if (names.empty()) throw InvalidArgument("demonstrations: no position dimensions");
+  const bool vel = demos.front().xdot.size() != 0, acc = demos.front().xddot.size() != 0;
+  for (const auto& d : demos) {
+    const Index n = d.samples();
+    if (n < 3) throw InvalidArgument(cat("demonstrations: demo ", d.id, " has ", n, " samples; at least 3 are needed"));
+    if (d.x.rows() != n || d.x.cols() != dim())
+      throw InvalidArgument(cat("demonstrations: demo ", d.id, " positions are ", d.x.rows(), " x ", d.x.cols(),
+                                ", expected ", n, " x ", dim()));
+    if ((d.xdot.size() != 0) != vel || (d.xddot.size() != 0) != acc)
+      throw InvalidArgument(cat("demonstrations: demo ", d.id, " differs from demo ", demos.front().id,
+                                " in having recorded velocities or accelerations"));
+    if (vel && (d.xdot.rows() != n || d.xdot.cols() != dim()))
+      throw InvalidArgument(cat("demonstrations: demo ", d.id, " recorded velocities have the wrong size"));
+    if (acc && (d.xddot.rows() != n || d.xddot.cols() != dim()))
+      throw InvalidArgument(cat("demonstrations: demo ", d.id, " recorded accelerations have the wrong size"));
+    if (!d.t.allFinite() || !d.x.allFinite() || !d.xdot.allFinite() || !d.xddot.allFinite())
+      throw InvalidArgument(cat("demonstrations: demo ", d.id, " has a NaN or infinite value"));
+    for (Index i = 1; i < n; ++i)
+      if (!(d.t(i) > d.t(i - 1)))
+        throw InvalidArgument(cat("demonstrations: demo ", d.id, " time is not increasing at sample ", i));
+  }
+}
+
+Kinematics differentiate(const Demonstration& demo, int order, int stride) {
+  if (order < 0 || order > 2) throw InvalidArgument(cat("differentiate: order must be 0, 1 or 2, got ", order));
+  if (stride < 1) throw InvalidArgument(cat("differentiate: stride must be >= 1, got ", stride));
+  const Index n = demo.samples(), d = demo.x.cols();
+  if (n < order + 1)
+    throw InvalidArgument(cat("differentiate: demo ", demo.id, " has ", n, " samples, too few for order ", order));
+  // Full-rate derivatives first (backward differences, or the recorded ones), then the stride.
+  Eigen::MatrixXd v, a;
+  Index first = 0;
+  if (order >= 1) {
+    if (demo.xdot.size() != 0) {
+      v = demo.xdot;
+    } else {
+      v.setZero(n, d);
+      for (Index i = 1; i < n; ++i) v.row(i) = (demo.x.row(i) - demo.x.row(i - 1)) / (demo.t(i) - demo.t(i - 1));
+      first = 1;
+    }
+  }
+  if (order >= 2) {
+    if (demo.xddot.size() != 0) {
+      a = demo.xddot;
+    } else {
+      a.setZero(n, d);
+      for (Index i = first + 1; i < n; ++i) a.row(i) = (v.row(i) - v.row(i - 1)) / (demo.t(i) - demo.t(i - 1));
+      first += 1;
+    }
+  }
+  const Index kept = (n - first + stride - 1) / stride;
+  Kinematics k;
+  k.t.resize(kept);
+  k.x.resize(kept, d);
+  if (order >= 1) k.xdot.resize(kept, d);
+  if (order >= 2) k.xddot.resize(kept, d);
+  for (Index j = 0; j < kept; ++j) {
+    const Index i = first + j * stride;
+    k.t(j) = demo.t(i);
+    k.x.row(j) = demo.x.row(i);
+    if (order >= 1) k.xdot.row(j) = v.row(i);
+    if (order >= 2) k.xddot.row(j) = a.row(i);
+  }
+  return k;
+}
+
+}  // namespace lspbd

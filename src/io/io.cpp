@@ -1,0 +1,329 @@
+#include "lspbd/io/io.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "core/detail/csv.hpp"
+#include "core/detail/files.hpp"
+#include "core/detail/format.hpp"
+#include "lspbd/core/error.hpp"
+
+namespace lspbd {
+namespace fs = std::filesystem;
+using detail::cat;
+using Eigen::Index;
+
+namespace {
+
+constexpr std::uintmax_t kMaxFileBytes = 1ull << 30;  // a limit, so a huge file is an error, not an OOM
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  return s;
+}
+
+std::vector<std::string_view> split(std::string_view line) {
+  std::vector<std::string_view> out;
+  size_t start = 0;
+  while (true) {
+    const size_t comma = line.find(',', start);
+    out.push_back(trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start)));
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+// A column name is written as it is, so it must read back the same: no quotes, commas or control characters.
+bool is_plain_name(std::string_view name) {
+  for (const char ch : name) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c < 0x20 || c == 0x7f || c == '"' || c == ',') return false;
+  }
+  return !name.empty() && name.front() != ' ' && name.back() != ' ' && name.front() != '#';
+}
+
+bool is_skipped(std::string_view line) {
+  line = trim(line);
+  return line.empty() || line.front() == '#';
+}
+
+}  // namespace
+
+namespace detail {
+
+std::string format_double(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+NumericCsv parse_numeric_csv(std::string_view text, const std::string& file) {
+  NumericCsv csv;
+  std::vector<double> data;
+  long line_no = 0;
+  size_t pos = 0;
+  bool have_header = false;
+  while (pos <= text.size()) {
+    const size_t nl = text.find('\n', pos);
+    const std::string_view line = text.substr(pos, nl == std::string_view::npos ? std::string_view::npos : nl - pos);
+    pos = nl == std::string_view::npos ? text.size() + 1 : nl + 1;
+    ++line_no;
+    if (is_skipped(line)) continue;
+    const auto fields = split(line);
+    if (!have_header) {
+      std::set<std::string> seen;
+      for (size_t c = 0; c < fields.size(); ++c) {
+        std::string_view name = fields[c];
+        if (name.size() >= 2 && name.front() == '"' && name.back() == '"') name = name.substr(1, name.size() - 2);
+        if (name.empty()) throw InputError(cat(file, " line ", line_no, ": header column ", c + 1, " has no name"));
+        if (!is_plain_name(name))
+          throw InputError(cat(file, " line ", line_no, ": header column ", c + 1,
+                               " has a quote or a control character in its name"));
+        if (!seen.insert(std::string(name)).second)
+          throw InputError(cat(file, " line ", line_no, ": column '", name, "' appears twice in the header"));
+        csv.header.emplace_back(name);
+      }
+      have_header = true;
+      continue;
+    }
+    if (fields.size() != csv.header.size())
+      throw InputError(cat(file, " line ", line_no, ": ", fields.size(), " fields, but the header has ",
+                           csv.header.size(), " columns"));
+    for (size_t c = 0; c < fields.size(); ++c) {
+      std::string_view f = fields[c];
+      const std::string& name = csv.header[c];
+      if (f.empty()) throw InputError(cat(file, " line ", line_no, ": column '", name, "' is empty"));
+      if (f.front() == '+') f.remove_prefix(1);
+      double v = 0;
+      const auto r = std::from_chars(f.data(), f.data() + f.size(), v);
+      if (r.ec == std::errc::result_out_of_range)
+        throw InputError(cat(file, " line ", line_no, ": column '", name, "' is out of range ('", fields[c], "')"));
+      if (r.ec != std::errc() || r.ptr != f.data() + f.size())
+        throw InputError(cat(file, " line ", line_no, ": column '", name, "' is not a number ('", fields[c], "')"));
+      if (!std::isfinite(v))
+        throw InputError(cat(file, " line ", line_no, ": column '", name, "' is not finite ('", fields[c], "')"));
+      data.push_back(v);
+    }
+    csv.lines.push_back(line_no);
+  }
+  if (!have_header) throw InputError(cat(file, ": the file is empty (expected a header row and data rows)"));
+  if (csv.lines.empty()) throw InputError(cat(file, ": there is a header but no data rows"));
+  const auto rows = static_cast<Index>(csv.lines.size());
+  const auto cols = static_cast<Index>(csv.header.size());
+  csv.values =
+      Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(data.data(), rows, cols);
+  return csv;
+}
+
+}  // namespace detail
+
+std::uintmax_t detail::check_input_file(const fs::path& path) {
+  std::error_code ec;
+  const auto status = fs::status(path, ec);
+  if (ec || !fs::exists(status)) throw InputError(cat(path.string(), ": no such file"));
+  if (fs::is_directory(status)) throw InputError(cat(path.string(), ": is a directory, not a file"));
+  const auto size = fs::file_size(path, ec);
+  return ec ? 0 : size;
+}
+
+std::string read_file(const fs::path& path) {
+  const auto size = detail::check_input_file(path);
+  if (size > kMaxFileBytes)
+    throw InputError(cat(path.string(), ": the file has ", size, " bytes, more than the limit of ", kMaxFileBytes));
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(cat(path.string(), ": cannot be opened for reading (", std::strerror(errno), ")"));
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) throw InputError(cat(path.string(), ": read error"));
+  return std::move(ss).str();
+}
+
+void write_file_atomic(const fs::path& path, std::string_view contents) {
+  const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  std::string tmpl = (dir / ("." + path.filename().string() + ".tmp-XXXXXX")).string();
+  const int fd = ::mkstemp(tmpl.data());
+  if (fd < 0)
+    throw InputError(cat(path.string(), ": cannot write in '", dir.string(), "' (", std::strerror(errno), ")"));
+  const char* p = contents.data();
+  size_t left = contents.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const int err = errno;
+      ::close(fd);
+      ::unlink(tmpl.c_str());
+      throw InputError(cat(path.string(), ": write failed (", std::strerror(err), ")"));
+    }
+    p += n;
+    left -= static_cast<size_t>(n);
+  }
+  // Permissions as an ordinary new file would get (mkstemp makes 0600).
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  ::fchmod(fd, 0666 & ~mask);
+  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+    const int err = errno;
+    ::unlink(tmpl.c_str());
+    throw InputError(cat(path.string(), ": write failed (", std::strerror(err), ")"));
+  }
+  if (::rename(tmpl.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmpl.c_str());
+    throw InputError(cat(path.string(), ": cannot replace the file (", std::strerror(err), ")"));
+  }
+}
+
+NamedMatrix read_matrix_csv(const fs::path& path) {
+  auto csv = detail::parse_numeric_csv(read_file(path), path.string());
+  return NamedMatrix{std::move(csv.header), std::move(csv.values)};
+}
+
+std::string format_matrix_csv(const NamedMatrix& table) {
+  for (const auto& n : table.names)
+    if (!is_plain_name(n))
+      throw InvalidArgument(cat("column name '", n,
+                                "' cannot be written to CSV (empty, or a quote, comma, "
+                                "control character or edge space in it)"));
+  std::string out;
+  for (size_t c = 0; c < table.names.size(); ++c) out += (c ? "," : "") + table.names[c];
+  out += '\n';
+  for (Index r = 0; r < table.values.rows(); ++r) {
+    for (Index c = 0; c < table.values.cols(); ++c) {
+      if (c) out += ',';
+      out += detail::format_double(table.values(r, c));
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+void write_matrix_csv(const fs::path& path, const NamedMatrix& table) {
+  if (static_cast<Index>(table.names.size()) != table.values.cols())
+    throw InvalidArgument(cat(path.string(), ": ", table.names.size(), " names for ", table.values.cols(), " columns"));
+  write_file_atomic(path, format_matrix_csv(table));
+}
+
+Demonstrations read_demonstrations_csv(const fs::path& path, const DemoCsvOptions& options) {
+  const std::string file = path.string();
+  const auto csv = detail::parse_numeric_csv(read_file(path), file);
+  std::map<std::string, Index> col;
+  for (size_t c = 0; c < csv.header.size(); ++c) col[csv.header[c]] = static_cast<Index>(c);
+  for (const char* required : {"demo", "t"})
+    if (!col.count(required))
+      throw InputError(cat(file, ": column '", required, "' is missing (a demonstration CSV needs 'demo' and 't')"));
+
+  std::vector<std::string> names = options.columns;
+  if (names.empty()) {
+    for (const auto& h : csv.header)
+      if (h != "demo" && h != "t" && h.rfind("d_", 0) != 0 && h.rfind("dd_", 0) != 0) names.push_back(h);
+  }
+  if (names.empty()) throw InputError(cat(file, ": no position columns (only 'demo' and 't')"));
+  std::vector<Index> pcol, vcol, acol;
+  for (const auto& n : names) {
+    if (!col.count(n)) throw InputError(cat(file, ": column '", n, "' is missing"));
+    if (n == "demo" || n == "t") throw InputError(cat(file, ": '", n, "' cannot be a position column"));
+    pcol.push_back(col[n]);
+    if (col.count("d_" + n)) vcol.push_back(col["d_" + n]);
+    if (col.count("dd_" + n)) acol.push_back(col["dd_" + n]);
+  }
+  // Recorded derivatives are all or nothing, so every sample has the same kind.
+  if (!vcol.empty() && vcol.size() != pcol.size())
+    throw InputError(cat(file, ": recorded velocities 'd_<name>' exist for some position columns but not all"));
+  if (!acol.empty() && acol.size() != pcol.size())
+    throw InputError(cat(file, ": recorded accelerations 'dd_<name>' exist for some position columns but not all"));
+
+  const Index did = col["demo"], tid = col["t"];
+  Demonstrations out;
+  out.names = names;
+  std::set<int> finished;
+  Index r = 0;
+  const Index rows = csv.values.rows();
+  while (r < rows) {
+    const double idv = csv.values(r, did);
+    if (idv != std::floor(idv) || std::abs(idv) > 1e9)
+      throw InputError(cat(file, " line ", csv.lines[r], ": column 'demo' is not an integer (", idv, ")"));
+    const int id = static_cast<int>(idv);
+    if (finished.count(id))
+      throw InputError(cat(file, " line ", csv.lines[r], ": demo ", id,
+                           " appears again after other demos (a demo's rows must be contiguous)"));
+    Index e = r;
+    while (e < rows && csv.values(e, did) == idv) ++e;
+    const Index n = e - r;
+    Demonstration d;
+    d.id = id;
+    d.t = csv.values.block(r, tid, n, 1);
+    d.x.resize(n, static_cast<Index>(pcol.size()));
+    for (size_t k = 0; k < pcol.size(); ++k) d.x.col(static_cast<Index>(k)) = csv.values.block(r, pcol[k], n, 1);
+    if (!vcol.empty()) {
+      d.xdot.resize(n, d.x.cols());
+      for (size_t k = 0; k < vcol.size(); ++k) d.xdot.col(static_cast<Index>(k)) = csv.values.block(r, vcol[k], n, 1);
+    }
+    if (!acol.empty()) {
+      d.xddot.resize(n, d.x.cols());
+      for (size_t k = 0; k < acol.size(); ++k) d.xddot.col(static_cast<Index>(k)) = csv.values.block(r, acol[k], n, 1);
+    }
+    for (Index i = 1; i < n; ++i)
+      if (!(d.t(i) > d.t(i - 1)))
+        throw InputError(cat(file, " line ", csv.lines[r + i], ": column 't' is not increasing in demo ", id, " (",
+                             d.t(i), " after ", d.t(i - 1), ")"));
+    if (n < 3)
+      throw InputError(cat(file, " line ", csv.lines[r], ": demo ", id, " has ", n,
+                           " samples; at least 3 are needed (two differences)"));
+    out.demos.push_back(std::move(d));
+    finished.insert(id);
+    r = e;
+  }
+  return out;
+}
+
+void write_demonstrations_csv(const fs::path& path, const Demonstrations& demos) {
+  demos.validate();
+  std::string out = "demo,t";
+  const bool vel = demos.demos.front().xdot.size() != 0;
+  const bool acc = demos.demos.front().xddot.size() != 0;
+  for (const auto& n : demos.names) out += "," + n;
+  if (vel)
+    for (const auto& n : demos.names) out += ",d_" + n;
+  if (acc)
+    for (const auto& n : demos.names) out += ",dd_" + n;
+  out += '\n';
+  for (const auto& d : demos.demos) {
+    for (Index i = 0; i < d.samples(); ++i) {
+      out += std::to_string(d.id) + "," + detail::format_double(d.t(i));
+      for (Index c = 0; c < d.x.cols(); ++c) out += "," + detail::format_double(d.x(i, c));
+      if (vel)
+        for (Index c = 0; c < d.x.cols(); ++c) out += "," + detail::format_double(d.xdot(i, c));
+      if (acc)
+        for (Index c = 0; c < d.x.cols(); ++c) out += "," + detail::format_double(d.xddot(i, c));
+      out += '\n';
+    }
+  }
+  write_file_atomic(path, out);
+}
+
+Demonstrations read_demonstrations(const fs::path& path, const DemoCsvOptions& options) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (ext == ".mat") {
+    if (!options.columns.empty())
+      throw InvalidArgument(cat(path.string(), ": column selection applies to CSV files, not .mat"));
+    return read_lasa_mat(path);
+  }
+  return read_demonstrations_csv(path, options);
+}
+
+}  // namespace lspbd

@@ -1,0 +1,92 @@
+// LASA handwriting `.mat` reader, through libmatio: the files are read as they are (licence: no
+// conversion of them is stored anywhere by lspbd).
+#include <matio.h>
+
+#include <memory>
+
+#include "core/detail/files.hpp"
+#include "core/detail/format.hpp"
+#include "lspbd/core/error.hpp"
+#include "lspbd/io/io.hpp"
+
+namespace lspbd {
+namespace {
+using detail::cat;
+using Eigen::Index;
+
+struct MatCloser {
+  void operator()(mat_t* m) const noexcept { Mat_Close(m); }
+};
+struct VarFreer {
+  void operator()(matvar_t* v) const noexcept { Mat_VarFree(v); }
+};
+
+// A real double matrix field of a struct, rows x cols as stored (column-major, as MATLAB).
+Eigen::MatrixXd double_field(matvar_t* s, const char* field, const std::string& where) {
+  matvar_t* f = Mat_VarGetStructFieldByName(s, field, 0);
+  if (!f) throw InputError(cat(where, ": field '", field, "' is missing"));
+  if (f->class_type != MAT_C_DOUBLE || f->isComplex || f->rank != 2 || !f->data)
+    throw InputError(cat(where, ": field '", field, "' is not a real double matrix"));
+  const auto rows = static_cast<Index>(f->dims[0]), cols = static_cast<Index>(f->dims[1]);
+  return Eigen::Map<const Eigen::MatrixXd>(static_cast<const double*>(f->data), rows, cols);
+}
+
+}  // namespace
+
+Demonstrations read_lasa_mat(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  if (detail::check_input_file(path) == 0) throw InputError(cat(file, ": the file is empty (not a .mat file)"));
+  std::unique_ptr<mat_t, MatCloser> mat(Mat_Open(file.c_str(), MAT_ACC_RDONLY));
+  if (!mat) throw InputError(cat(file, ": not a MATLAB .mat file that libmatio can read"));
+  std::unique_ptr<matvar_t, VarFreer> demos(Mat_VarRead(mat.get(), "demos"));
+  if (!demos) throw InputError(cat(file, ": no variable 'demos' (a LASA file has a 'demos' cell array)"));
+  if (demos->class_type != MAT_C_CELL) throw InputError(cat(file, ": 'demos' is not a cell array"));
+  size_t count = 1;
+  for (int k = 0; k < demos->rank; ++k) count *= demos->dims[k];
+  if (count == 0) throw InputError(cat(file, ": 'demos' is empty"));
+
+  Demonstrations out;
+  for (size_t i = 0; i < count; ++i) {
+    const std::string where = cat(file, ": demos{", i + 1, "}");
+    matvar_t* s = Mat_VarGetCell(demos.get(), static_cast<int>(i));
+    if (!s || s->class_type != MAT_C_STRUCT) throw InputError(cat(where, " is not a struct"));
+    // libmatio trusts the file: check the struct has its fields before asking for one (a fuzzer found a
+    // crafted file whose struct had none).
+    size_t members = 1;
+    for (int k = 0; k < s->rank; ++k) members *= s->dims[k];
+    const unsigned nfields = Mat_VarGetNumberOfFields(s);
+    char* const* names = Mat_VarGetStructFieldnames(s);
+    bool named = names != nullptr;
+    for (unsigned f = 0; named && f < nfields; ++f) named = names[f] != nullptr;
+    if (!s->data || members < 1 || nfields < 1 || !named) throw InputError(cat(where, " is a struct without fields"));
+    const Eigen::MatrixXd pos = double_field(s, "pos", where);  // d x N
+    const Eigen::MatrixXd t = double_field(s, "t", where);      // 1 x N
+    const Eigen::MatrixXd vel = double_field(s, "vel", where);
+    const Eigen::MatrixXd acc = double_field(s, "acc", where);
+    const Index d = pos.rows(), n = pos.cols();
+    if (t.size() != n || t.rows() != 1)
+      throw InputError(cat(where, ": 't' is ", t.rows(), " x ", t.cols(), ", expected 1 x ", n, " like 'pos'"));
+    if (vel.rows() != d || vel.cols() != n || acc.rows() != d || acc.cols() != n)
+      throw InputError(cat(where, ": 'vel' and 'acc' must be ", d, " x ", n, " like 'pos'"));
+    if (i == 0) {
+      for (Index k = 0; k < d; ++k) out.names.push_back(cat("x", k + 1));
+    } else if (d != out.dim()) {
+      throw InputError(cat(where, ": 'pos' has ", d, " rows, demos{1} has ", out.dim()));
+    }
+    Demonstration demo;
+    demo.id = static_cast<int>(i + 1);
+    demo.t = t.transpose();
+    demo.x = pos.transpose();
+    demo.xdot = vel.transpose();
+    demo.xddot = acc.transpose();
+    out.demos.push_back(std::move(demo));
+  }
+  try {
+    out.validate();
+  } catch (const InvalidArgument& e) {
+    throw InputError(cat(file, ": ", e.what()));
+  }
+  return out;
+}
+
+}  // namespace lspbd

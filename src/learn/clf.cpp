@@ -1,0 +1,206 @@
+#include "lspbd/learn/clf.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <cassert>
+#include <cmath>
+#include <random>
+
+#include "core/detail/format.hpp"
+#include "learn/detail/nelder_mead.hpp"
+#include "lspbd/core/error.hpp"
+#include "lspbd/core/limits.hpp"
+
+namespace lspbd {
+using detail::cat;
+using Eigen::Index;
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+Wsaqf::Wsaqf(MatrixXd P0, std::vector<MatrixXd> P, std::vector<VectorXd> mu, double scale)
+    : P0_(std::move(P0)), P_(std::move(P)), mu_(std::move(mu)), scale_(scale) {
+  const Index d = P0_.rows();
+  if (d < 1 || P0_.cols() != d || d > kMaxStateDim) throw InvalidArgument("CLF: P0 must be square, 1 to 64 rows");
+  if (!(scale_ > 0) || !std::isfinite(scale_)) throw InvalidArgument(cat("CLF: scale must be > 0, got ", scale_));
+  if (P_.size() != mu_.size() || P_.size() > static_cast<size_t>(kMaxClfTerms))
+    throw InvalidArgument(
+        cat("CLF: ", P_.size(), " matrices for ", mu_.size(), " centres (at most ", kMaxClfTerms, ")"));
+  auto symmetric = [](const MatrixXd& M) {
+    return (M - M.transpose()).cwiseAbs().maxCoeff() <= 1e-9 * (1 + M.cwiseAbs().maxCoeff());
+  };
+  if (!P0_.allFinite() || !symmetric(P0_) || Eigen::SelfAdjointEigenSolver<MatrixXd>(P0_).eigenvalues()(0) <= 0)
+    throw InvalidArgument("CLF: P0 must be symmetric positive definite");
+  for (size_t l = 0; l < P_.size(); ++l) {
+    if (P_[l].rows() != d || P_[l].cols() != d || mu_[l].size() != d || !P_[l].allFinite() || !mu_[l].allFinite() ||
+        !symmetric(P_[l]))
+      throw InvalidArgument(
+          cat("CLF: term ", l, " has a matrix or centre of the wrong size, not symmetric, or non-finite"));
+  }
+}
+
+double Wsaqf::value_gradient(const Eigen::Ref<const VectorXd>& x, Eigen::Ref<VectorXd> grad) const noexcept {
+  using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxStateDim, 1>;  // on the stack
+  assert(x.size() == dim() && grad.size() == dim());
+  const Index d = dim();
+  Vec xn(d), Px(d), Pmu(d), g(d);
+  xn = x / scale_;
+  Px.noalias() = P0_ * xn;
+  double v = xn.dot(Px);
+  g = 2 * Px;
+  for (size_t l = 0; l < P_.size(); ++l) {
+    Px.noalias() = P_[l] * xn;
+    Pmu.noalias() = P_[l] * mu_[l];
+    const double q = xn.dot(Px) - xn.dot(Pmu);  // x^T P_l (x - mu_l), P_l symmetric
+    if (q > 0) {
+      v += q * q;
+      g += (2 * q) * (2 * Px - Pmu);  // grad q = P_l (x - mu_l) + P_l x
+    }
+  }
+  grad = g / scale_;  // chain rule: x_n = x / scale
+  return v;
+}
+
+namespace {
+
+// theta -> lower-triangular factors: P0 = L0 L0^T (trace-normalised, plus a small ridge), P_l = L_l L_l^T.
+struct Layout {
+  Index d;
+  int terms;
+  [[nodiscard]] Index tri() const { return d * (d + 1) / 2; }
+  [[nodiscard]] Index size() const { return tri() * (1 + terms) + d * terms; }
+};
+
+MatrixXd lower_from(const double* t, Index d) {
+  MatrixXd L = MatrixXd::Zero(d, d);
+  Index k = 0;
+  for (Index i = 0; i < d; ++i)
+    for (Index j = 0; j <= i; ++j) L(i, j) = t[k++];
+  return L;
+}
+
+Wsaqf decode(const VectorXd& th, const Layout& lay, double scale) {
+  const Index d = lay.d;
+  const MatrixXd L0 = lower_from(th.data(), d);
+  MatrixXd P0 = L0 * L0.transpose() + 1e-3 * MatrixXd::Identity(d, d);
+  P0 /= P0.trace();
+  std::vector<MatrixXd> P;
+  std::vector<VectorXd> mu;
+  Index off = lay.tri();
+  for (int l = 0; l < lay.terms; ++l) {
+    const MatrixXd Ll = lower_from(th.data() + off, d);
+    P.push_back(Ll * Ll.transpose());
+    off += lay.tri();
+    mu.push_back(th.segment(off, d));
+    off += d;
+  }
+  return Wsaqf(std::move(P0), std::move(P), std::move(mu), scale);
+}
+
+}  // namespace
+
+ClfFit fit_clf(const Eigen::Ref<const MatrixXd>& X_G, const Eigen::Ref<const MatrixXd>& Xdot, const ClfFitOptions& o) {
+  if (X_G.rows() != Xdot.rows() || X_G.cols() != Xdot.cols() || X_G.cols() < 1)
+    throw InvalidArgument(cat("CLF: positions ", X_G.rows(), "x", X_G.cols(), " and velocities ", Xdot.rows(), "x",
+                              Xdot.cols(), " must have the same shape"));
+  if (!X_G.allFinite() || !Xdot.allFinite()) throw InvalidArgument("CLF: the data have a NaN or infinite value");
+  if (o.min_terms < 0 || o.max_terms < o.min_terms || o.max_terms > kMaxClfTerms || o.restarts < 1 ||
+      o.max_samples < 1 || o.max_evaluations < 1)
+    throw InvalidArgument(
+        cat("CLF: need 0 <= min_terms <= max_terms <= ", kMaxClfTerms, " and restarts, evaluations >= 1"));
+  const Index d = X_G.cols();
+  const double scale = X_G.rowwise().norm().maxCoeff();
+  if (!(scale > 0)) throw InvalidArgument("CLF: every sample is at the goal");
+  // Samples at the goal or at rest say nothing about the direction of descent.
+  std::vector<Index> moving;
+  for (Index i = 0; i < X_G.rows(); ++i)
+    if (X_G.row(i).norm() > 1e-3 * scale && Xdot.row(i).norm() > 0) moving.push_back(i);
+  if (moving.empty()) throw InvalidArgument("CLF: no sample is both away from the goal and moving");
+  // The objective is a mean over samples; an evenly spaced subset of at most max_samples keeps its shape.
+  std::vector<Index> used;
+  const size_t every = (moving.size() + static_cast<size_t>(o.max_samples) - 1) / static_cast<size_t>(o.max_samples);
+  for (size_t i = 0; i < moving.size(); i += std::max<size_t>(every, 1)) used.push_back(moving[i]);
+  const MatrixXd X = X_G(used, Eigen::all) / scale;
+  const MatrixXd U = Xdot(used, Eigen::all).rowwise().normalized();
+  const Index n = X.rows();
+
+  auto psi_of = [&](const Wsaqf& V, Index i, VectorXd& g) {
+    (void)V.value_gradient(X.row(i).transpose() * 1.0, g);  // scale 1 in the fit
+    const double gn = g.norm();
+    return gn > 0 ? g.dot(U.row(i).transpose()) / gn : 0.0;
+  };
+  ClfFit best;
+  bool have = false;
+  std::mt19937_64 rng(o.seed);
+  for (int L = o.min_terms; L <= o.max_terms; ++L) {
+    const Layout lay{d, L};
+    auto objective = [&](const VectorXd& th) {
+      const Wsaqf V = decode(th, lay, 1.0);
+      VectorXd g(d);
+      double J = 0;
+      for (Index i = 0; i < n; ++i) {
+        const double p = psi_of(V, i, g);
+        J += (p > 0 ? (1 + o.w) / 2 : -(1 + o.w) / 2) * p * p + (1 - o.w) / 2 * p * p;
+      }
+      return J / static_cast<double>(n);
+    };
+    double best_J = INFINITY;
+    VectorXd best_th;
+    for (int r = 0; r < (L == 0 ? 1 : o.restarts); ++r) {  // L = 0 has no random part
+      VectorXd th = VectorXd::Zero(lay.size());
+      Index k = 0;
+      for (Index i = 0; i < d; ++i)
+        for (Index j = 0; j <= i; ++j) th(k++) = i == j ? 1.0 : 0.0;  // P0 = I
+      std::normal_distribution<double> nd(0.0, 0.5);
+      std::uniform_int_distribution<Index> pick(0, n - 1);
+      Index off = lay.tri();
+      for (int l = 0; l < L; ++l) {
+        for (Index t = 0; t < lay.tri(); ++t) th(off + t) = nd(rng);
+        off += lay.tri();
+        th.segment(off, d) = X.row(pick(rng)).transpose();  // centres start on the data
+        off += d;
+      }
+      const auto res = detail::nelder_mead(objective, th, 0.3, o.max_evaluations);
+      if (res.value < best_J) best_J = res.value, best_th = res.x;
+    }
+    const Wsaqf V = decode(best_th, lay, 1.0);
+    VectorXd g(d);
+    int violated = 0;
+    for (Index i = 0; i < n; ++i)
+      if (psi_of(V, i, g) > 0) ++violated;
+    const double share = static_cast<double>(violated) / static_cast<double>(n);
+    best.tried.push_back(share);
+    if (!have || share < best.violated_share) {
+      have = true;
+      best.violated_share = share;
+      best.clf = decode(best_th, lay, scale);
+    }
+    if (share == 0) break;  // more terms cannot do better, and ties go to the smaller L
+  }
+  best.samples = static_cast<int>(n);
+  // The share on every moving sample, not only the fitting subset.
+  if (used.size() < moving.size()) {
+    VectorXd g(d);
+    int violated = 0;
+    for (Index i : moving)
+      if ((void)best.clf.value_gradient(X_G.row(i).transpose(), g), g.dot(Xdot.row(i).transpose()) > 0) ++violated;
+    best.violated_share = static_cast<double>(violated) / static_cast<double>(moving.size());
+    best.samples = static_cast<int>(moving.size());
+  }
+  return best;
+}
+
+bool correct_velocity(const Wsaqf& clf, const ClfCorrection& c, const Eigen::Ref<const VectorXd>& x,
+                      Eigen::Ref<VectorXd> u) noexcept {
+  using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxStateDim, 1>;
+  Vec g(x.size());
+  const double V = clf.value_gradient(x, g);
+  const double g2 = g.squaredNorm();
+  if (!(g2 > 0)) return false;  // at the goal
+  const double rho = c.gamma * V + c.v0 * std::sqrt(g2) * (1 - std::exp(-x.squaredNorm() / (c.r * c.r)));
+  const double slope = g.dot(u);
+  if (slope <= -rho) return false;          // already descends V fast enough
+  u.noalias() -= ((slope + rho) / g2) * g;  // now grad V . u = -rho exactly
+  return true;
+}
+
+}  // namespace lspbd

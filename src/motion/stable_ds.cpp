@@ -1,0 +1,179 @@
+#include "lspbd/motion/stable_ds.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include "core/detail/format.hpp"
+#include "core/detail/json.hpp"
+#include "lspbd/core/error.hpp"
+#include "lspbd/core/statistics.hpp"
+#include "lspbd/io/model_file.hpp"
+#include "lspbd/learn/lssvm_file.hpp"
+
+namespace lspbd {
+using detail::cat;
+using Eigen::Index;
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+using nlohmann::json;
+
+MatrixXd fit_linear_attractor(const Eigen::Ref<const MatrixXd>& X_G, const Eigen::Ref<const MatrixXd>& Xdot,
+                              double margin) {
+  if (X_G.rows() != Xdot.rows() || X_G.cols() != Xdot.cols() || X_G.rows() < X_G.cols())
+    throw InvalidArgument(cat("attractor: need as many velocity as position rows, and at least ", X_G.cols(),
+                              " samples; got ", X_G.rows(), " and ", Xdot.rows()));
+  if (!(margin > 0) || !std::isfinite(margin))
+    throw InvalidArgument(cat("attractor: margin must be > 0, got ", margin));
+  // Xdot ~ X_G A^T in least squares.
+  const MatrixXd At = X_G.colPivHouseholderQr().solve(Xdot);
+  const MatrixXd A = At.transpose();
+  const MatrixXd sym = (A + A.transpose()) / 2, skew = (A - A.transpose()) / 2;
+  Eigen::SelfAdjointEigenSolver<MatrixXd> eig(sym);
+  const VectorXd lambda = eig.eigenvalues().cwiseMin(-margin);
+  return eig.eigenvectors() * lambda.asDiagonal() * eig.eigenvectors().transpose() + skew;
+}
+
+StableDsModel::StableDsModel(std::vector<std::string> names, VectorXd goal, DemoSummary summary, MatrixXd A,
+                             Lssvm residual, std::optional<Wsaqf> clf, ClfCorrection correction)
+    : MotionModel(ModelType::FirstOrderDs, std::move(names), std::move(goal), summary),
+      A_(std::move(A)),
+      residual_(std::move(residual)),
+      clf_(std::move(clf)),
+      correction_(correction) {
+  const Index d = dim();
+  if (A_.rows() != d || A_.cols() != d || !A_.allFinite())
+    throw InvalidArgument(cat("stable DS: the attractor must be a finite ", d, "x", d, " matrix"));
+  if (residual_.empty() || residual_.input_dim() != d || residual_.output_dim() != d)
+    throw InvalidArgument(cat("stable DS: the residual LS-SVM must map ", d, " inputs to ", d, " outputs"));
+  if (clf_ && clf_->dim() != d) throw InvalidArgument(cat("stable DS: the CLF has ", clf_->dim(), " dimensions"));
+  if (!(correction_.gamma >= 0) || !(correction_.v0 >= 0) || !(correction_.r > 0) ||
+      !std::isfinite(correction_.gamma) || !std::isfinite(correction_.v0) || !std::isfinite(correction_.r))
+    throw InvalidArgument("stable DS: the correction needs gamma >= 0, v0 >= 0 and r > 0");
+}
+
+void StableDsModel::uncorrected(const Eigen::Ref<const VectorXd>& x_G, Eigen::Ref<VectorXd> out) const noexcept {
+  residual_.predict(x_G, out);
+  out.noalias() += A_ * x_G;
+}
+
+void StableDsModel::compute(const Eigen::Ref<const VectorXd>& s_G, Eigen::Ref<VectorXd> out) const noexcept {
+  uncorrected(s_G, out);
+  if (clf_) (void)correct_velocity(*clf_, correction_, s_G, out);
+}
+
+json StableDsModel::to_json() const {
+  json j = MotionModel::to_json();
+  j["learner"] = "stable-lssvm";
+  j["attractor"] = detail::matrix_to_json(A_);
+  j["lssvm"] = lssvm_to_json(residual_);
+  if (clf_) {
+    json terms = json::array();
+    for (int l = 0; l < clf_->terms(); ++l)
+      terms.push_back({{"P", detail::matrix_to_json(clf_->P()[static_cast<size_t>(l)])},
+                       {"mu", detail::vector_to_json(clf_->mu()[static_cast<size_t>(l)])}});
+    j["clf"] = {{"P0", detail::matrix_to_json(clf_->P0())},
+                {"terms", terms},
+                {"scale", clf_->scale()},
+                {"gamma", correction_.gamma},
+                {"v0", correction_.v0},
+                {"r", correction_.r}};
+  }
+  return j;
+}
+
+std::unique_ptr<StableDsModel> stable_ds_from_json(std::vector<std::string> names, VectorXd goal, DemoSummary summary,
+                                                   const json& m, const std::string& where) {
+  MatrixXd A = detail::get_matrix(m, "attractor", where);
+  Lssvm reg = lssvm_from_json(detail::get_key(m, "lssvm", where), where + ": key 'lssvm'");
+  std::optional<Wsaqf> clf;
+  ClfCorrection c;
+  try {
+    if (m.contains("clf")) {
+      const json& j = m["clf"];
+      const std::string w = where + ": key 'clf'";
+      std::vector<MatrixXd> P;
+      std::vector<VectorXd> mu;
+      const json& terms = detail::get_key(j, "terms", w);
+      if (!terms.is_array()) throw InputError(cat(w, ": key 'terms' must be an array"));
+      for (const auto& t : terms) {
+        P.push_back(detail::get_matrix(t, "P", w));
+        mu.push_back(detail::get_vector(t, "mu", w));
+      }
+      clf = Wsaqf(detail::get_matrix(j, "P0", w), std::move(P), std::move(mu), detail::get_number(j, "scale", w));
+      c.gamma = detail::get_number(j, "gamma", w);
+      c.v0 = detail::get_number(j, "v0", w);
+      c.r = detail::get_number(j, "r", w);
+    }
+    return std::make_unique<StableDsModel>(std::move(names), std::move(goal), summary, std::move(A), std::move(reg),
+                                           std::move(clf), c);
+  } catch (const InvalidArgument& e) {
+    throw InputError(cat(where, ": ", e.what()));
+  }
+}
+
+std::unique_ptr<StableDsModel> train_stable_ds(const Demonstrations& demos, const StableDsOptions& o,
+                                               StableDsReport* report) {
+  const VectorXd goal = checked_training_goal(demos, o.goal, o.stride);
+  const TrainingPairs p = training_pairs(demos, ModelType::FirstOrderDs, goal, o.stride);
+  const Index d = demos.dim();
+  const DemoSummary summary = summarise_demos(demos, goal, o.stride);
+
+  // Scales of the demonstrations that the rules are stated in.
+  std::vector<double> rates, speeds;
+  for (Index i = 0; i < p.X.rows(); ++i) {
+    const double r = p.X.row(i).norm(), s = p.Y.row(i).norm();
+    speeds.push_back(s);
+    if (r > 1e-9 * summary.extent) rates.push_back(s / r);
+  }
+  const double rate = median(rates), speed = median(speeds);
+  if (!(rate > 0) || !(speed > 0)) throw InvalidArgument("stable DS: the demonstrations do not move");
+
+  StableDsReport rep;
+  rep.margin = o.margin_factor * rate;
+  const MatrixXd A = o.prior ? fit_linear_attractor(p.X, p.Y, rep.margin) : MatrixXd::Zero(d, d);
+  const MatrixXd R = p.Y - p.X * A.transpose();  // what the LS-SVM learns
+
+  if (o.lssvm) {
+    rep.lssvm = *o.lssvm;
+    rep.lssvm.bias = false;
+    rep.lodo_rms = std::numeric_limits<double>::quiet_NaN();
+  } else {
+    GridSearchOptions g;
+    for (double f : o.sigma_factors) g.sigmas.push_back(f * summary.extent);
+    g.Cs = o.Cs;
+    g.bias = false;
+    g.threads = o.threads;
+    const GridSearchResult r = select_by_block_cv(p.X, R, p.block, g);
+    rep.lssvm = r.best;
+    rep.lodo_rms = r.best_score;
+    rep.on_edge = r.on_edge;
+  }
+  Lssvm residual = Lssvm::fit(p.X, R, rep.lssvm);
+
+  std::optional<Wsaqf> clf;
+  ClfCorrection c;
+  if (o.clf) {
+    const ClfFit fit = fit_clf(p.X, p.Y, o.clf_fit);
+    clf = fit.clf;
+    rep.violated_share = fit.violated_share;
+    rep.clf_terms = fit.clf.terms();
+    c.gamma = o.gamma_factor * rate;
+    c.v0 = o.v0_factor * speed;
+    if (o.floor_radius > 0) {
+      c.r = o.floor_radius;
+    } else {
+      double start = 0;
+      for (const auto& demo : demos.demos) start += (demo.x.row(0).transpose() - goal).norm();
+      c.r = 0.1 * start / static_cast<double>(demos.demos.size());
+    }
+  }
+  if (report) *report = rep;
+  return std::make_unique<StableDsModel>(demos.names, goal, summary, A, std::move(residual), std::move(clf), c);
+}
+
+}  // namespace lspbd

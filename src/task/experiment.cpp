@@ -1,0 +1,376 @@
+#include "lspbd/task/experiment.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "core/detail/format.hpp"
+#include "lspbd/core/error.hpp"
+
+namespace lspbd {
+using detail::cat;
+using nlohmann::json;
+
+std::vector<ExperimentConfig> paper_configs(const Task& task) {
+  std::vector<ExperimentConfig> out;
+  auto add = [&](std::string name, std::string about, ModelType type, double sigma, double C, PaperFigure paper) {
+    ExperimentConfig c;
+    c.name = std::move(name);
+    c.about = std::move(about);
+    c.model = task.model;
+    c.model.type = type;
+    c.model.lssvm = {sigma, C};
+    c.reproduction = task.reproduction;
+    if (type == ModelType::PositionRecursion) c.reproduction.dt.reset();  // it steps at its training period
+    c.paper = paper;
+    out.push_back(std::move(c));
+    return &out.back();
+  };
+  // Paper section 3.2: formalism at sigma = 300, C = 16; sigma at C = 16; C at sigma = 300 (all the DS).
+  add("position", "formalism: position recursion (eq. 1)", ModelType::PositionRecursion, 300, 16, {0.22, 0.20});
+  add("ds2", "formalism: second-order DS (eq. 2, 7, 8); also sigma = 300 and C = 16", ModelType::SecondOrderDs, 300, 16,
+      {0.94, 0.94});
+  add("ds1", "formalism: first-order DS (the field's standard; not in the paper)", ModelType::FirstOrderDs, 300, 16,
+      {});
+  add("ds2-sigma210", "sigma = 210 at C = 16", ModelType::SecondOrderDs, 210, 16, {0.90, 0.26});
+  add("ds2-sigma1166", "sigma = 1166 at C = 16", ModelType::SecondOrderDs, 1166, 16, {1.00, 0.08});
+  add("ds2-C0.2", "C = 0.2 at sigma = 300", ModelType::SecondOrderDs, 300, 0.2, {0.92, 0.16});
+  add("ds2-C50", "C = 50 at sigma = 300", ModelType::SecondOrderDs, 300, 50, {0.94, 0.52});
+  auto* novf = add("ds2-no-vf", "velocity field off (eq. 9-10 not applied)", ModelType::SecondOrderDs, 300, 16, {});
+  novf->reproduction.velocity_field.radius = 0;
+  auto* posnovf =
+      add("position-no-vf", "position recursion, velocity field off", ModelType::PositionRecursion, 300, 16, {});
+  posnovf->reproduction.velocity_field.radius = 0;
+  auto* soft = add("ds2-soft-start", "soft start: acceleration limited to the task's limit for the start window",
+                   ModelType::SecondOrderDs, 300, 16, {});
+  soft->reproduction.max_acceleration = task.limits.acceleration;
+  soft->reproduction.acceleration_limit_duration = task.start_window;
+  auto* axis = add("ds2-per-axis-vf", "velocity field read per axis (eq. 10 per coordinate)", ModelType::SecondOrderDs,
+                   300, 16, {});
+  axis->reproduction.velocity_field.mode = VelocityFieldMode::PerAxis;
+  auto* smooth = add("ds2-smooth", "per-axis field and the acceleration limit over the whole run",
+                     ModelType::SecondOrderDs, 300, 16, {});
+  smooth->reproduction.velocity_field.mode = VelocityFieldMode::PerAxis;
+  smooth->reproduction.max_acceleration = task.limits.acceleration;
+  // The training rate (the demonstrations are recorded fast and downsampled for training): with C fixed, more
+  // samples weaken the regularisation, and the position recursion's first step accelerates with v * f_s.
+  for (double rate : {1.0, 5.0, 10.0}) {
+    std::ostringstream name, about;
+    name << "ds2-rate" << rate;
+    about << "second-order DS trained at " << rate << " Hz";
+    add(name.str(), about.str(), ModelType::SecondOrderDs, 300, 16, {})->training_rate = rate;
+  }
+  for (double rate : {5.0, 10.0}) {
+    std::ostringstream name, about;
+    name << "position-rate" << rate;
+    about << "position recursion trained at " << rate << " Hz";
+    add(name.str(), about.str(), ModelType::PositionRecursion, 300, 16, {})->training_rate = rate;
+  }
+  return out;
+}
+
+TaskSpace task_space(const Task& task) {
+  TaskSpace s;
+  s.obstacles = task.obstacles;
+  s.boundary = task.boundary;
+  s.tool_radius = 0.5 * task.tool_diameter;
+  s.speed_limit = task.limits.speed;
+  s.acceleration_limit = task.limits.acceleration;
+  s.start_window = task.start_window;
+  return s;
+}
+
+namespace {
+
+DrawResult run_one(const Task& task, const TaskSpace& space, const ExperimentConfig& c, const Demonstrations& demos,
+                   int draw) {
+  DrawResult r;
+  r.draw = draw;
+  std::unique_ptr<LssvmMotionModel> model;
+  try {
+    model = train(demos, c.model);
+    const TrainingPairs p = training_pairs(demos, c.model.type, model->goal(), c.model.stride);
+    r.lodo_rms = rms(block_residuals(p.X, p.Y, p.block, c.model.lssvm));
+    r.trained = true;
+  } catch (const Error& e) {
+    r.error = e.what();
+    return r;
+  }
+  for (const auto& s : task.starts) {
+    Reproduction rep = reproduce(*model, s, c.reproduction);
+    r.starts.push_back(evaluate(rep, space));
+    if (draw == 0) r.reproductions.push_back(std::move(rep));
+  }
+  r.aggregate = aggregate(r.starts);
+  return r;
+}
+
+}  // namespace
+
+ExperimentResult run_experiment(const Task& task, const std::vector<ExperimentConfig>& configs,
+                                const ExperimentOptions& options) {
+  if (options.draws < 1) throw InvalidArgument(cat("experiment: draws must be >= 1, got ", options.draws));
+  ExperimentResult result;
+  const unsigned base = task.demos.generator ? task.demos.generator->seed : 0;
+  for (int k = 0; k < options.draws; ++k) {
+    result.recorded.push_back(k == 0 ? recorded_demonstrations(task)
+                                     : recorded_demonstrations(task, base + static_cast<unsigned>(k)));
+    result.demos.push_back(at_training_rate(result.recorded.back(), task.demos.training_rate));
+  }
+  for (const auto& c : configs) {
+    // Every reproduction option is checked before the run (a model of draw 0 gives the defaults).
+    std::unique_ptr<LssvmMotionModel> probe;
+    try {
+      probe =
+          train(c.training_rate ? at_training_rate(result.recorded[0], *c.training_rate) : result.demos[0], c.model);
+    } catch (const NumericalError&) {
+      // reported per draw
+    }
+    if (probe) (void)resolve(*probe, c.reproduction);
+    result.configs.push_back({c, std::vector<DrawResult>(static_cast<size_t>(options.draws))});
+  }
+  const TaskSpace space = task_space(task);
+  const int total = static_cast<int>(configs.size()) * options.draws;
+  std::atomic<int> next{0}, done{0};
+  std::mutex progress_mutex;
+  auto worker = [&] {
+    for (int job = next++; job < total; job = next++) {
+      const int c = job / options.draws, k = job % options.draws;
+      const ExperimentConfig& config = configs[static_cast<size_t>(c)];
+      const Demonstrations demos =
+          config.training_rate ? at_training_rate(result.recorded[static_cast<size_t>(k)], *config.training_rate)
+                               : result.demos[static_cast<size_t>(k)];
+      result.configs[static_cast<size_t>(c)].draws[static_cast<size_t>(k)] = run_one(task, space, config, demos, k);
+      const int d = ++done;
+      if (options.progress) {
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        options.progress(d, total);
+      }
+    }
+  };
+  const int threads = std::max(
+      1,
+      std::min(total, options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency())));
+  std::vector<std::thread> pool;
+  for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  result.trends = paper_trends(result.configs);
+  return result;
+}
+
+std::vector<TrendResult> paper_trends(const std::vector<ConfigResult>& configs) {
+  std::map<std::string, const ConfigResult*> by;
+  for (const auto& c : configs) by[c.config.name] = &c;
+  struct Claim {
+    std::string text;
+    std::vector<const char*> needs;
+    std::function<bool(int)> holds;
+  };
+  auto con = [&](const char* n, int k) { return by[n]->draws[static_cast<size_t>(k)].aggregate.convergence_rate; };
+  auto suc = [&](const char* n, int k) { return by[n]->draws[static_cast<size_t>(k)].aggregate.success_rate; };
+  auto acc = [&](const char* n, int k) { return by[n]->draws[static_cast<size_t>(k)].aggregate.max_acceleration; };
+  const std::vector<Claim> claims = {
+      {"the DS succeeds more often than the position recursion (94% vs 20%)",
+       {"ds2", "position"},
+       [&](int k) { return suc("ds2", k) > suc("position", k); }},
+      {"the DS converges more often than the position recursion (position: 22%)",
+       {"ds2", "position"},
+       [&](int k) { return con("ds2", k) > con("position", k); }},
+      {"the position recursion accelerates harder than the DS (500 mm/s^2 peaks)",
+       {"ds2", "position"},
+       [&](int k) { return acc("position", k) > acc("ds2", k); }},
+      {"sigma = 300 succeeds more often than 210 and 1166 (94% vs 26%, 8%)",
+       {"ds2", "ds2-sigma210", "ds2-sigma1166"},
+       [&](int k) { return suc("ds2", k) > std::max(suc("ds2-sigma210", k), suc("ds2-sigma1166", k)); }},
+      {"a larger sigma converges more often (90% <= 94% <= 100%)",
+       {"ds2", "ds2-sigma210", "ds2-sigma1166"},
+       [&](int k) { return con("ds2-sigma210", k) <= con("ds2", k) && con("ds2", k) <= con("ds2-sigma1166", k); }},
+      {"sigma = 1166 succeeds less often than sigma = 300 (8% vs 94%)",
+       {"ds2", "ds2-sigma1166"},
+       [&](int k) { return suc("ds2-sigma1166", k) < suc("ds2", k); }},
+      {"C = 16 succeeds more often than C = 0.2 and C = 50 (94% vs 16%, 52%)",
+       {"ds2", "ds2-C0.2", "ds2-C50"},
+       [&](int k) { return suc("ds2", k) > std::max(suc("ds2-C0.2", k), suc("ds2-C50", k)); }},
+      {"C = 50 succeeds more often than C = 0.2 (52% vs 16%)",
+       {"ds2-C0.2", "ds2-C50"},
+       [&](int k) { return suc("ds2-C50", k) > suc("ds2-C0.2", k); }},
+      {"the velocity field raises the DS's convergence (Fig. 3 vs Fig. 4)",
+       {"ds2", "ds2-no-vf"},
+       [&](int k) { return con("ds2", k) > con("ds2-no-vf", k); }},
+  };
+  std::vector<TrendResult> out;
+  for (const auto& c : claims) {
+    bool ok = true;
+    for (const char* n : c.needs) ok = ok && by.count(n);
+    if (!ok) continue;
+    TrendResult t;
+    t.claim = c.text;
+    const int draws = static_cast<int>(by[c.needs[0]]->draws.size());
+    for (int k = 0; k < draws; ++k) {
+      bool trained = true;
+      for (const char* n : c.needs) trained = trained && by[n]->draws[static_cast<size_t>(k)].trained;
+      if (!trained) continue;
+      ++t.draws;
+      t.holds += c.holds(k);
+    }
+    out.push_back(t);
+  }
+  return out;
+}
+
+namespace {
+
+json range_json(const std::vector<double>& v) {
+  return {{"median", median(v)},
+          {"min", v.empty() ? 0.0 : *std::min_element(v.begin(), v.end())},
+          {"max", v.empty() ? 0.0 : *std::max_element(v.begin(), v.end())}};
+}
+
+std::vector<double> over_draws(const ConfigResult& c, double AggregateMetrics::*field) {
+  std::vector<double> v;
+  for (const auto& d : c.draws)
+    if (d.trained) v.push_back(d.aggregate.*field);
+  return v;
+}
+
+std::string pct(double f) {
+  std::ostringstream os;
+  os.precision(0);
+  os << std::fixed << 100.0 * f << "%";
+  return os.str();
+}
+
+std::string fixed(double v, int digits) {
+  std::ostringstream os;
+  os.precision(digits);
+  os << std::fixed << v;
+  return os.str();
+}
+
+}  // namespace
+
+json to_json(const ExperimentResult& r, const Task& task) {
+  json configs = json::array();
+  for (const auto& c : r.configs) {
+    json draws = json::array();
+    for (const auto& d : c.draws) {
+      json starts = json::array();
+      for (size_t i = 0; i < d.starts.size(); ++i) {
+        const auto& m = d.starts[i];
+        starts.push_back({{"start", {task.starts[i](0), task.starts[i](1), task.starts[i](2)}},
+                          {"status", to_string(m.status)},
+                          {"success", m.success},
+                          {"collided", m.collided},
+                          {"left_boundary", m.left_boundary},
+                          {"final_error", m.final_error},
+                          {"path_length", m.path_length},
+                          {"duration", m.duration},
+                          {"max_speed", m.max_speed},
+                          {"max_acceleration", m.max_acceleration},
+                          {"max_speed_after_start", m.max_speed_after_start},
+                          {"max_acceleration_after_start", m.max_acceleration_after_start},
+                          {"clearance", m.clearance},
+                          {"boundary_margin", m.boundary_margin}});
+      }
+      const auto& a = d.aggregate;
+      draws.push_back({{"draw", d.draw},
+                       {"trained", d.trained},
+                       {"error", d.error},
+                       {"lodo_rms", d.lodo_rms},
+                       {"con", a.convergence_rate},
+                       {"suc", a.success_rate},
+                       {"within_limits", a.within_limits},
+                       {"within_limits_after_start", a.within_limits_after_start},
+                       {"median_max_speed", a.max_speed},
+                       {"median_max_acceleration", a.max_acceleration},
+                       {"median_max_acceleration_after_start", a.max_acceleration_after_start},
+                       {"median_final_error", a.median_final_error},
+                       {"starts", starts}});
+    }
+    json paper = json::object();
+    if (c.config.paper.con) paper["con"] = *c.config.paper.con;
+    if (c.config.paper.suc) paper["suc"] = *c.config.paper.suc;
+    const auto& vf = c.config.reproduction.velocity_field;
+    configs.push_back({{"name", c.config.name},
+                       {"about", c.config.about},
+                       {"model_type", to_string(c.config.model.type)},
+                       {"sigma", c.config.model.lssvm.sigma},
+                       {"C", c.config.model.lssvm.C},
+                       {"velocity_field_radius", vf.radius},
+                       {"velocity_field_mode", to_string(vf.mode)},
+                       {"max_acceleration", c.config.reproduction.max_acceleration},
+                       {"training_rate", c.config.training_rate.value_or(task.demos.training_rate)},
+                       {"paper", paper},
+                       {"con", range_json(over_draws(c, &AggregateMetrics::convergence_rate))},
+                       {"suc", range_json(over_draws(c, &AggregateMetrics::success_rate))},
+                       {"draws", draws}});
+  }
+  json trends = json::array();
+  for (const auto& t : r.trends) trends.push_back({{"claim", t.claim}, {"holds", t.holds}, {"draws", t.draws}});
+  const json geometry = geometry_json(task);
+  return {{"format", "lspbd-experiment"},
+          {"version", 1},
+          {"task", task.name},
+          {"task_file", task.path.string()},
+          {"draws", r.demos.size()},
+          {"starts", task.starts.size()},
+          {"limits", {{"speed", task.limits.speed}, {"acceleration", task.limits.acceleration}}},
+          {"start_window", task.start_window},
+          {"geometry", geometry},
+          {"configs", configs},
+          {"trends", trends}};
+}
+
+std::string summary_markdown(const ExperimentResult& r, const Task& task) {
+  std::ostringstream md;
+  const size_t K = r.demos.size();
+  md << "# " << task.name << ": the paper's comparisons on our replica\n\n";
+  md << task.starts.size() << " starts, " << K << " demonstration draw" << (K == 1 ? "" : "s")
+     << " (draw 0: the task's file; the others generated with their own seeds). Our figures: median over the draws "
+        "[min - max]. Paper: section 3.2.\n\n";
+  md << "| config | what varies | paper con | ours con | paper suc | ours suc | max speed (mm/s) | max acc (mm/s^2) | "
+        "max acc after "
+     << fixed(task.start_window, 0) << " s | within limits | after start |\n";
+  md << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& c : r.configs) {
+    auto cell = [&](double AggregateMetrics::*f) {
+      const auto v = over_draws(c, f);
+      if (v.empty()) return std::string("failed");
+      return pct(median(v)) + " [" + pct(*std::min_element(v.begin(), v.end())) + " - " +
+             pct(*std::max_element(v.begin(), v.end())) + "]";
+    };
+    auto med = [&](double AggregateMetrics::*f, int digits) { return fixed(median(over_draws(c, f)), digits); };
+    md << "| " << c.config.name << " | " << c.config.about << " | "
+       << (c.config.paper.con ? pct(*c.config.paper.con) : "-") << " | " << cell(&AggregateMetrics::convergence_rate)
+       << " | " << (c.config.paper.suc ? pct(*c.config.paper.suc) : "-") << " | "
+       << cell(&AggregateMetrics::success_rate) << " | " << med(&AggregateMetrics::max_speed, 1) << " | "
+       << med(&AggregateMetrics::max_acceleration, 1) << " | "
+       << med(&AggregateMetrics::max_acceleration_after_start, 1) << " | "
+       << pct(median(over_draws(c, &AggregateMetrics::within_limits))) << " | "
+       << pct(median(over_draws(c, &AggregateMetrics::within_limits_after_start))) << " |\n";
+  }
+  md << "\nSpeeds and accelerations: the median over the starts of each trajectory's maximum, then the median over "
+        "the draws. Limits (the paper's velocity characteristic): "
+     << task.limits.speed << " mm/s, " << task.limits.acceleration << " mm/s^2.\n\n";
+  md << "## The paper's trends on our replica\n\n| trend | holds in | verdict |\n|---|---|---|\n";
+  for (const auto& t : r.trends) {
+    const double share = t.draws ? static_cast<double>(t.holds) / t.draws : 0.0;
+    const char* verdict = share >= 0.8  ? "reproduced robustly"
+                          : share > 0.2 ? "mixed: depends on the draw"
+                                        : "not reproduced";
+    md << "| " << t.claim << " | " << t.holds << " of " << t.draws << " draws | " << verdict << " |\n";
+  }
+  md << "\nA trend is \"reproduced robustly\" when it holds in at least 80% of the draws, \"not reproduced\" when in "
+        "at most 20%.\n";
+  for (const auto& c : r.configs)
+    for (const auto& d : c.draws)
+      if (!d.trained) md << "\n- " << c.config.name << ", draw " << d.draw << ": training failed: " << d.error;
+  return md.str();
+}
+
+}  // namespace lspbd

@@ -1,0 +1,425 @@
+#include "lspbd/task/task.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "core/detail/format.hpp"
+#include "lspbd/core/error.hpp"
+#include "lspbd/io/io.hpp"
+
+namespace lspbd {
+using detail::cat;
+using Eigen::Vector3d;
+
+namespace {
+
+// Reads YAML with messages "<file> line L, key 'a.b[2].c': <reason>".
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& key, const std::string& why) const {
+    const int line = at.IsDefined() ? at.Mark().line : -1;
+    throw InputError(line >= 0 ? cat(file_, " line ", line + 1, ", key '", key, "': ", why)
+                               : cat(file_, ", key '", key, "': ", why));
+  }
+
+  void keys(const YAML::Node& map, const std::string& path, const std::set<std::string>& allowed) const {
+    if (!map.IsMap()) fail(map, path, "expected a mapping of keys");
+    for (const auto& kv : map) {
+      if (!kv.first.IsScalar()) fail(kv.first, path, "a key must be a plain name");
+      const auto k = kv.first.as<std::string>();
+      if (!allowed.count(k)) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        fail(kv.first, join(path, k), "unknown key (expected one of: " + list + ")");
+      }
+    }
+  }
+
+  static std::string join(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
+
+  double number(const YAML::Node& map, const std::string& path, const char* key) const {
+    const YAML::Node n = map[key];
+    if (!n) fail(map, join(path, key), "is missing");
+    return to_number(n, join(path, key));
+  }
+  double number(const YAML::Node& map, const std::string& path, const char* key, double fallback) const {
+    const YAML::Node n = map[key];
+    return n ? to_number(n, join(path, key)) : fallback;
+  }
+  double positive(const YAML::Node& map, const std::string& path, const char* key,
+                  std::optional<double> fallback = {}) const {
+    const double v = fallback && !map[key] ? *fallback : number(map, path, key);
+    if (!(v > 0)) fail(map[key] ? map[key] : map, join(path, key), cat("must be > 0, got ", v));
+    return v;
+  }
+  double non_negative(const YAML::Node& map, const std::string& path, const char* key, double fallback) const {
+    const double v = number(map, path, key, fallback);
+    if (!(v >= 0)) fail(map[key], join(path, key), cat("must be >= 0, got ", v));
+    return v;
+  }
+  std::string string(const YAML::Node& map, const std::string& path, const char* key) const {
+    const YAML::Node n = map[key];
+    if (!n) fail(map, join(path, key), "is missing");
+    if (!n.IsScalar()) fail(n, join(path, key), "expected a string");
+    return n.as<std::string>();
+  }
+  Vector3d vec3(const YAML::Node& n, const std::string& key) const {
+    if (!n) fail(n, key, "is missing");
+    if (!n.IsSequence() || n.size() != 3) fail(n, key, "expected a list of 3 numbers");
+    return Vector3d(to_number(n[0], key + "[0]"), to_number(n[1], key + "[1]"), to_number(n[2], key + "[2]"));
+  }
+
+ private:
+  double to_number(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar()) fail(n, key, "expected a number");
+    double v = 0;
+    try {
+      v = n.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(n, key, "'" + n.as<std::string>() + "' is not a number");
+    }
+    if (!std::isfinite(v)) fail(n, key, "is not finite");
+    return v;
+  }
+  std::string file_;
+};
+
+Eigen::Matrix3d rpy_deg(const Vector3d& rpy) {
+  const Vector3d r = rpy * M_PI / 180.0;
+  return (Eigen::AngleAxisd(r(2), Vector3d::UnitZ()) * Eigen::AngleAxisd(r(1), Vector3d::UnitY()) *
+          Eigen::AngleAxisd(r(0), Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+Obstacle read_obstacle(const Reader& rd, const YAML::Node& n, const std::string& path) {
+  Obstacle o;
+  o.name = n["name"] ? rd.string(n, path, "name") : path;
+  const std::string type = rd.string(n, path, "type");
+  if (type == "cylinder") {
+    rd.keys(n, path, {"name", "type", "center", "axis", "radius", "height"});
+    Cylinder c;
+    c.center = rd.vec3(n["center"], path + ".center");
+    c.axis = n["axis"] ? rd.vec3(n["axis"], path + ".axis") : Vector3d::UnitX();
+    if (c.axis.norm() < 1e-12) rd.fail(n["axis"], path + ".axis", "must not be zero");
+    c.axis.normalize();
+    c.radius = rd.positive(n, path, "radius");
+    c.height = rd.positive(n, path, "height");
+    o.shape = c;
+  } else if (type == "cuboid") {
+    rd.keys(n, path, {"name", "type", "center", "size", "rpy"});
+    Cuboid b;
+    b.center = rd.vec3(n["center"], path + ".center");
+    b.size = rd.vec3(n["size"], path + ".size");
+    if (!(b.size.minCoeff() > 0)) rd.fail(n["size"], path + ".size", "every edge must be > 0");
+    if (n["rpy"]) b.rotation = rpy_deg(rd.vec3(n["rpy"], path + ".rpy"));
+    o.shape = b;
+  } else if (type == "sphere") {
+    rd.keys(n, path, {"name", "type", "center", "radius"});
+    Sphere s;
+    s.center = rd.vec3(n["center"], path + ".center");
+    s.radius = rd.positive(n, path, "radius");
+    o.shape = s;
+  } else {
+    rd.fail(n["type"], path + ".type", "'" + type + "' is not one of cylinder, cuboid, sphere");
+  }
+  return o;
+}
+
+std::vector<Vector3d> read_starts(const Reader& rd, const YAML::Node& n) {
+  rd.keys(n, "starts", {"line", "grid", "list"});
+  if (n.size() != 1) rd.fail(n, "starts", "give exactly one of line, grid, list");
+  std::vector<Vector3d> out;
+  if (const auto l = n["line"]) {
+    rd.keys(l, "starts.line", {"from", "to", "step"});
+    const Vector3d a = rd.vec3(l["from"], "starts.line.from"), b = rd.vec3(l["to"], "starts.line.to");
+    const double step = rd.positive(l, "starts.line", "step");
+    const double len = (b - a).norm();
+    const double how_many = std::floor(len / step + 1e-9) + 1;  // checked before any cast to int
+    if (how_many > 100000) rd.fail(l, "starts.line", cat(how_many, " starts: more than 100000"));
+    const int count = static_cast<int>(how_many);
+    const Vector3d unit = len > 0 ? Vector3d((b - a) / len) : Vector3d::Zero();
+    for (int i = 0; i < count; ++i) out.push_back(a + (i * step) * unit);  // exact on axis-aligned lines
+  } else if (const auto gr = n["grid"]) {
+    rd.keys(gr, "starts.grid", {"min", "max", "step"});
+    const Vector3d lo = rd.vec3(gr["min"], "starts.grid.min"), hi = rd.vec3(gr["max"], "starts.grid.max");
+    const double step = rd.positive(gr, "starts.grid", "step");
+    if (!(hi.array() >= lo.array()).all()) rd.fail(gr, "starts.grid", "max must be >= min on every axis");
+    const Eigen::Array3d how_many = ((hi - lo).array() / step + 1e-9).floor() + 1;  // checked before the cast
+    if (how_many.prod() > 100000) rd.fail(gr, "starts.grid", "more than 100000 starts");
+    const Eigen::Array3i cnt = how_many.cast<int>();
+    for (int i = 0; i < cnt(0); ++i)
+      for (int j = 0; j < cnt(1); ++j)
+        for (int k = 0; k < cnt(2); ++k) out.push_back(lo + step * Vector3d(i, j, k));
+  } else {
+    const auto list = n["list"];
+    if (!list.IsSequence() || list.size() == 0) rd.fail(list, "starts.list", "expected a non-empty list of points");
+    for (size_t i = 0; i < list.size(); ++i) out.push_back(rd.vec3(list[i], cat("starts.list[", i, "]")));
+  }
+  return out;
+}
+
+KinestheticGenerator read_generator(const Reader& rd, const YAML::Node& n) {
+  const std::string p = "demonstrations.generator";
+  rd.keys(n, p,
+          {"paths", "rate", "speed", "speed_variation", "ramp", "via_jitter", "noise", "tremble", "tremble_duration",
+           "hold", "seed"});
+  KinestheticGenerator g;
+  const auto paths = n["paths"];
+  if (!paths || !paths.IsSequence() || paths.size() == 0)
+    rd.fail(paths ? paths : n, p + ".paths", "expected a list of paths");
+  g.paths.clear();
+  for (size_t i = 0; i < paths.size(); ++i) {
+    const auto path = paths[i];
+    const std::string key = cat(p, ".paths[", i, "]");
+    if (!path.IsSequence() || path.size() < 2) rd.fail(path, key, "expected a list of at least 2 points");
+    std::vector<Vector3d> via;
+    for (size_t j = 0; j < path.size(); ++j) via.push_back(rd.vec3(path[j], cat(key, "[", j, "]")));
+    g.paths.push_back(via);
+  }
+  g.rate = rd.positive(n, p, "rate", g.rate);
+  g.speed = rd.positive(n, p, "speed", g.speed);
+  g.speed_variation = rd.non_negative(n, p, "speed_variation", g.speed_variation);
+  if (g.speed_variation > 0.7) rd.fail(n["speed_variation"], p + ".speed_variation", "must be <= 0.7");
+  g.ramp = rd.non_negative(n, p, "ramp", g.ramp);
+  if (const auto j = n["via_jitter"]) {
+    g.via_jitter = j.IsSequence() ? rd.vec3(j, p + ".via_jitter") : Vector3d::Constant(rd.number(n, p, "via_jitter"));
+    if (!(g.via_jitter.minCoeff() >= 0)) rd.fail(j, p + ".via_jitter", "must be >= 0");
+  }
+  g.noise = rd.non_negative(n, p, "noise", g.noise);
+  g.tremble_duration = rd.positive(n, p, "tremble_duration", g.tremble_duration);
+  g.hold = rd.non_negative(n, p, "hold", g.hold);
+  if (const auto t = n["tremble"]) {
+    if (!t.IsSequence()) rd.fail(t, p + ".tremble", "expected a list of amplitudes");
+    g.tremble.clear();
+    for (size_t i = 0; i < t.size(); ++i) {
+      double a = 0;
+      try {
+        a = t[i].as<double>();
+      } catch (const YAML::Exception&) {
+        rd.fail(t[i], cat(p, ".tremble[", i, "]"), "is not a number");
+      }
+      if (!(a >= 0)) rd.fail(t[i], cat(p, ".tremble[", i, "]"), "must be >= 0");
+      g.tremble.push_back(a);
+    }
+  }
+  const double seed = rd.number(n, p, "seed", 1.0);
+  if (seed < 0 || seed != std::floor(seed) || seed > 4e9)
+    rd.fail(n["seed"], p + ".seed", "must be a whole number >= 0");
+  g.seed = static_cast<unsigned>(seed);
+  return g;
+}
+
+}  // namespace
+
+namespace {
+Task read_task(const std::filesystem::path& path, TaskLoad mode);
+}
+
+Task load_task(const std::filesystem::path& path, TaskLoad mode) {
+  try {
+    return read_task(path, mode);
+  } catch (const YAML::Exception& e) {  // a conversion the checks above did not foresee: still the file's fault
+    throw InputError(cat(path.string(), " line ", e.mark.line + 1, ": ", e.msg));
+  }
+}
+
+namespace {
+Task read_task(const std::filesystem::path& path, TaskLoad mode) {
+  const std::string file = path.string();
+  const std::string text = read_file(path);
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(cat(file, " line ", e.mark.line + 1, ": not valid YAML: ", e.msg));
+  }
+  const Reader rd(file);
+  if (!root.IsMap()) throw InputError(cat(file, ": a task file is a mapping of keys (name, obstacles, ...)"));
+  rd.keys(root, "",
+          {"name", "frame", "axes", "tool", "limits", "boundary", "obstacles", "starts", "demonstrations", "model",
+           "reproduction", "experiment"});
+  Task t;
+  t.path = path;
+  t.name = root["name"] ? rd.string(root, "", "name") : path.stem().string();
+
+  if (const auto f = root["frame"]) {
+    rd.keys(f, "frame", {"position", "rpy"});
+    t.X_BG.translation() = rd.vec3(f["position"], "frame.position");
+    if (f["rpy"]) t.X_BG.linear() = rpy_deg(rd.vec3(f["rpy"], "frame.rpy"));
+  }
+  std::vector<std::string> axes{"x", "y", "z"};
+  if (const auto a = root["axes"]) {
+    if (!a.IsSequence() || a.size() != 3) rd.fail(a, "axes", "expected the 3 demonstration columns of x', y', z'");
+    axes = {a[0].as<std::string>(), a[1].as<std::string>(), a[2].as<std::string>()};
+  }
+  const auto tool = root["tool"];
+  if (!tool) rd.fail(root, "tool", "is missing (tool: {diameter: ...})");
+  rd.keys(tool, "tool", {"diameter"});
+  t.tool_diameter = rd.non_negative(tool, "tool", "diameter", -1.0);
+  if (const auto l = root["limits"]) {
+    rd.keys(l, "limits", {"speed", "acceleration"});
+    t.limits.speed = rd.positive(l, "limits", "speed", t.limits.speed);
+    t.limits.acceleration = rd.positive(l, "limits", "acceleration", t.limits.acceleration);
+  }
+  if (const auto b = root["boundary"]) {
+    rd.keys(b, "boundary", {"min", "max"});
+    t.boundary.min = rd.vec3(b["min"], "boundary.min");
+    t.boundary.max = rd.vec3(b["max"], "boundary.max");
+    if (!(t.boundary.max.array() > t.boundary.min.array()).all())
+      rd.fail(b, "boundary", "max must be > min on every axis");
+  }
+  if (const auto obs = root["obstacles"]) {
+    if (!obs.IsSequence()) rd.fail(obs, "obstacles", "expected a list");
+    for (size_t i = 0; i < obs.size(); ++i) t.obstacles.push_back(read_obstacle(rd, obs[i], cat("obstacles[", i, "]")));
+  }
+  const auto starts = root["starts"];
+  if (!starts) rd.fail(root, "starts", "is missing");
+  t.starts = read_starts(rd, starts);
+  for (size_t i = 0; i < t.starts.size(); ++i)
+    if (!t.boundary.contains(t.starts[i]))
+      rd.fail(starts, "starts", cat("start ", i + 1, " (", t.starts[i].transpose(), ") is outside the boundary"));
+
+  const auto d = root["demonstrations"];
+  if (!d) rd.fail(root, "demonstrations", "is missing");
+  rd.keys(d, "demonstrations", {"file", "training_rate", "generator"});
+  t.demos.file = rd.string(d, "demonstrations", "file");
+  if (t.demos.file.is_relative()) t.demos.file = path.parent_path() / t.demos.file;
+  t.demos.columns = axes;
+  t.demos.training_rate = rd.non_negative(d, "demonstrations", "training_rate", 0.0);
+  if (const auto g = d["generator"]) t.demos.generator = read_generator(rd, g);
+  if (mode == TaskLoad::RequireDemos && !std::filesystem::exists(t.demos.file))
+    rd.fail(d["file"], "demonstrations.file",
+            cat("'", t.demos.file.string(), "' does not exist",
+                t.demos.generator ? " (make it with `lspbd generate-demos --task " + file + "`)" : ""));
+
+  const auto m = root["model"];
+  if (!m) rd.fail(root, "model", "is missing");
+  rd.keys(m, "model", {"type", "sigma", "C", "stride"});
+  try {
+    t.model.type = model_type_from_string(rd.string(m, "model", "type"));
+  } catch (const InvalidArgument& e) {
+    rd.fail(m["type"], "model.type", e.what());
+  }
+  t.model.lssvm.sigma = rd.positive(m, "model", "sigma");
+  t.model.lssvm.C = rd.positive(m, "model", "C");
+  const double stride = rd.positive(m, "model", "stride", 1.0);
+  if (stride != std::floor(stride) || stride > 1e6)
+    rd.fail(m["stride"], "model.stride", "must be a whole number from 1 to 1e6");
+  t.model.stride = static_cast<int>(stride);
+  t.model.goal = Eigen::VectorXd::Zero(3);  // the goal frame is at the target
+
+  if (const auto r = root["reproduction"]) {
+    rd.keys(r, "reproduction",
+            {"dt", "t_max", "tol", "velocity_field", "time_scale", "max_acceleration", "acceleration_limit_duration",
+             "max_speed", "stall_speed", "stall_time"});
+    t.reproduction.max_speed = rd.non_negative(r, "reproduction", "max_speed", 0.0);
+    if (r["dt"]) t.reproduction.dt = rd.positive(r, "reproduction", "dt");
+    if (r["t_max"]) t.reproduction.t_max = rd.positive(r, "reproduction", "t_max");
+    t.reproduction.tol = rd.positive(r, "reproduction", "tol", t.reproduction.tol);
+    t.reproduction.time_scale = rd.positive(r, "reproduction", "time_scale", 1.0);
+    t.reproduction.max_acceleration = rd.non_negative(r, "reproduction", "max_acceleration", 0.0);
+    t.reproduction.acceleration_limit_duration =
+        rd.positive(r, "reproduction", "acceleration_limit_duration", t.reproduction.acceleration_limit_duration);
+    if (r["stall_speed"]) t.reproduction.stall_speed = rd.non_negative(r, "reproduction", "stall_speed", 0.0);
+    t.reproduction.stall_time = rd.positive(r, "reproduction", "stall_time", t.reproduction.stall_time);
+    if (const auto v = r["velocity_field"]) {
+      rd.keys(v, "reproduction.velocity_field", {"radius", "mode", "min_rate"});
+      t.reproduction.velocity_field.radius = rd.non_negative(v, "reproduction.velocity_field", "radius", 0.0);
+      t.reproduction.velocity_field.min_rate =
+          rd.non_negative(v, "reproduction.velocity_field", "min_rate", t.reproduction.velocity_field.min_rate);
+      if (v["mode"]) {
+        try {
+          t.reproduction.velocity_field.mode =
+              velocity_field_mode_from_string(rd.string(v, "reproduction.velocity_field", "mode").c_str());
+        } catch (const InvalidArgument& e) {
+          rd.fail(v["mode"], "reproduction.velocity_field.mode", e.what());
+        }
+      }
+    }
+  }
+  if (const auto e = root["experiment"]) {
+    rd.keys(e, "experiment", {"draws", "start_window"});
+    const double k = rd.positive(e, "experiment", "draws", 10.0);
+    if (k != std::floor(k) || k > 1000)
+      rd.fail(e["draws"], "experiment.draws", "must be a whole number from 1 to 1000");
+    t.draws = static_cast<int>(k);
+    t.start_window = rd.non_negative(e, "experiment", "start_window", t.start_window);
+  }
+  return t;
+}
+
+}  // namespace
+
+Demonstrations downsample(const Demonstrations& demos, int factor) {
+  if (factor < 1) throw InvalidArgument(cat("downsample: factor must be >= 1, got ", factor));
+  Demonstrations out;
+  out.names = demos.names;
+  for (const auto& d : demos.demos) {
+    std::vector<Eigen::Index> keep;
+    for (Eigen::Index i = 0; i < d.samples(); i += factor) keep.push_back(i);
+    Demonstration s;
+    s.id = d.id;
+    s.t = d.t(keep);
+    s.x = d.x(keep, Eigen::all);
+    out.demos.push_back(std::move(s));
+  }
+  return out;
+}
+
+Demonstrations recorded_demonstrations(const Task& task, std::optional<unsigned> seed) {
+  if (!seed) return read_demonstrations_csv(task.demos.file, {task.demos.columns});
+  if (!task.demos.generator)
+    throw InvalidArgument(cat(task.path.string(), ": demonstration draws need demonstrations.generator"));
+  return generate_demonstrations(*task.demos.generator, *seed, task.demos.columns);
+}
+
+Demonstrations at_training_rate(const Demonstrations& recorded, double rate) {
+  if (rate <= 0) return recorded;
+  const double recorded_rate = 1.0 / recorded.mean_sampling_period();
+  return downsample(recorded, std::max(1, static_cast<int>(std::lround(recorded_rate / rate))));
+}
+
+Demonstrations task_demonstrations(const Task& task, std::optional<unsigned> seed) {
+  return at_training_rate(recorded_demonstrations(task, seed), task.demos.training_rate);
+}
+
+nlohmann::json geometry_json(const Task& task) {
+  using nlohmann::json;
+  auto v3 = [](const Eigen::Vector3d& v) { return json::array({v(0), v(1), v(2)}); };
+  json obstacles = json::array();
+  for (const auto& o : task.obstacles) {
+    json j{{"name", o.name}};
+    if (const auto* c = std::get_if<Cylinder>(&o.shape)) {
+      j.update({{"type", "cylinder"},
+                {"center", v3(c->center)},
+                {"axis", v3(c->axis)},
+                {"radius", c->radius},
+                {"height", c->height}});
+    } else if (const auto* b = std::get_if<Cuboid>(&o.shape)) {
+      json rot = json::array();
+      for (int i = 0; i < 3; ++i) rot.push_back(v3(b->rotation.row(i).transpose()));
+      j.update({{"type", "cuboid"}, {"center", v3(b->center)}, {"size", v3(b->size)}, {"rotation", rot}});
+    } else if (const auto* sp = std::get_if<Sphere>(&o.shape)) {
+      j.update({{"type", "sphere"}, {"center", v3(sp->center)}, {"radius", sp->radius}});
+    }
+    obstacles.push_back(j);
+  }
+  json starts = json::array();
+  for (const auto& st : task.starts) starts.push_back(v3(st));
+  return json{{"obstacles", obstacles},
+              {"boundary", {{"min", v3(task.boundary.min)}, {"max", v3(task.boundary.max)}}},
+              {"tool_diameter", task.tool_diameter},
+              {"axes", task.demos.columns},
+              {"starts", starts},
+              {"tol", task.reproduction.tol},
+              {"velocity_field_radius", task.reproduction.velocity_field.radius}};
+}
+
+}  // namespace lspbd

@@ -1,0 +1,219 @@
+// Readers and writers: good files, every bad-input case by its message, LASA files as they are.
+#include <gtest/gtest.h>
+#include <matio.h>
+
+#include <cstdlib>
+#include <random>
+
+#include "lspbd/core/error.hpp"
+#include "lspbd/io/io.hpp"
+#include "support/lasa_like.hpp"
+#include "support/matrix_compare.hpp"
+#include "support/temp_dir.hpp"
+
+using namespace lspbd;
+using lspbd::test::near;
+using lspbd::test::TempDir;
+
+namespace {
+
+std::string demo_error(const TempDir& dir, const std::string& text, const DemoCsvOptions& opt = {}) {
+  const auto p = dir.write_text("demos.csv", text);
+  try {
+    (void)read_demonstrations_csv(p, opt);
+  } catch (const InputError& e) {
+    std::string m = e.what();
+    const std::string prefix = p.string();
+    if (m.rfind(prefix, 0) == 0) m = "demos.csv" + m.substr(prefix.size());  // path-independent
+    return m;
+  }
+  return "no error";
+}
+
+}  // namespace
+
+TEST(DemoCsv, ReadsDemosInOrderWithSelectedColumns) {
+  TempDir dir;
+  const auto p = dir.write_text("demos.csv",
+                                "# two demos\n"
+                                "demo,t,x,y,z\n"
+                                "3,0.0,1,2,3\n3,0.5,1.5,2,3\n3,1.0,2,2,3\n"
+                                "1,0.0,-1,0,0\n1,0.2,-0.5,0,0\n1,0.4,0,0,0\n1,0.6,0.5,0,0\n");
+  const Demonstrations all = read_demonstrations_csv(p);
+  ASSERT_EQ(all.demos.size(), 2u);
+  EXPECT_EQ(all.names, (std::vector<std::string>{"x", "y", "z"}));
+  EXPECT_EQ(all.demos[0].id, 3);
+  EXPECT_EQ(all.demos[1].samples(), 4);
+  EXPECT_EQ(all.demos[1].x(3, 0), 0.5);
+  EXPECT_EQ(all.demos[0].xdot.size(), 0);
+  const Demonstrations zy = read_demonstrations_csv(p, {{"z", "y"}});
+  EXPECT_EQ(zy.names, (std::vector<std::string>{"z", "y"}));
+  EXPECT_EQ(zy.demos[0].x(0, 0), 3.0);
+  EXPECT_EQ(zy.demos[0].x(0, 1), 2.0);
+}
+
+TEST(DemoCsv, ReadsRecordedVelocities) {
+  TempDir dir;
+  const auto p = dir.write_text("demos.csv", "demo,t,x,d_x\n0,0,0,1\n0,1,1,1\n0,2,2,0\n");
+  const Demonstrations d = read_demonstrations_csv(p);
+  EXPECT_EQ(d.names, std::vector<std::string>{"x"});
+  ASSERT_EQ(d.demos[0].xdot.rows(), 3);
+  EXPECT_EQ(d.demos[0].xdot(2, 0), 0.0);
+  EXPECT_EQ(d.demos[0].xddot.size(), 0);
+}
+
+TEST(DemoCsv, WriteThenReadIsExact) {
+  TempDir dir;
+  Demonstrations d;
+  d.names = {"p", "q"};
+  std::mt19937 rng(1);
+  std::normal_distribution<double> n;
+  for (int k = 0; k < 2; ++k) {
+    Demonstration demo;
+    demo.id = k + 1;
+    demo.t = Eigen::VectorXd::LinSpaced(5, 0.0, 0.4 + k);
+    demo.x.resize(5, 2);
+    for (int i = 0; i < 10; ++i) demo.x.data()[i] = n(rng) * 1e3;
+    d.demos.push_back(demo);
+  }
+  write_demonstrations_csv(dir.path() / "d.csv", d);
+  const Demonstrations r = read_demonstrations_csv(dir.path() / "d.csv");
+  ASSERT_EQ(r.demos.size(), 2u);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_TRUE(near(r.demos[k].x, d.demos[k].x, 0));
+    EXPECT_TRUE(near(r.demos[k].t, d.demos[k].t, 0));
+  }
+}
+
+TEST(DemoCsv, BadInputMessagesNameFileLineAndColumn) {
+  TempDir dir;
+  EXPECT_EQ(demo_error(dir, ""), "demos.csv: the file is empty (expected a header row and data rows)");
+  EXPECT_EQ(demo_error(dir, "demo,t,x\n"), "demos.csv: there is a header but no data rows");
+  EXPECT_EQ(demo_error(dir, "demo,t,x,y\n0,0,1,2\n0,1,2,abc\n"),
+            "demos.csv line 3: column 'y' is not a number ('abc')");
+  EXPECT_EQ(demo_error(dir, "demo,t,x\n0,0,1\n0,1,nan\n"), "demos.csv line 3: column 'x' is not finite ('nan')");
+  EXPECT_EQ(demo_error(dir, "demo,t,x\n0,0,1\n0,1,-inf\n"), "demos.csv line 3: column 'x' is not finite ('-inf')");
+  EXPECT_EQ(demo_error(dir, "demo,t,x\n0,0,1\n0,1\n"), "demos.csv line 3: 2 fields, but the header has 3 columns");
+  EXPECT_EQ(demo_error(dir, "demo,t,x\n0,0,1\n0,1,2,3\n"), "demos.csv line 3: 4 fields, but the header has 3 columns");
+  EXPECT_EQ(demo_error(dir, "demo,t,x\n0,0,1\n0,0.5,2\n0,0.5,3\n"),
+            "demos.csv line 4: column 't' is not increasing in demo 0 (0.5 after 0.5)");
+  EXPECT_EQ(demo_error(dir, "demo,t,x\n0,0,1\n0,1,2\n"),
+            "demos.csv line 2: demo 0 has 2 samples; at least 3 are needed (two differences)");
+  EXPECT_EQ(demo_error(dir, "demo,x\n0,1\n"),
+            "demos.csv: column 't' is missing (a demonstration CSV needs 'demo' and 't')");
+  EXPECT_EQ(demo_error(dir, "demo,t,x\n0,0,1\n0,1,1\n0,2,1\n", {{"x", "y"}}), "demos.csv: column 'y' is missing");
+  EXPECT_EQ(demo_error(dir, "demo,t\n0,0\n"), "demos.csv: no position columns (only 'demo' and 't')");
+  EXPECT_EQ(demo_error(dir, "demo,t,x\n0.5,0,1\n"), "demos.csv line 2: column 'demo' is not an integer (0.5)");
+  EXPECT_EQ(demo_error(dir, "demo,t,x\n0,0,1\n0,1,1\n0,2,1\n1,0,1\n1,1,1\n1,2,1\n0,3,1\n"),
+            "demos.csv line 8: demo 0 appears again after other demos (a demo's rows must be contiguous)");
+  EXPECT_EQ(demo_error(dir, "demo,t,x,x\n0,0,1,1\n"), "demos.csv line 1: column 'x' appears twice in the header");
+  EXPECT_EQ(demo_error(dir, "demo,t,x,y,d_x\n0,0,1,1,1\n"),
+            "demos.csv: recorded velocities 'd_<name>' exist for some position columns but not all");
+  EXPECT_EQ(demo_error(dir, "demo,t,x\n0,0,\n"), "demos.csv line 2: column 'x' is empty");
+  EXPECT_EQ(demo_error(dir, "demo,t,x\n0,0,1e999\n"), "demos.csv line 2: column 'x' is out of range ('1e999')");
+}
+
+TEST(Files, MissingAndDirectoryAreNamed) {
+  TempDir dir;
+  try {
+    (void)read_matrix_csv(dir.path() / "nope.csv");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), (dir.path() / "nope.csv").string() + ": no such file");
+  }
+  try {
+    (void)read_demonstrations(dir.path());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), dir.path().string() + ": is a directory, not a file");
+  }
+}
+
+TEST(MatrixCsv, RoundTripIsBitExact) {
+  TempDir dir;
+  std::mt19937 rng(42);
+  std::uniform_real_distribution<double> u(-1, 1);
+  NamedMatrix m{{"a", "b", "c"}, Eigen::MatrixXd(50, 3)};
+  for (int i = 0; i < m.values.size(); ++i) m.values.data()[i] = u(rng) * std::pow(10.0, 40 * u(rng));
+  write_matrix_csv(dir.path() / "m.csv", m);
+  const NamedMatrix r = read_matrix_csv(dir.path() / "m.csv");
+  EXPECT_EQ(r.names, m.names);
+  EXPECT_TRUE(near(r.values, m.values, 0));
+}
+
+TEST(AtomicWrite, ReplacesWholeFileAndLeavesNoTemporary) {
+  TempDir dir;
+  const auto p = dir.write_text("out.csv", "old contents\n");
+  write_file_atomic(p, "new\n");
+  EXPECT_EQ(read_file(p), "new\n");
+  int files = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir.path())) ++files;
+  EXPECT_EQ(files, 1);
+  EXPECT_THROW(write_file_atomic(dir.path() / "no-such-dir" / "x.csv", "x"), InputError);
+}
+
+namespace {
+std::filesystem::path lasa_dir() {
+  const char* env = std::getenv("LSPBD_LASA_DIR");
+  return env ? std::filesystem::path(env) : std::filesystem::path(LSPBD_DEFAULT_LASA_DIR);
+}
+}  // namespace
+
+TEST(LasaMat, ReadsAngleAsItIs) {
+  const auto file = lasa_dir() / "Angle.mat";
+  if (!std::filesystem::exists(file))
+    GTEST_SKIP() << "LASA data not found at " << file << " (set LSPBD_LASA_DIR to a copy of the dataset)";
+  const Demonstrations d = read_demonstrations(file);
+  ASSERT_EQ(d.demos.size(), 7u);
+  EXPECT_EQ(d.dim(), 2);
+  for (const auto& demo : d.demos) {
+    ASSERT_EQ(demo.samples(), 1000);
+    // Properties of the dataset documented in shared/data/lasa/README.md, checked independently here:
+    EXPECT_EQ(demo.x.row(999).norm(), 0.0);     // every demo ends at the target
+    EXPECT_EQ(demo.xdot.row(999).norm(), 0.0);  // recorded vel is 0 at the last sample
+    const double dt = demo.t(1) - demo.t(0);
+    const Eigen::RowVectorXd fwd = (demo.x.row(11) - demo.x.row(10)) / dt;  // vel is a forward difference
+    EXPECT_TRUE(near(demo.xdot.row(10), fwd, 1e-6, 1e-6));
+  }
+}
+
+TEST(LasaMat, ReadsAFileOfTheDatasetsStructure) {
+  // Runs without the dataset: a file of its structure with our own data.
+  TempDir dir;
+  const auto file = (dir.path() / "like.mat").string();
+  ASSERT_TRUE(lspbd::test::write_lasa_like(file, 3, 40));
+  const Demonstrations d = read_lasa_mat(file);
+  ASSERT_EQ(d.demos.size(), 3u);
+  EXPECT_EQ(d.names, (std::vector<std::string>{"x1", "x2"}));
+  EXPECT_EQ(d.demos[1].samples(), 40);
+  EXPECT_NEAR(d.demos[1].x(0, 0), -110.0, 1e-12);
+  EXPECT_EQ(d.demos[1].x.row(39).norm(), 0.0);
+  EXPECT_NEAR(d.demos[0].xdot(5, 0), (d.demos[0].x(6, 0) - d.demos[0].x(5, 0)) / 0.01, 1e-9);  // recorded, as is
+  EXPECT_EQ(d.demos[0].t(39), 0.39);
+}
+
+TEST(LasaMat, OtherStructuresAreRejected) {
+  TempDir dir;
+  const auto file = (dir.path() / "other.mat").string();
+  {
+    mat_t* mat = Mat_CreateVer(file.c_str(), nullptr, MAT_FT_MAT5);
+    ASSERT_NE(mat, nullptr);
+    double data[4] = {1, 2, 3, 4};
+    size_t dims[2] = {2, 2};
+    matvar_t* v = Mat_VarCreate("demos", MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, data, 0);
+    Mat_VarWrite(mat, v, MAT_COMPRESSION_NONE);
+    Mat_VarFree(v);
+    matvar_t* w = Mat_VarCreate("other", MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, data, 0);
+    Mat_VarWrite(mat, w, MAT_COMPRESSION_NONE);
+    Mat_VarFree(w);
+    Mat_Close(mat);
+  }
+  try {
+    (void)read_lasa_mat(file);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), file + ": 'demos' is not a cell array");
+  }
+  const auto text = dir.write_text("text.mat", "this is not a mat file at all, just some text");
+  EXPECT_THROW((void)read_lasa_mat(text), InputError);
+}

@@ -1,0 +1,209 @@
+// The stabilised DS: the attractor's stability constraint, the CLF's properties (V > 0, gradient against
+// finite differences), the correction's guarantee (V decreases at rate rho wherever it acts, zero where
+// the demonstrations already descend V), and convergence from seeded random starts far from the data.
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "lspbd/learn/clf.hpp"
+#include "lspbd/core/error.hpp"
+#include "lspbd/motion/stable_ds.hpp"
+#include "support/alloc_counter.hpp"
+#include "support/matrix_compare.hpp"
+
+using namespace lspbd;
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+using lspbd::test::near;
+
+namespace {
+
+// A 2-D motion that first moves away from the goal (so |x|^2 is not a Lyapunov function of it) while
+// turning half a circle: r(s) = 20 (1 - s) (1 + 1.5 sin(pi s)), theta(s) = theta0 + pi s; five demos from
+// shifted angles, 200 samples each with central-difference velocities.
+Demonstrations s_demos() {
+  Demonstrations d;
+  d.names = {"x1", "x2"};
+  for (int k = 0; k < 5; ++k) {
+    Demonstration demo;
+    demo.id = k;
+    const int n = 200;
+    demo.t = VectorXd::LinSpaced(n, 0.0, 4.0);
+    demo.x.resize(n, 2);
+    demo.xdot.resize(n, 2);
+    for (int i = 0; i < n; ++i) {
+      const double s = demo.t(i) / 4.0;
+      const double r = 20 * (1 - s) * (1 + 1.5 * std::sin(M_PI * s)), th = 0.1 * (k - 2) + M_PI * s;
+      demo.x.row(i) << r * std::cos(th), r * std::sin(th);
+    }
+    for (int i = 0; i < n; ++i) {
+      const int j = std::min(i + 1, n - 1), h = std::max(i - 1, 0);
+      demo.xdot.row(i) = (demo.x.row(j) - demo.x.row(h)) / (demo.t(j) - demo.t(h));
+    }
+    demo.xdot.row(n - 1).setZero();
+    d.demos.push_back(demo);
+  }
+  return d;
+}
+
+}  // namespace
+
+TEST(LinearAttractor, IsTheLeastSquaresFitWhenStableAndClampedOtherwise) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> z(0.0, 1.0);
+  MatrixXd X(300, 2);
+  for (Eigen::Index i = 0; i < X.size(); ++i) X.data()[i] = z(rng);
+  MatrixXd A(2, 2);
+  A << -1, -2, 2, -1.5;  // stable: symmetric part diag(-1, -1.5)
+  const MatrixXd fitted = fit_linear_attractor(X, X * A.transpose(), 0.1);
+  EXPECT_TRUE(near(fitted, A, 1e-9));
+  MatrixXd U(2, 2);
+  U << 0.5, 1, -1, -2;  // symmetric part has eigenvalues 0.5 and -2: clamped to <= -0.1
+  const MatrixXd c = fit_linear_attractor(X, X * U.transpose(), 0.1);
+  const VectorXd eig = Eigen::SelfAdjointEigenSolver<MatrixXd>((c + c.transpose()) / 2).eigenvalues();
+  EXPECT_LE(eig.maxCoeff(), -0.1 + 1e-12);
+  EXPECT_TRUE(near((c - c.transpose()) / 2, (U - U.transpose()) / 2, 1e-9));  // the rotation is kept
+}
+
+TEST(Wsaqf, IsPositiveAwayFromTheGoalAndItsGradientMatchesFiniteDifferences) {
+  MatrixXd P0(2, 2), P1(2, 2);
+  P0 << 0.6, 0.1, 0.1, 0.4;
+  P1 << 2.0, 0.5, 0.5, 1.0;
+  VectorXd mu1(2);
+  mu1 << 0.3, -0.2;
+  const Wsaqf V(P0, {P1}, {mu1}, 10.0);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-40, 40);
+  VectorXd g(2), gp(2);
+  for (int t = 0; t < 2000; ++t) {
+    VectorXd x(2);
+    x << u(rng), u(rng);
+    const double v = V.value_gradient(x, g);
+    EXPECT_GT(v, 0);
+    for (int j = 0; j < 2; ++j) {
+      const double h = 1e-6 * (1 + std::abs(x(j)));
+      VectorXd a = x, b = x;
+      a(j) += h;
+      b(j) -= h;
+      const double fd = (V.value_gradient(a, gp) - V.value_gradient(b, gp)) / (2 * h);
+      EXPECT_NEAR(g(j), fd, 1e-5 * (1 + std::abs(fd)));
+    }
+  }
+  EXPECT_EQ(V.value_gradient(VectorXd::Zero(2), g), 0.0);
+}
+
+TEST(ClfCorrection, DescendsAtRateRhoWhereItActsAndLeavesDescendingVelocitiesAlone) {
+  const Wsaqf V(MatrixXd::Identity(2, 2) * 0.5, {}, {}, 1.0);  // V = |x|^2 / 2, grad = x
+  const ClfCorrection c{0.2, 1.0, 2.0};
+  std::mt19937 rng(6);
+  std::uniform_real_distribution<double> u(-10, 10);
+  VectorXd g(2);
+  int acted = 0;
+  for (int t = 0; t < 10000; ++t) {
+    VectorXd x(2), f(2);
+    x << u(rng), u(rng);
+    f << u(rng), u(rng);
+    VectorXd fc = f;
+    const double v = V.value_gradient(x, g);
+    const double rho = c.gamma * v + c.v0 * g.norm() * (1 - std::exp(-x.squaredNorm() / (c.r * c.r)));
+    const bool changed = correct_velocity(V, c, x, fc);
+    if (g.dot(f) <= -rho) {
+      EXPECT_FALSE(changed);
+      EXPECT_EQ(fc, f);
+    } else {
+      ++acted;
+      EXPECT_TRUE(changed);
+      EXPECT_NEAR(g.dot(fc), -rho, 1e-9 * (1 + rho));
+      // The smallest change: along grad V only.
+      const VectorXd delta = fc - f;
+      EXPECT_NEAR(std::abs(delta.normalized().dot(g.normalized())), 1.0, 1e-9);
+    }
+  }
+  EXPECT_GT(acted, 1000);
+}
+
+TEST(Clf, LearnedFunctionIsDescendedByMostDemonstrationSamples) {
+  const Demonstrations d = s_demos();
+  const TrainingPairs p = training_pairs(d, ModelType::FirstOrderDs, VectorXd::Zero(2));
+  // A plain quadratic |x|^2 is violated where the S first moves away from the goal.
+  int quad = 0, n = 0;
+  for (Eigen::Index i = 0; i < p.X.rows(); ++i)
+    if (p.Y.row(i).norm() > 0 && p.X.row(i).norm() > 1e-6) ++n, quad += p.X.row(i).dot(p.Y.row(i)) > 0;
+  ClfFitOptions o;
+  o.max_evaluations = 3000;
+  const ClfFit fit = fit_clf(p.X, p.Y, o);
+  EXPECT_GT(static_cast<double>(quad) / n, 0.05);
+  EXPECT_LT(fit.violated_share, static_cast<double>(quad) / n);
+  EXPECT_LT(fit.violated_share, 0.05);
+}
+
+TEST(StableDs, EveryRolloutFromFarOutsideTheDataReachesTheGoal) {
+  const Demonstrations d = s_demos();
+  StableDsOptions o;
+  o.clf = true;
+  o.clf_fit.max_evaluations = 3000;
+  o.sigma_factors = {0.05, 0.1, 0.2, 0.4};
+  o.Cs = {10, 100, 1000};
+  StableDsReport rep;
+  const auto m = train_stable_ds(d, o, &rep);
+  ASSERT_TRUE(m->clf().has_value());
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-300, 300);  // 10x the demos' extent
+  VectorXd x(2), v(2);
+  for (int t = 0; t < 100; ++t) {
+    x << u(rng), u(rng);
+    bool reached = false;
+    for (int k = 0; k < 100000 && !reached; ++k) {  // explicit Euler, dt = 0.01 s
+      m->evaluate(x, v);
+      ASSERT_TRUE(v.allFinite());
+      x += 0.01 * v;
+      reached = x.norm() < 0.5;
+    }
+    EXPECT_TRUE(reached) << "start " << t << " ended at " << x.transpose();
+  }
+  // The correction is zero at training samples that already descend V at rate rho.
+  const TrainingPairs p = training_pairs(d, ModelType::FirstOrderDs, m->goal());
+  int untouched = 0, checked = 0;
+  VectorXd g(2), f(2), fc(2);
+  for (Eigen::Index i = 0; i < p.X.rows(); ++i) {
+    const VectorXd xi = p.X.row(i).transpose();
+    m->uncorrected(xi, f);
+    const double V = m->clf()->value_gradient(xi, g);
+    const ClfCorrection& c = m->correction();
+    const double rho = c.gamma * V + c.v0 * g.norm() * (1 - std::exp(-xi.squaredNorm() / (c.r * c.r)));
+    if (g.dot(f) > -rho) continue;
+    ++checked;
+    m->evaluate(xi, fc);
+    untouched += fc == f;
+  }
+  EXPECT_GT(checked, p.X.rows() / 2);
+  EXPECT_EQ(untouched, checked);
+  // Real-time path and file round trip.
+  x << 5, 5;
+  if (test::alloc_counting_available()) {
+    test::AllocCounter c;
+    for (int i = 0; i < 100; ++i) m->evaluate(x, v);
+    EXPECT_EQ(c.count(), 0u);
+  }
+  m->evaluate(x, v);
+  const auto back = motion_model_from_json(m->to_json(), "test");
+  VectorXd v2(2);
+  back->evaluate(x, v2);
+  EXPECT_TRUE(near(v2, v, 1e-12, 1e-12));
+}
+
+TEST(StableDs, WithoutBiasTheResidualVanishesFarAway) {
+  const Demonstrations d = s_demos();
+  StableDsOptions o;
+  o.sigma_factors = {0.1, 0.2};
+  o.Cs = {100};
+  const auto m = train_stable_ds(d, o);
+  EXPECT_FALSE(m->residual().params().bias);
+  VectorXd x(2), v(2);
+  x << 1000, -800;
+  m->evaluate(x, v);
+  EXPECT_TRUE(near(v, m->attractor() * x, 1e-9, 1e-9));  // f -> A x: the attractor alone
+  EXPECT_LT(x.dot(v), 0);
+}

@@ -1,0 +1,113 @@
+// The simulated arm (MuJoCo) with the control loops: an unperturbed run follows its reference and reaches
+// the goal; an intruder that makes real contact is met with a lower peak force when the force loop is on,
+// and the run still reaches the goal; no joint ever leaves its limits; the control step allocates nothing.
+#include <gtest/gtest.h>
+
+#include "lspbd/core/error.hpp"
+#include "lspbd/robot/controller.hpp"
+#include "lspbd/sim/simulation.hpp"
+#include "lspbd/task/task.hpp"
+#include "support/alloc_counter.hpp"
+
+using namespace lspbd;
+using Eigen::Vector3d;
+using Eigen::VectorXd;
+
+namespace {
+const std::filesystem::path kModels = LSPBD_MODELS_DIR;
+struct Scene {
+  Task task = load_task(std::filesystem::path(LSPBD_EXAMPLES_DIR) / "paper_task.yaml");
+  robot::Arm arm = robot::Arm::from_urdf(kModels / "iiwa14.urdf", "tool_tip");
+  std::unique_ptr<MotionModel> model;
+  Scene() {
+    TrainOptions o = task.model;
+    model = train(task_demonstrations(task), o);
+  }
+};
+Scene& scene() {
+  static Scene s;
+  return s;
+}
+}  // namespace
+
+TEST(Simulation, UnperturbedRunFollowsTheReferenceAndReachesTheGoal) {
+  Scene& s = scene();
+  sim::SimOptions o;
+  const sim::SimResult r = sim::simulate(s.arm, *s.model, s.task, o);
+  std::cout << "status " << r.metrics.status << ", final error " << r.metrics.final_error << " mm, tracking max "
+            << r.metrics.tracking_error_max << " mm, from the plan " << r.metrics.path_deviation << " mm, rms "
+            << r.metrics.tracking_error_rms << " mm, " << r.metrics.duration << " s simulated in "
+            << r.metrics.wall_seconds << " s, limit margin " << r.metrics.joint_limit_margin << " rad, speed margin "
+            << r.metrics.joint_speed_margin << "\n";
+  for (const auto& c : r.metrics.links_in_contact) std::cout << "contact: " << c << "\n";
+  EXPECT_TRUE(r.metrics.reached_goal);
+  EXPECT_LT(r.metrics.final_error, 2.0);
+  EXPECT_LT(r.metrics.tracking_error_max, 0.5);  // mm, per control step
+  EXPECT_LT(r.metrics.path_deviation, 5.0);      // mm from the offline reproduction's path
+  EXPECT_TRUE(r.metrics.links_in_contact.empty());
+  EXPECT_GT(r.metrics.joint_limit_margin, 0.0);
+  EXPECT_GT(r.metrics.joint_speed_margin, 0.0);
+}
+
+TEST(Simulation, TheForceLoopYieldsToAnIntruderAndTheRunStillReachesTheGoal) {
+  Scene& s = scene();
+  // A sphere moves into the tool's path 4 s into the motion, stays 3 s, and withdraws.
+  const sim::SimResult free_run = sim::simulate(s.arm, *s.model, s.task, {});
+  const Eigen::Index row = 400;  // the tool at t = 4 s (rows every 10 ms)
+  const Vector3d tool_at(free_run.log.values(row, 18), free_run.log.values(row, 19), free_run.log.values(row, 20));
+  sim::Intruder in;
+  in.t0 = 3.0;
+  in.duration = 1.0;
+  in.hold = 3.0;
+  in.radius = 40;
+  in.to = tool_at + Vector3d(0, 0, -60);  // overlapping the tool (radius 60 + 40 > 60 mm away)
+  in.from = in.to + Vector3d(0, 0, -250);
+  sim::SimOptions with;
+  with.intruder = in;
+  sim::SimOptions without = with;
+  without.control.force_loop = false;
+  const sim::SimResult a = sim::simulate(s.arm, *s.model, s.task, with);
+  const sim::SimResult b = sim::simulate(s.arm, *s.model, s.task, without);
+  std::cout << "peak contact force: with the force loop " << a.metrics.peak_contact_force << " N, without "
+            << b.metrics.peak_contact_force << " N; with: " << a.metrics.status << " " << a.metrics.final_error
+            << " mm\n";
+  EXPECT_GT(b.metrics.peak_contact_force, 0.0);  // the intruder did hit the arm
+  EXPECT_LT(a.metrics.peak_contact_force, b.metrics.peak_contact_force);
+  EXPECT_TRUE(a.metrics.reached_goal);
+  EXPECT_GT(a.metrics.joint_limit_margin, 0.0);
+  EXPECT_GT(b.metrics.joint_limit_margin, 0.0);
+}
+
+TEST(Simulation, AControlStepAllocatesNothing) {
+  if (!test::alloc_counting_available()) GTEST_SKIP() << "malloc interposer off under sanitizers";
+  Scene& s = scene();
+  const robot::TaskFrame frame = sim::task_frame(s.task);
+  const VectorXd q0 = sim::start_configuration(s.arm, frame, Vector3d(0, -600, -520));
+  ReproductionOptions ro = s.task.reproduction;
+  ro.dt = 0.001;
+  robot::ArmController c(s.arm, *s.model, ro, frame, {}, sim::preferred_posture(s.arm), sim::tool_down());
+  c.reset(q0);
+  VectorXd q = q0;
+  const Vector3d F(20, 0, 0);
+  test::AllocCounter count;
+  for (int k = 0; k < 1000; ++k) {
+    (void)c.step(q, F);
+    q = c.q_ref();
+  }
+  EXPECT_EQ(count.count(), 0u);
+}
+
+TEST(Simulation, AnUnreachableStartIsAClearError) {
+  Scene& s = scene();
+  sim::SimOptions o;
+  o.start = Vector3d(0, -600, 2000);
+  try {
+    (void)sim::simulate(s.arm, *s.model, s.task, o);
+    FAIL();
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("out of the arm's reach"), std::string::npos) << e.what();
+  }
+  o.start.reset();
+  o.mjcf = "/nonexistent/arm.xml";
+  EXPECT_THROW((void)sim::simulate(s.arm, *s.model, s.task, o), InputError);
+}

@@ -1,0 +1,146 @@
+// Task files, the kinesthetic generator, and the experiment on the bundled replica of the paper's task.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "lspbd/core/error.hpp"
+#include "lspbd/task/experiment.hpp"
+#include "lspbd/task/task.hpp"
+#include "support/temp_dir.hpp"
+
+using namespace lspbd;
+using Eigen::Vector3d;
+
+namespace {
+const std::filesystem::path kTask = std::filesystem::path(LSPBD_EXAMPLES_DIR) / "paper_task.yaml";
+}
+
+TEST(Task, BundledReplicaHasThePapersNumbers) {
+  const Task t = load_task(kTask);
+  EXPECT_EQ(t.starts.size(), 50u);
+  EXPECT_EQ(t.starts.front(), Vector3d(0, -600, -1000));
+  EXPECT_EQ(t.starts.back(), Vector3d(0, -600, -20));
+  EXPECT_EQ(t.tool_diameter, 120.0);
+  EXPECT_EQ(t.limits.speed, 50.0);
+  EXPECT_EQ(t.limits.acceleration, 20.0);
+  ASSERT_EQ(t.obstacles.size(), 2u);
+  const auto& cyl = std::get<Cylinder>(t.obstacles[0].shape);
+  const auto& box = std::get<Cuboid>(t.obstacles[1].shape);
+  EXPECT_EQ(cyl.radius, 20.0);                                                      // diameter 40 mm
+  EXPECT_EQ((Eigen::Vector2d(box.size(1), box.size(2))), Eigen::Vector2d(40, 80));  // an 80 x 40 mm top
+  EXPECT_NEAR((cyl.center - box.center).norm(), 350.0, 0.1);                        // centres 350 mm apart
+  EXPECT_EQ(t.model.lssvm.sigma, 300.0);
+  EXPECT_EQ(t.model.lssvm.C, 16.0);
+}
+
+TEST(Task, DemonstrationsBypassTheObstaclesNearlyFlatInX) {
+  const Task t = load_task(kTask);
+  const Demonstrations d = task_demonstrations(t);  // at the training rate
+  ASSERT_EQ(d.demos.size(), 2u);                    // the paper used two
+  const TaskSpace s = task_space(t);
+  for (const auto& demo : d.demos) {
+    EXPECT_LT(demo.x.col(0).maxCoeff() - demo.x.col(0).minCoeff(), 10.0);  // x' nearly constant
+    EXPECT_NEAR(demo.t(1) - demo.t(0), 0.5, 1e-9);                         // 2 Hz
+    for (Eigen::Index i = 0; i < demo.samples(); ++i)
+      for (const auto& o : s.obstacles) EXPECT_GT(signed_distance(o, demo.x.row(i).transpose()), s.tool_radius);
+    for (Eigen::Index i = 1; i < demo.samples(); ++i)
+      EXPECT_LT((demo.x.row(i) - demo.x.row(i - 1)).norm() / 0.5, t.limits.speed);  // within the speed limit
+  }
+}
+
+TEST(Task, GeneratorIsSeeded) {
+  const Task t = load_task(kTask);
+  const auto a = generate_demonstrations(*t.demos.generator, 7, t.demos.columns);
+  const auto b = generate_demonstrations(*t.demos.generator, 7, t.demos.columns);
+  const auto c = generate_demonstrations(*t.demos.generator, 8, t.demos.columns);
+  EXPECT_EQ(a.demos[0].x, b.demos[0].x);
+  EXPECT_NE(a.demos[0].x.rows() == c.demos[0].x.rows() ? (a.demos[0].x - c.demos[0].x).norm() : 1.0, 0.0);
+  // Seed 1 is the bundled file, up to round-off: another compiler or optimisation level may contract
+  // multiply-adds differently (FMA), which moves the last bits, never more.
+  const auto file = task_demonstrations(t, std::nullopt);
+  const auto one = downsample(generate_demonstrations(*t.demos.generator, 1, t.demos.columns), 50);
+  ASSERT_EQ(file.demos.size(), one.demos.size());
+  for (size_t k = 0; k < file.demos.size(); ++k) {
+    ASSERT_EQ(file.demos[k].x.rows(), one.demos[k].x.rows());
+    EXPECT_LT((file.demos[k].x - one.demos[k].x).cwiseAbs().maxCoeff(), 1e-9);
+  }
+}
+
+TEST(Task, TheTrembleIsRealAndTheVelocityFieldRemovesIt) {
+  // The paper's Fig. 3 vs 4: from the demos' own starts, without the field the DS stops short of the target
+  // by more than tol; with it every reproduction ends within tol.
+  const Task t = load_task(kTask);
+  const Demonstrations d = task_demonstrations(t);
+  const auto model = train(d, t.model);
+  for (const auto& demo : d.demos) {
+    const Eigen::VectorXd start = demo.x.row(0).transpose();
+    ReproductionOptions with = t.reproduction, without = t.reproduction;
+    without.velocity_field.radius = 0;
+    const Reproduction a = reproduce(*model, start, with);
+    const Reproduction b = reproduce(*model, start, without);
+    EXPECT_EQ(a.status, Status::Converged);
+    EXPECT_LT(a.final_error, t.reproduction.tol);
+    EXPECT_NE(b.status, Status::Converged);
+    EXPECT_GT(b.final_error, t.reproduction.tol) << "no tremble: the field would not be needed";
+  }
+}
+
+TEST(Experiment, SameResultsTwiceAndOnOneOrTwoThreads) {
+  const Task t = load_task(kTask);
+  auto configs = paper_configs(t);
+  configs.resize(3);
+  ExperimentOptions one{2, 1, {}}, two{2, 2, {}};
+  const auto a = to_json(run_experiment(t, configs, one), t).dump();
+  const auto b = to_json(run_experiment(t, configs, two), t).dump();
+  const auto c = to_json(run_experiment(t, configs, two), t).dump();
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(b, c);
+}
+
+TEST(Experiment, PaperConfigsCoverTheComparisons) {
+  const Task t = load_task(kTask);
+  std::vector<std::string> names;
+  for (const auto& c : paper_configs(t)) names.push_back(c.name);
+  for (const char* n : {"position", "ds2", "ds1", "ds2-sigma210", "ds2-sigma1166", "ds2-C0.2", "ds2-C50", "ds2-no-vf",
+                        "ds2-soft-start"})
+    EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
+}
+
+namespace {
+std::string task_error(const lspbd::test::TempDir& dir, const std::string& yaml) {
+  std::filesystem::copy_file(kTask.parent_path() / "paper_demos.csv", dir.path() / "paper_demos.csv",
+                             std::filesystem::copy_options::overwrite_existing);
+  const auto p = dir.write_text("task.yaml", yaml);
+  try {
+    (void)load_task(p);
+  } catch (const InputError& e) {
+    return std::string(e.what()).substr(p.string().size());
+  }
+  return "no error";
+}
+const char* kMinimal = R"(tool: {diameter: 120}
+starts: {list: [[0, -600, -100]]}
+demonstrations: {file: paper_demos.csv}
+model: {type: ds2, sigma: 300, C: 16}
+)";
+}  // namespace
+
+TEST(Task, ErrorsNameTheLineAndKey) {
+  lspbd::test::TempDir dir;
+  EXPECT_EQ(task_error(dir, kMinimal), "no error");
+  EXPECT_EQ(task_error(dir, std::string(kMinimal) + "colour: red\n"),
+            " line 5, key 'colour': unknown key (expected one of: axes, boundary, demonstrations, experiment, frame, "
+            "limits, model, name, obstacles, reproduction, starts, tool)");
+  EXPECT_EQ(task_error(dir, std::string(kMinimal) + "obstacles:\n  - {type: sphere, center: [0, 0, 0], radius: -5}\n"),
+            " line 6, key 'obstacles[0].radius': must be > 0, got -5");
+  EXPECT_EQ(task_error(dir, std::string(kMinimal) + "boundary: {min: [-10, -10, -10], max: [10, 10, 10]}\n"),
+            " line 2, key 'starts': start 1 (   0 -600 -100) is outside the boundary");
+  std::string missing = kMinimal;
+  missing.replace(missing.find("paper_demos.csv"), 15, "nope.csv");
+  EXPECT_EQ(task_error(dir, missing).rfind(" line 3, key 'demonstrations.file': '", 0), 0u) << task_error(dir, missing);
+  EXPECT_NE(task_error(dir, missing).find("nope.csv' does not exist"), std::string::npos);
+  std::string badtype = kMinimal;
+  badtype.replace(badtype.find("ds2"), 3, "ds9");
+  EXPECT_EQ(task_error(dir, badtype), " line 4, key 'model.type': model type 'ds9' is not one of position, ds1, ds2");
+  EXPECT_EQ(task_error(dir, "tool: {diameter: 120}\nstarts: [1, 2\n").substr(0, 23), " line 3: not valid YAML");
+}
