@@ -1,7 +1,7 @@
 // The hot paths at fixed sizes, for the instruction-count guard (bench/callgrind-guard): each case does its
 // measured work inside one noinline function named lspbd_guard_<case>, which callgrind counts alone
 // (--toggle-collect), so setup (data, training) is not in the figure.
-// Usage: lspbd_bench_hotpath query|fit|nystrom|step
+// Usage: lspbd_bench_hotpath query|fit|nystrom|step|cycle
 #include <cstring>
 #include <iostream>
 
@@ -38,11 +38,24 @@ __attribute__((noinline)) double lspbd_guard_step(MotionGenerator& gen, const Ei
     if (gen.step() != Status::Running) gen.reset(start);
   return gen.position()(0);
 }
+// The same 1000 cycles through the controller's interface, step(input, output): this cycle's measured
+// position and goal in, the reference out (the goal is set every cycle, as a tracking controller does).
+__attribute__((noinline)) double lspbd_guard_cycle(MotionGenerator& gen, const Eigen::VectorXd& start) {
+  GeneratorInput in;
+  in.goal = gen.goal();
+  in.measured_position = start;
+  GeneratorOutput out = gen.make_output();
+  for (int i = 0; i < 1000; ++i) {
+    in.measured_position = out.position;
+    if (gen.step(in, out) != Status::Running) gen.reset(start);
+  }
+  return out.position(0);
+}
 }
 
 int main(int argc, char** argv) {
   if (argc != 2) {
-    std::cerr << "usage: lspbd_bench_hotpath query|fit|nystrom|step\n";
+    std::cerr << "usage: lspbd_bench_hotpath query|fit|nystrom|step|cycle\n";
     return 2;
   }
   const std::string c = argv[1];
@@ -68,6 +81,16 @@ int main(int argc, char** argv) {
     const Eigen::VectorXd start = demos.demos[0].x.row(0).transpose();
     gen.reset(start);
     r = lspbd_guard_step(gen, start);
+  } else if (c == "cycle") {
+    const Demonstrations demos = bench::bench_demos();
+    const auto model = train(demos, {ModelType::SecondOrderDs, {300.0, 16.0}, std::nullopt, 4});
+    ReproductionOptions o;
+    o.dt = 0.001;
+    o.velocity_field.radius = 10.0;
+    MotionGenerator gen(*model, o);
+    const Eigen::VectorXd start = demos.demos[0].x.row(0).transpose();
+    gen.reset(start);
+    r = lspbd_guard_cycle(gen, start);
   } else {
     std::cerr << "lspbd_bench_hotpath: unknown case '" << c << "'\n";
     return 2;

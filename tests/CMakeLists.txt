@@ -14,6 +14,7 @@ add_executable(lspbd_tests
   learn/test_model_file.cpp
   motion/test_motion_model.cpp
   reproduce/test_reproduction.cpp
+  reproduce/test_generator.cpp
   motion/test_velocity_field.cpp
   core/test_geometry.cpp
   evaluate/test_metrics.cpp

@@ -28,8 +28,8 @@ PYBIND11_MODULE(_lspbd, m) {
   lspbd::python::bind_lssvm(m);
   lspbd::python::bind_motion_model(m);
   lspbd::python::bind_velocity_field(m);
-  lspbd::python::bind_reproduction(m);
   lspbd::python::bind_geometry(m);
+  lspbd::python::bind_reproduction(m);
   lspbd::python::bind_task(m);
   lspbd::python::bind_metrics(m);
   lspbd::python::bind_experiment(m);

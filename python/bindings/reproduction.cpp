@@ -82,6 +82,28 @@ void bind_reproduction(py::module_& m) {
       py::arg("model"), py::arg("start"), py::arg("options") = ReproductionOptions{},
       "Run a reproduction from `start` to its end (converged, stalled, diverged or timeout).");
 
+  py::class_<GeneratorInput>(m, "GeneratorInput", "One cycle's input; empty arrays mean 'keep what you had'.")
+      .def(py::init([](Eigen::VectorXd measured_position, Eigen::VectorXd goal, std::vector<Obstacle> obstacles) {
+             return GeneratorInput{std::move(measured_position), std::move(goal), std::move(obstacles)};
+           }),
+           py::arg("measured_position") = Eigen::VectorXd(), py::arg("goal") = Eigen::VectorXd(),
+           py::arg("obstacles") = std::vector<Obstacle>{})
+      .def_readwrite("measured_position", &GeneratorInput::measured_position)
+      .def_readwrite("goal", &GeneratorInput::goal)
+      .def_readwrite("obstacles", &GeneratorInput::obstacles);
+  py::class_<GeneratorOutput>(m, "GeneratorOutput", "One cycle's output; make it with MotionGenerator.make_output().")
+      .def_readonly("position", &GeneratorOutput::position)
+      .def_readonly("velocity", &GeneratorOutput::velocity)
+      .def_readonly("acceleration", &GeneratorOutput::acceleration)
+      .def_readonly("status", &GeneratorOutput::status)
+      .def_readonly("time", &GeneratorOutput::time)
+      .def_readonly("error", &GeneratorOutput::error)
+      .def_readonly("in_velocity_field", &GeneratorOutput::in_velocity_field)
+      .def_readonly("clearance", &GeneratorOutput::clearance)
+      .def_readonly("nearest_obstacle", &GeneratorOutput::nearest_obstacle)
+      .def_property_readonly("input_error", [](const GeneratorOutput& o) { return std::string(o.input_error); })
+      .def_property_readonly("fault_reason", [](const GeneratorOutput& o) { return std::string(o.fault_reason); });
+
   py::class_<MotionGenerator>(m, "MotionGenerator", "A streaming reproduction: reset(start), then step().")
       .def(py::init<const MotionModel&, const ReproductionOptions&>(), py::arg("model"),
            py::arg("options") = ReproductionOptions{}, py::keep_alive<1, 2>())
@@ -92,8 +114,20 @@ void bind_reproduction(py::module_& m) {
                &MotionGenerator::reset),
            py::arg("start"), py::arg("start_velocity"))
       .def("step", py::overload_cast<>(&MotionGenerator::step))
-      .def("step", py::overload_cast<const Eigen::Ref<const Eigen::VectorXd>&>(&MotionGenerator::step),
-           py::arg("measured_position"))
+      .def(
+          "step",
+          [](MotionGenerator& g, const Eigen::VectorXd& measured) {
+            if (measured.size() != g.model().dim())
+              throw py::value_error("step: measured_position has " + std::to_string(measured.size()) +
+                                    " entries, the model has " + std::to_string(g.model().dim()));
+            return g.step(measured);
+          },
+          py::arg("measured_position"))
+      .def("make_output", &MotionGenerator::make_output, "An output sized for this generator's model.")
+      .def("step", py::overload_cast<const GeneratorInput&, GeneratorOutput&>(&MotionGenerator::step),
+           py::arg("input"), py::arg("output"),
+           "One cycle: this cycle's measured position, goal and obstacles in; reference and status out.")
+      .def_property_readonly("goal", &MotionGenerator::goal)
       .def_property_readonly("status", &MotionGenerator::status)
       .def_property_readonly("time", &MotionGenerator::time)
       .def_property_readonly("steps", &MotionGenerator::steps)

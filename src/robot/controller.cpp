@@ -18,6 +18,8 @@ ArmController::ArmController(const Arm& arm, const MotionModel& model, const Rep
       dt_(gen_.options().dt),
       q_ref_(Eigen::VectorXd::Zero(arm.dof())),
       qdot_ref_(Eigen::VectorXd::Zero(arm.dof())) {
+  in_.measured_position = Eigen::VectorXd::Zero(model.dim());
+  out_ = gen_.make_output();
   if (model.dim() != 3)
     throw InvalidArgument(cat("arm controller: the motion model has ", model.dim(), " dimensions, not 3"));
   if (model.type() == ModelType::PositionRecursion)
@@ -33,7 +35,15 @@ void ArmController::reset(const Eigen::Ref<const Eigen::VectorXd>& q) {
   admittance_.reset();
   x_meas_ = x_ref_ = ik_.measure(q).translation();
   gen_.reset(frame_.to_task(x_meas_));
+  out_ = gen_.make_output();
 }
+
+void ArmController::set_goal(const Eigen::Ref<const Eigen::VectorXd>& goal_task) {
+  if (goal_task.size() != 3) throw InvalidArgument(cat("arm controller: a goal of ", goal_task.size(), " entries, not 3"));
+  in_.goal = goal_task;
+}
+
+void ArmController::set_obstacles(std::vector<Obstacle> obstacles) { in_.obstacles = std::move(obstacles); }
 
 ControlStep ArmController::step(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Vector3d& F) noexcept {
   ControlStep out;
@@ -44,9 +54,9 @@ ControlStep ArmController::step(const Eigen::Ref<const Eigen::VectorXd>& q, cons
     admittance_.step(F, dt_);
   }
   // The DS carries on from where the arm is, less the deliberate correction (else it would add up).
-  nominal_task_ = frame_.to_task(x_meas_ - admittance_.offset());
-  out.status = gen_.step(nominal_task_);
-  const Eigen::Vector3d x_task = gen_.position(), v_task = gen_.velocity();
+  in_.measured_position = frame_.to_task(x_meas_ - admittance_.offset());
+  out.status = gen_.step(in_, out_);
+  const Eigen::Vector3d x_task = out_.position, v_task = out_.velocity;
   x_ref_ = frame_.to_base(x_task) + admittance_.offset();
   const Eigen::Vector3d v_ref = frame_.pose.linear() * (frame_.unit * v_task) + admittance_.velocity();
   out.events = ik_.step_measured(x_ref_, v_ref, R_tool_, dt_, q, q_ref_, qdot_ref_);

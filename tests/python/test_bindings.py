@@ -158,6 +158,31 @@ def test_motion_generator_streams_like_reproduce(examples):
     np.testing.assert_array_equal(np.array(xs), run.trajectory.x)
 
 
+def test_generator_cycle_interface_moves_goal_and_reports_clearance(examples):
+    model = lspbd.train(lspbd.read_demonstrations(str(examples / "demos_3d.csv")), type="ds1", sigma=60, C=1000)
+    gen = lspbd.MotionGenerator(model, lspbd.ReproductionOptions(velocity_field=10, t_max=60))
+    start = model.goal + np.array([80.0, -40.0, 30.0])
+    gen.reset(start)
+    out = gen.make_output()
+    ball = lspbd.Obstacle("ball", lspbd.Sphere(center=model.goal + np.array([0.0, 0.0, 500.0]), radius=20.0))
+    cycle = lspbd.GeneratorInput(obstacles=[ball])
+    gen.step(cycle, out)
+    assert out.clearance == pytest.approx(np.linalg.norm(out.position - ball.shape.center) - 20.0, abs=1e-9)
+    assert out.nearest_obstacle == 0 and out.input_error == ""
+    new_goal = model.goal + np.array([5.0, 5.0, 0.0])
+    cycle.goal = new_goal
+    while gen.step(cycle, out) == lspbd.Status.Running:
+        pass
+    assert out.status == lspbd.Status.Converged
+    np.testing.assert_allclose(gen.goal, new_goal)
+    assert np.linalg.norm(out.position - new_goal) < 1.0
+    cycle.goal = np.array([np.nan, 0.0, 0.0])
+    gen.step(cycle, out)
+    assert "goal" in out.input_error
+    with pytest.raises(ValueError, match="measured_position has 1000000 entries"):
+        gen.step(np.zeros(1000000))
+
+
 def test_task_and_experiment(examples):
     task = lspbd.load_task(str(examples / "paper_task.yaml"))
     assert len(task.starts) == 50

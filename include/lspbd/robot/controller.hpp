@@ -4,6 +4,7 @@
 // the differential IK turns it into joint references within the joint and speed limits.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <vector>
 
 #include "lspbd/motion/motion_model.hpp"
 #include "lspbd/reproduce/reproduction.hpp"
@@ -47,6 +48,10 @@ class ArmController {
 
   //! Starts from the measured joints q (the reproduction starts where the tip is).
   void reset(const Eigen::Ref<const Eigen::VectorXd>& q);
+  //! The goal (task frame, 3 entries) from the next step on; the motion carries on toward it.
+  void set_goal(const Eigen::Ref<const Eigen::VectorXd>& goal_task);
+  //! The obstacles (task frame) the generator reports the reference's clearance to, from the next step on.
+  void set_obstacles(std::vector<Obstacle> obstacles);
 
   //! One period: measured joints q, measured external force at the wrist F (N, base frame). Updates the
   //! joint references. Allocates nothing, throws nothing.
@@ -58,6 +63,8 @@ class ArmController {
   [[nodiscard]] const Eigen::Vector3d& measured() const noexcept { return x_meas_; }  //!< base frame, m
   [[nodiscard]] const Admittance& admittance() const noexcept { return admittance_; }
   [[nodiscard]] const MotionGenerator& generator() const noexcept { return gen_; }
+  //! The generator's output of the last step (reference, status, clearance to the obstacles).
+  [[nodiscard]] const GeneratorOutput& generator_output() const noexcept { return out_; }
   [[nodiscard]] const TaskFrame& frame() const noexcept { return frame_; }
   [[nodiscard]] double dt() const noexcept { return dt_; }
 
@@ -71,7 +78,8 @@ class ArmController {
   double dt_;
   Eigen::VectorXd q_ref_, qdot_ref_;
   Eigen::Vector3d x_ref_ = Eigen::Vector3d::Zero(), x_meas_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d nominal_task_ = Eigen::Vector3d::Zero();
+  GeneratorInput in_;  // this cycle's measured position (less the force loop's correction), goal, obstacles
+  GeneratorOutput out_;
 };
 
 }  // namespace lspbd::robot

@@ -1,0 +1,75 @@
+#pragma once
+// How a reproduction runs (paper Phase 2): its statuses, integrators and options, and their resolution
+// against a model's demonstrations.
+#include <Eigen/Core>
+#include <optional>
+
+#include "lspbd/motion/motion_model.hpp"
+#include "lspbd/motion/velocity_field.hpp"
+
+namespace lspbd {
+
+//! Where a reproduction is, or how it ended.
+enum class Status {
+  Running,    //!< not finished
+  Converged,  //!< |x - goal| < tol
+  Stalled,    //!< speed below stall_speed for stall_time away from the goal (the paper's "local convergence")
+  Diverged,   //!< |x - goal| beyond divergence_radius
+  Timeout,    //!< t reached t_max
+  Fault,      //!< the model gave a non-finite value: the generator stopped and holds position (fault_reason())
+};
+[[nodiscard]] const char* to_string(Status status) noexcept;
+
+//! First-order DS integrator.
+enum class Integrator { Euler, Rk4 };
+
+//! Which velocity eq. 8 integrates with, for the second-order DS.
+enum class Ds2Integration {
+  ModelVelocity,  //!< x += f_xdot dt + f_xddot dt^2 / 2, xdot = f_xdot + f_xddot dt (eq. 8 "in the light of the output
+                  //!< equations")
+  StateVelocity,  //!< x += xdot dt + f_xddot dt^2 / 2, xdot += f_xddot dt (the state's own velocity)
+};
+
+//! Options of a reproduction. Unset optionals take defaults from the model's demonstrations.
+struct ReproductionOptions {
+  std::optional<double> dt;     //!< step, s; default the demos' mean sampling period (position: its fixed step)
+  std::optional<double> t_max;  //!< s; default 3 x the longest demo
+  double tol = 1.0;             //!< convergence tolerance, position units
+  VelocityFieldParams velocity_field{};  //!< eq. 9-10; radius 0 = off
+  //! > 1 runs faster, < 1 slower (DS models only): ds1 integrates s f(x); ds2 integrates eq. 8 with s dt
+  //! and feeds the model the unscaled velocity xdot / s.
+  double time_scale = 1.0;
+  std::optional<Eigen::VectorXd> goal;  //!< default: the model's trained goal
+  Integrator integrator = Integrator::Euler;
+  Ds2Integration ds2_integration = Ds2Integration::ModelVelocity;
+  //! Acceleration limit, units/s^2 (0 = off): the executed velocity changes by at most this times dt per
+  //! step. Applied for the first acceleration_limit_duration seconds: a short one is a soft start.
+  double max_acceleration = 0.0;
+  double acceleration_limit_duration = 1e300;  //!< s
+  //! Speed limit, units/s (0 = off): the executed velocity is shortened to it.
+  double max_speed = 0.0;
+  //! Workspace box (both or neither, dim() entries): the reference never leaves it. The speed toward a wall
+  //! is capped so that, with max_acceleration set, the motion can brake to rest before it; a start outside
+  //! is moved onto the box.
+  std::optional<Eigen::VectorXd> workspace_min, workspace_max;
+  std::optional<double> stall_speed;        //!< units/s; default 1% of the demos' mean speed
+  double stall_time = 1.0;                  //!< s
+  std::optional<double> divergence_radius;  //!< units; default 10 x the demos' largest distance from the goal
+};
+
+//! Options with every default resolved and checked.
+struct ResolvedOptions {
+  double dt, t_max, tol, time_scale, stall_speed, stall_time, divergence_radius, max_acceleration,
+      acceleration_limit_duration, max_speed;
+  bool workspace = false;
+  Eigen::VectorXd workspace_min, workspace_max;
+  Eigen::VectorXd goal;
+  VelocityFieldParams velocity_field;
+  Integrator integrator;
+  Ds2Integration ds2_integration;
+};
+
+//! Resolves defaults against the model and validates (InvalidArgument naming the option).
+[[nodiscard]] ResolvedOptions resolve(const MotionModel& model, const ReproductionOptions& options);
+
+}  // namespace lspbd

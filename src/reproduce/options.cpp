@@ -1,0 +1,105 @@
+#include "lspbd/reproduce/options.hpp"
+
+#include <cmath>
+
+#include "core/detail/format.hpp"
+#include "lspbd/core/error.hpp"
+
+namespace lspbd {
+using detail::cat;
+using Eigen::Index;
+using Eigen::VectorXd;
+
+namespace {
+constexpr double kMaxSteps = 1e7;  // a trajectory bigger than this is a mistake in dt or t_max
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw InvalidArgument(what);
+}
+}  // namespace
+
+const char* to_string(Status status) noexcept {
+  switch (status) {
+    case Status::Running:
+      return "running";
+    case Status::Converged:
+      return "converged";
+    case Status::Stalled:
+      return "stalled";
+    case Status::Diverged:
+      return "diverged";
+    case Status::Timeout:
+      return "timeout";
+    case Status::Fault:
+      return "fault";
+  }
+  return "?";
+}
+
+ResolvedOptions resolve(const MotionModel& model, const ReproductionOptions& o) {
+  const DemoSummary& d = model.demos();
+  const bool position = model.type() == ModelType::PositionRecursion;
+  ResolvedOptions r{};
+  require(std::isfinite(o.time_scale) && o.time_scale > 0,
+          cat("time scale must be a finite number > 0, got ", o.time_scale));
+  if (position) {
+    const double step = model.recursion_step();
+    require(!o.dt || std::abs(*o.dt - step) <= 1e-9 * step,
+            cat("dt: the position recursion steps by its training sampling period (", step, " s); dt cannot be ",
+                o.dt.value_or(0.0)));
+    require(o.time_scale == 1.0,
+            "time scale: the position recursion's timing is fixed by its teaching; use a DS model");
+    r.dt = step;
+  } else {
+    r.dt = o.dt.value_or(d.sample_period);
+  }
+  require(std::isfinite(r.dt) && r.dt > 0, cat("dt must be a finite number > 0, got ", r.dt));
+  r.t_max = o.t_max.value_or(3.0 * d.longest_duration);
+  require(std::isfinite(r.t_max) && r.t_max > 0, cat("t_max must be a finite number > 0, got ", r.t_max));
+  require(r.t_max / r.dt <= kMaxSteps, cat("t_max / dt = ", r.t_max / r.dt, " steps, more than the limit of ",
+                                           kMaxSteps, "; raise dt or lower t_max"));
+  r.tol = o.tol;
+  require(std::isfinite(r.tol) && r.tol > 0, cat("tol must be a finite number > 0, got ", r.tol));
+  r.time_scale = o.time_scale;
+  r.goal = o.goal ? *o.goal : model.goal();
+  require(r.goal.size() == model.dim(),
+          cat("goal has ", r.goal.size(), " entries, the model has ", model.dim(), " dimensions"));
+  require(r.goal.allFinite(), "goal has a NaN or infinite entry");
+  r.stall_speed = o.stall_speed.value_or(0.01 * d.mean_speed);
+  require(std::isfinite(r.stall_speed) && r.stall_speed >= 0, cat("stall speed must be >= 0, got ", r.stall_speed));
+  r.stall_time = o.stall_time;
+  require(std::isfinite(r.stall_time) && r.stall_time > 0, cat("stall time must be > 0, got ", r.stall_time));
+  r.divergence_radius = o.divergence_radius.value_or(10.0 * std::max(d.extent, r.tol));
+  require(std::isfinite(r.divergence_radius) && r.divergence_radius > r.tol,
+          cat("divergence radius must be finite and > tol, got ", r.divergence_radius));
+  r.max_acceleration = o.max_acceleration;
+  require(std::isfinite(r.max_acceleration) && r.max_acceleration >= 0,
+          cat("max acceleration must be a finite number >= 0, got ", r.max_acceleration));
+  r.acceleration_limit_duration = o.acceleration_limit_duration;
+  require(r.acceleration_limit_duration > 0,
+          cat("acceleration limit duration must be > 0, got ", r.acceleration_limit_duration));
+  r.max_speed = o.max_speed;
+  require(std::isfinite(r.max_speed) && r.max_speed >= 0,
+          cat("max speed must be a finite number >= 0, got ", r.max_speed));
+  require(o.workspace_min.has_value() == o.workspace_max.has_value(), "workspace: give both its min and its max");
+  if (o.workspace_min) {
+    r.workspace = true;
+    r.workspace_min = *o.workspace_min;
+    r.workspace_max = *o.workspace_max;
+    require(r.workspace_min.size() == model.dim() && r.workspace_max.size() == model.dim(),
+            cat("workspace: min and max need ", model.dim(), " entries each"));
+    require(r.workspace_min.allFinite() && r.workspace_max.allFinite() &&
+                (r.workspace_max.array() > r.workspace_min.array()).all(),
+            "workspace: max must be > min on every axis, both finite");
+    require(((r.goal.array() >= r.workspace_min.array()) && (r.goal.array() <= r.workspace_max.array())).all(),
+            "workspace: the goal is outside it");
+  }
+  r.velocity_field = o.velocity_field;
+  r.integrator = o.integrator;
+  require(r.integrator == Integrator::Euler || model.type() == ModelType::FirstOrderDs,
+          "integrator: RK4 applies to the first-order DS only (the second-order DS integrates by eq. 8)");
+  r.ds2_integration = o.ds2_integration;
+  return r;
+}
+
+}  // namespace lspbd
