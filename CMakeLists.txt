@@ -45,6 +45,7 @@ add_library(lspbd
   src/io/kinesthetic.cpp
   src/io/lasa_mat.cpp
   src/io/model_file.cpp
+  src/preprocess/preprocess.cpp
   src/learn/lssvm.cpp
   src/learn/model_selection.cpp
   src/learn/clf.cpp
@@ -59,6 +60,7 @@ add_library(lspbd
   src/reproduce/reproduction.cpp
   src/evaluate/metrics.cpp
   src/evaluate/similarity.cpp
+  src/evaluate/convergence_check.cpp
   src/task/task.cpp
   src/task/experiment.cpp
   src/benchmark/lasa.cpp

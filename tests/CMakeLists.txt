@@ -10,6 +10,7 @@ pkg_check_modules(MATIO_T REQUIRED IMPORTED_TARGET matio)
 add_executable(lspbd_tests
   learn/test_lssvm.cpp
   io/test_demonstrations.cpp
+  preprocess/test_preprocess.cpp
   io/test_io.cpp
   learn/test_model_file.cpp
   motion/test_motion_model.cpp
@@ -18,6 +19,7 @@ add_executable(lspbd_tests
   motion/test_velocity_field.cpp
   core/test_geometry.cpp
   evaluate/test_metrics.cpp
+  evaluate/test_convergence_check.cpp
   task/test_task.cpp
   reproduce/test_safety.cpp
   io/test_atomic_write.cpp
