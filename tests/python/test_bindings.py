@@ -159,9 +159,10 @@ def test_motion_generator_streams_like_reproduce(examples):
 
 
 def test_generator_cycle_interface_moves_goal_and_reports_clearance(examples):
-    model = lspbd.train(lspbd.read_demonstrations(str(examples / "demos_3d.csv")), type="ds1", sigma=60, C=1000)
+    demos = lspbd.read_demonstrations(str(examples / "demos_3d.csv"))
+    model = lspbd.train(demos, type="ds1", sigma=60, C=1000)
     gen = lspbd.MotionGenerator(model, lspbd.ReproductionOptions(velocity_field=10, t_max=60))
-    start = model.goal + np.array([80.0, -40.0, 30.0])
+    start = np.array(demos.demos[0].x[0])
     gen.reset(start)
     out = gen.make_output()
     ball = lspbd.Obstacle("ball", lspbd.Sphere(center=model.goal + np.array([0.0, 0.0, 500.0]), radius=20.0))
