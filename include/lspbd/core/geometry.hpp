@@ -28,10 +28,11 @@ struct Sphere {
   double radius = 0;
 };
 
-//! An obstacle with a name (for reports).
+//! An obstacle with a name (for reports) and, for a moving one, the velocity of its pose this cycle.
 struct Obstacle {
   std::string name;
   std::variant<Cylinder, Cuboid, Sphere> shape;
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  //!< task units per second (translation only)
 };
 
 //! Signed distance from p to the solid: > 0 outside (the Euclidean distance to its surface), < 0 inside
@@ -40,6 +41,29 @@ struct Obstacle {
 [[nodiscard]] double signed_distance(const Cuboid& b, const Eigen::Vector3d& p) noexcept;
 [[nodiscard]] double signed_distance(const Sphere& s, const Eigen::Vector3d& p) noexcept;
 [[nodiscard]] double signed_distance(const Obstacle& o, const Eigen::Vector3d& p) noexcept;
+
+//! Outward unit normal at p: the gradient of signed_distance. Outside it points from the nearest surface
+//! point to p (continuous: the shapes are convex); inside, out through the nearest face. Where the gradient
+//! is undefined (a sphere's centre, a cylinder's axis, ties inside) one of the one-sided gradients is taken:
+//! always a unit vector, never NaN for finite input.
+[[nodiscard]] Eigen::Vector3d distance_gradient(const Cylinder& c, const Eigen::Vector3d& p) noexcept;
+[[nodiscard]] Eigen::Vector3d distance_gradient(const Cuboid& b, const Eigen::Vector3d& p) noexcept;
+[[nodiscard]] Eigen::Vector3d distance_gradient(const Sphere& s, const Eigen::Vector3d& p) noexcept;
+[[nodiscard]] Eigen::Vector3d distance_gradient(const Obstacle& o, const Eigen::Vector3d& p) noexcept;
+
+//! A point inside the solid from which it is star-shaped (its centre: every shape here is convex), the
+//! origin of the modulation's reference direction (Huber et al. 2019).
+[[nodiscard]] Eigen::Vector3d reference_point(const Obstacle& o) noexcept;
+//! The shape's size for the distance function Gamma: a sphere's radius, a cylinder's larger of radius and
+//! half height, a box's largest half edge.
+[[nodiscard]] double characteristic_radius(const Obstacle& o) noexcept;
+//! Radius of the smallest sphere about reference_point() holding the solid (for cheap overlap tests).
+[[nodiscard]] double bounding_radius(const Obstacle& o) noexcept;
+
+//! The distance function Gamma of the obstacle inflated by `margin` (Khansari-Zadeh & Billard 2012):
+//! Gamma = 1 + (signed_distance - margin) / (characteristic_radius + margin): 1 on the inflated surface,
+//! > 1 outside, growing linearly with the distance (for a sphere exactly |p - c| / (r + margin)), < 1 inside.
+[[nodiscard]] double distance_gamma(const Obstacle& o, const Eigen::Vector3d& p, double margin) noexcept;
 
 //! An axis-aligned box of the task frame: the workspace boundary.
 struct Boundary {
