@@ -54,6 +54,7 @@ add_library(lspbd
   src/motion/gmr.cpp
   src/motion/stable_ds.cpp
   src/motion/velocity_field.cpp
+  src/reproduce/modulation.cpp
   src/reproduce/options.cpp
   src/reproduce/generator.cpp
   src/reproduce/reproduction.cpp

@@ -40,6 +40,15 @@ void MotionGenerator::reset(const Eigen::Ref<const VectorXd>& start, const Eigen
     x_ = x_.cwiseMax(opt_.workspace_min).cwiseMin(opt_.workspace_max);
     start_clamped_ = x_ != start;
   }
+  if (opt_.modulation.enabled) {
+    for (const Obstacle& ob : opt_.obstacles) {
+      const double d = signed_distance(ob, Eigen::Vector3d(x_.head<3>()));
+      require(!(d < opt_.modulation.margin),
+              cat("start is inside obstacle '", ob.name, "' inflated by the margin ", opt_.modulation.margin,
+                  " (distance ", d, "): start outside it, or lower the margin"));
+    }
+  }
+  modulation_ = {};
   v_ = start_velocity;
   vs_ = start_velocity;
   a_.setZero();
@@ -197,8 +206,11 @@ bool MotionGenerator::limit_motion() noexcept {
   return true;
 }
 
-Status MotionGenerator::step() noexcept {
+Status MotionGenerator::step() noexcept { return advance(opt_.obstacles); }
+
+Status MotionGenerator::advance(const std::vector<Obstacle>& obstacles) noexcept {
   if (status_ != Status::Running) {
+    modulation_ = {};
     v_.setZero();
     a_.setZero();
     return status_;
@@ -217,8 +229,22 @@ Status MotionGenerator::step() noexcept {
   }
   const double dt = opt_.dt;
   tmp_ = (x_ - xp_) / dt;  // the executed velocity: backward difference, as for the demonstrations
+  bool changed = false;
+  if (opt_.modulation.enabled && x_.size() == 3 && !obstacles.empty()) {
+    // Every formalism through the velocity its step implies (ds1: the model's, or RK4's mean; ds2: eq. 8's
+    // step f_v + f_a dt / 2; the position recursion: its jump / dt), taken from the step's start.
+    const Eigen::Vector3d asked = tmp_.head<3>();
+    modulation_ = modulate(xp_.head<3>(), tmp_.head<3>(), obstacles, opt_.modulation, opt_.max_speed);
+    if (tmp_.head<3>() != asked) {
+      x_ = xp_ + dt * tmp_;
+      changed = true;
+    }
+  } else {
+    modulation_ = {};
+  }
   const bool limited = opt_.max_speed > 0 || opt_.workspace || opt_.max_acceleration > 0;
-  if (limited && limit_motion()) {
+  if (limited && limit_motion()) changed = true;
+  if (changed) {
     tmp_ = (x_ - xp_) / dt;
     if (model_->type() == ModelType::SecondOrderDs) vs_ = tmp_;  // the DS state follows the executed motion
   }
@@ -247,6 +273,7 @@ GeneratorOutput MotionGenerator::make_output() const {
 }
 
 void MotionGenerator::fill(GeneratorOutput& out, const std::vector<Obstacle>& obstacles) const noexcept {
+  out.inside_obstacle = modulation_.inside;
   out.position = x_;  // sized by make_output(): no allocation
   out.velocity = v_;
   out.acceleration = a_;
@@ -296,8 +323,9 @@ Status MotionGenerator::step(const GeneratorInput& in, GeneratorOutput& out) noe
     else if (status_ == Status::Running)
       x_ = in.measured_position;
   }
-  step();
-  fill(out, in.obstacles);
+  const std::vector<Obstacle>& obstacles = in.obstacles.empty() ? opt_.obstacles : in.obstacles;
+  advance(obstacles);
+  fill(out, obstacles);
   return status_;
 }
 

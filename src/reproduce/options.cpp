@@ -99,6 +99,22 @@ ResolvedOptions resolve(const MotionModel& model, const ReproductionOptions& o) 
   require(r.integrator == Integrator::Euler || model.type() == ModelType::FirstOrderDs,
           "integrator: RK4 applies to the first-order DS only (the second-order DS integrates by eq. 8)");
   r.ds2_integration = o.ds2_integration;
+  r.modulation = o.modulation;
+  r.obstacles = o.obstacles;
+  if (r.modulation.enabled) {
+    const ModulationParams& m = r.modulation;
+    require(model.dim() == 3, cat("modulation: obstacles are 3-D; the model has ", model.dim(), " dimensions"));
+    require(std::isfinite(m.margin) && m.margin >= 0,
+            cat("modulation margin (tool radius + safety distance) must be a finite number >= 0, got ", m.margin));
+    require(std::isfinite(m.reactivity) && m.reactivity > 0,
+            cat("modulation reactivity must be a finite number > 0, got ", m.reactivity));
+    for (const Obstacle& ob : r.obstacles) {
+      require(ob.velocity.allFinite(), cat("obstacle '", ob.name, "': its velocity has a NaN or infinite entry"));
+      const double d = signed_distance(ob, Eigen::Vector3d(r.goal.head<3>()));
+      require(!(d < m.margin), cat("goal is inside obstacle '", ob.name, "' inflated by the margin ", m.margin,
+                                   " (distance ", d, "): move the goal or the obstacle, or lower the margin"));
+    }
+  }
   return r;
 }
 

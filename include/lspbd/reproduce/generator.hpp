@@ -9,6 +9,7 @@
 #include "lspbd/core/geometry.hpp"
 #include "lspbd/motion/motion_model.hpp"
 #include "lspbd/motion/velocity_field.hpp"
+#include "lspbd/reproduce/modulation.hpp"
 #include "lspbd/reproduce/options.hpp"
 
 namespace lspbd {
@@ -20,7 +21,9 @@ struct GeneratorInput {
   Eigen::VectorXd measured_position;
   //! This cycle's goal (dim()); empty: keep the current one. A converged motion restarts toward a moved goal.
   Eigen::VectorXd goal;
-  //! This cycle's obstacles (task frame; 3-D models only): the output reports the reference's clearance.
+  //! This cycle's obstacles (task frame; 3-D models only): their pose and velocity now. The output reports
+  //! the reference's clearance; with ReproductionOptions::modulation on, the step avoids them. Empty: the
+  //! options' static obstacles.
   std::vector<Obstacle> obstacles;
 };
 
@@ -35,7 +38,12 @@ struct GeneratorOutput {
   bool in_velocity_field = false;   //!< inside the goal's sphere (eq. 9-10)
   //! Smallest signed distance from the reference to this cycle's obstacles, units (+inf: none, or not 3-D).
   double clearance = 0;
-  int nearest_obstacle = -1;  //!< index into GeneratorInput::obstacles of that distance (-1: none)
+  //! Index of that distance into the obstacles in use: the input's, or the options' when it has none (-1: none).
+  int nearest_obstacle = -1;
+  //! With modulation on: the reference was inside an inflated obstacle at this step's start (an obstacle moved
+  //! onto it faster than the motion may move, or a measured position inside one). The step moved it away
+  //! along that obstacle's normal, at most at max_speed; never NaN.
+  bool inside_obstacle = false;
   //! Why part of this cycle's input was ignored ("" when all of it was used). A static string.
   const char* input_error = "";
   const char* fault_reason = "";  //!< for Status::Fault
@@ -49,7 +57,8 @@ class MotionGenerator {
  public:
   MotionGenerator(const MotionModel& model, const ReproductionOptions& options);
 
-  //! Starts at `start` (dim()) with velocity `start_velocity` (default rest). Throws InvalidArgument on sizes.
+  //! Starts at `start` (dim()) with velocity `start_velocity` (default rest). Throws InvalidArgument on sizes,
+  //! and, with modulation on, for a start inside one of the options' obstacles inflated by the margin.
   void reset(const Eigen::Ref<const Eigen::VectorXd>& start);
   void reset(const Eigen::Ref<const Eigen::VectorXd>& start, const Eigen::Ref<const Eigen::VectorXd>& start_velocity);
 
@@ -76,12 +85,15 @@ class MotionGenerator {
   [[nodiscard]] const MotionModel& model() const noexcept { return *model_; }
   //! Why the generator stopped with Status::Fault ("" otherwise). A static string.
   [[nodiscard]] const char* fault_reason() const noexcept { return fault_reason_; }
+  //! What the modulation found at the last step's start (gamma +inf and nearest -1 when off or no obstacles).
+  [[nodiscard]] const ModulationResult& modulation() const noexcept { return modulation_; }
   //! True when reset() moved the start onto the workspace box.
   [[nodiscard]] bool start_clamped() const noexcept { return start_clamped_; }
 
  private:
   const char* set_goal(const Eigen::VectorXd& goal) noexcept;  // "" or why it was refused
   void fill(GeneratorOutput& out, const std::vector<Obstacle>& obstacles) const noexcept;
+  Status advance(const std::vector<Obstacle>& obstacles) noexcept;  // one step, avoiding these obstacles
   void advance_model() noexcept;
   void classify() noexcept;
   bool limit_motion() noexcept;  // true when it changed the step
@@ -94,6 +106,7 @@ class MotionGenerator {
   long steps_ = 0;
   const char* fault_reason_ = "";
   bool start_clamped_ = false;
+  ModulationResult modulation_{};
   Eigen::VectorXd x_, v_, a_;                // executed position, velocity, acceleration
   Eigen::VectorXd xp_, vs_;                  // previous position; the DS state velocity (ds2)
   Eigen::VectorXd state_, f_;                // model input and output

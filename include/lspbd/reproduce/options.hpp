@@ -3,9 +3,12 @@
 // against a model's demonstrations.
 #include <Eigen/Core>
 #include <optional>
+#include <vector>
 
+#include "lspbd/core/geometry.hpp"
 #include "lspbd/motion/motion_model.hpp"
 #include "lspbd/motion/velocity_field.hpp"
+#include "lspbd/reproduce/modulation.hpp"
 
 namespace lspbd {
 
@@ -55,6 +58,12 @@ struct ReproductionOptions {
   std::optional<double> stall_speed;        //!< units/s; default 1% of the demos' mean speed
   double stall_time = 1.0;                  //!< s
   std::optional<double> divergence_radius;  //!< units; default 10 x the demos' largest distance from the goal
+  //! Obstacle avoidance by modulation of the velocity the model asks for (modulation.hpp; 3-D models), applied
+  //! before the limits above. Off by default.
+  ModulationParams modulation{};
+  //! Static obstacles (task frame), avoided when modulation is on and a cycle's input brings none; reproduce()
+  //! avoids these. A goal inside one (inflated by the margin) is refused here, a start inside one by reset().
+  std::vector<Obstacle> obstacles;
 };
 
 //! Options with every default resolved and checked.
@@ -67,6 +76,8 @@ struct ResolvedOptions {
   VelocityFieldParams velocity_field;
   Integrator integrator;
   Ds2Integration ds2_integration;
+  ModulationParams modulation;
+  std::vector<Obstacle> obstacles;
 };
 
 //! Resolves defaults against the model and validates (InvalidArgument naming the option).
