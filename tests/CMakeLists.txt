@@ -15,6 +15,7 @@ add_executable(lspbd_tests
   motion/test_motion_model.cpp
   reproduce/test_reproduction.cpp
   reproduce/test_generator.cpp
+  reproduce/test_modulation.cpp
   motion/test_velocity_field.cpp
   core/test_geometry.cpp
   evaluate/test_metrics.cpp

@@ -229,7 +229,7 @@ Status MotionGenerator::advance(const std::vector<Obstacle>& obstacles) noexcept
   }
   const double dt = opt_.dt;
   tmp_ = (x_ - xp_) / dt;  // the executed velocity: backward difference, as for the demonstrations
-  bool changed = false;
+  bool changed = false, modulated = false;
   if (opt_.modulation.enabled && x_.size() == 3 && !obstacles.empty()) {
     // Every formalism through the velocity its step implies (ds1: the model's, or RK4's mean; ds2: eq. 8's
     // step f_v + f_a dt / 2; the position recursion: its jump / dt), taken from the step's start.
@@ -237,7 +237,7 @@ Status MotionGenerator::advance(const std::vector<Obstacle>& obstacles) noexcept
     modulation_ = modulate(xp_.head<3>(), tmp_.head<3>(), obstacles, opt_.modulation, opt_.max_speed);
     if (tmp_.head<3>() != asked) {
       x_ = xp_ + dt * tmp_;
-      changed = true;
+      changed = modulated = true;
     }
   } else {
     modulation_ = {};
@@ -246,7 +246,9 @@ Status MotionGenerator::advance(const std::vector<Obstacle>& obstacles) noexcept
   if (limited && limit_motion()) changed = true;
   if (changed) {
     tmp_ = (x_ - xp_) / dt;
-    if (model_->type() == ModelType::SecondOrderDs) vs_ = tmp_;  // the DS state follows the executed motion
+    // The DS state follows the executed motion under the limits. Not under the modulation: fed back, its
+    // tangential gain lambda_e > 1 would multiply the state velocity every cycle; ds2 keeps its own velocity.
+    if (model_->type() == ModelType::SecondOrderDs && !modulated) vs_ = tmp_;
   }
   a_ = (tmp_ - v_) / dt;
   v_ = tmp_;
