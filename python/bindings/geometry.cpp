@@ -29,13 +29,20 @@ void bind_geometry(py::module_& m) {
            py::arg("center"), py::arg("radius"))
       .def_readwrite("center", &Sphere::center)
       .def_readwrite("radius", &Sphere::radius);
-  py::class_<Obstacle>(m, "Obstacle")
-      .def(py::init([](std::string name, std::variant<Cylinder, Cuboid, Sphere> shape) {
-             return Obstacle{std::move(name), std::move(shape)};
+  py::class_<Obstacle>(m, "Obstacle",
+                       "A named shape; velocity: of its pose this cycle, task units/s (moving obstacles).")
+      .def(py::init([](std::string name, std::variant<Cylinder, Cuboid, Sphere> shape, Eigen::Vector3d velocity) {
+             return Obstacle{std::move(name), std::move(shape), velocity};
            }),
-           py::arg("name"), py::arg("shape"))
+           py::arg("name"), py::arg("shape"), py::arg("velocity") = Eigen::Vector3d::Zero())
       .def_readwrite("name", &Obstacle::name)
-      .def_readwrite("shape", &Obstacle::shape);
+      .def_readwrite("shape", &Obstacle::shape)
+      .def_readwrite("velocity", &Obstacle::velocity);
+  m.def("distance_gradient", py::overload_cast<const Obstacle&, const Eigen::Vector3d&>(&distance_gradient),
+        py::arg("obstacle"), py::arg("p"), "Outward unit normal: the gradient of the signed distance.");
+  m.def("distance_gamma", &distance_gamma, py::arg("obstacle"), py::arg("p"), py::arg("margin"),
+        "Gamma of the obstacle inflated by margin: 1 on its surface, > 1 outside.");
+  m.def("reference_point", &reference_point, py::arg("obstacle"));
   m.def("signed_distance", py::overload_cast<const Obstacle&, const Eigen::Vector3d&>(&signed_distance),
         py::arg("obstacle"), py::arg("p"), "Exact signed distance (< 0 inside).");
   m.def("signed_distance", py::overload_cast<const Cylinder&, const Eigen::Vector3d&>(&signed_distance),

@@ -20,6 +20,34 @@ void bind_reproduction(py::module_& m) {
       .value("ModelVelocity", Ds2Integration::ModelVelocity)
       .value("StateVelocity", Ds2Integration::StateVelocity);
 
+  py::class_<ModulationParams>(m, "ModulationParams",
+                               "Obstacle avoidance by DS modulation (Khansari-Zadeh & Billard 2012, Huber 2019).")
+      .def(py::init([](bool enabled, double margin, double reactivity, bool tail_effect) {
+             return ModulationParams{enabled, margin, reactivity, tail_effect};
+           }),
+           py::arg("enabled") = true, py::arg("margin") = 0.0, py::arg("reactivity") = 1.0,
+           py::arg("tail_effect") = false)
+      .def_readwrite("enabled", &ModulationParams::enabled)
+      .def_readwrite("margin", &ModulationParams::margin, "Tool radius + safety distance, units.")
+      .def_readwrite("reactivity", &ModulationParams::reactivity, "rho > 0: eigenvalues 1 -/+ 1/Gamma^(1/rho).")
+      .def_readwrite("tail_effect", &ModulationParams::tail_effect);
+  py::class_<ModulationResult>(m, "ModulationResult")
+      .def_readonly("gamma", &ModulationResult::gamma)
+      .def_readonly("nearest", &ModulationResult::nearest)
+      .def_readonly("inside", &ModulationResult::inside)
+      .def_readonly("speed_limited", &ModulationResult::speed_limited);
+  m.def(
+      "modulate",
+      [](const Eigen::Vector3d& x, Eigen::Vector3d v, const std::vector<Obstacle>& obstacles,
+         const ModulationParams& params, double max_speed) {
+        const ModulationResult r = modulate(x, v, obstacles, params, max_speed);
+        return py::make_tuple(v, r);
+      },
+      py::arg("x"), py::arg("v"), py::arg("obstacles"), py::arg("params"), py::arg("max_speed") = 0.0,
+      "The modulated velocity at x and what the modulation found: (v, ModulationResult).");
+  m.def("modulation_matrix", &modulation_matrix, py::arg("x"), py::arg("obstacle"), py::arg("params"),
+        py::arg("reference"), "M = E D E^-1 of one obstacle at x, built explicitly.");
+
   py::class_<ReproductionOptions>(m, "ReproductionOptions", "Unset values take defaults from the model's demos.")
       .def(py::init([](std::optional<double> dt, std::optional<double> t_max, double tol, double velocity_field,
                        VelocityFieldMode mode, double time_scale, std::optional<Eigen::VectorXd> goal,
@@ -56,7 +84,9 @@ void bind_reproduction(py::module_& m) {
       .def_readwrite("divergence_radius", &ReproductionOptions::divergence_radius)
       .def_readwrite("max_speed", &ReproductionOptions::max_speed)
       .def_readwrite("workspace_min", &ReproductionOptions::workspace_min)
-      .def_readwrite("workspace_max", &ReproductionOptions::workspace_max);
+      .def_readwrite("workspace_max", &ReproductionOptions::workspace_max)
+      .def_readwrite("modulation", &ReproductionOptions::modulation)
+      .def_readwrite("obstacles", &ReproductionOptions::obstacles, "Static obstacles, avoided with modulation on.");
 
   py::class_<Trajectory>(m, "Trajectory", "Row k is the state at t[k]; row 0 the start.")
       .def_readonly("t", &Trajectory::t)
@@ -101,6 +131,7 @@ void bind_reproduction(py::module_& m) {
       .def_readonly("in_velocity_field", &GeneratorOutput::in_velocity_field)
       .def_readonly("clearance", &GeneratorOutput::clearance)
       .def_readonly("nearest_obstacle", &GeneratorOutput::nearest_obstacle)
+      .def_readonly("inside_obstacle", &GeneratorOutput::inside_obstacle)
       .def_property_readonly("input_error", [](const GeneratorOutput& o) { return std::string(o.input_error); })
       .def_property_readonly("fault_reason", [](const GeneratorOutput& o) { return std::string(o.fault_reason); });
 
@@ -124,8 +155,8 @@ void bind_reproduction(py::module_& m) {
           },
           py::arg("measured_position"))
       .def("make_output", &MotionGenerator::make_output, "An output sized for this generator's model.")
-      .def("step", py::overload_cast<const GeneratorInput&, GeneratorOutput&>(&MotionGenerator::step),
-           py::arg("input"), py::arg("output"),
+      .def("step", py::overload_cast<const GeneratorInput&, GeneratorOutput&>(&MotionGenerator::step), py::arg("input"),
+           py::arg("output"),
            "One cycle: this cycle's measured position, goal and obstacles in; reference and status out.")
       .def_property_readonly("goal", &MotionGenerator::goal)
       .def_property_readonly("status", &MotionGenerator::status)
@@ -136,7 +167,8 @@ void bind_reproduction(py::module_& m) {
       .def_property_readonly("acceleration", &MotionGenerator::acceleration)
       .def_property_readonly("error", &MotionGenerator::error)
       .def_property_readonly("fault_reason", &MotionGenerator::fault_reason)
-      .def_property_readonly("start_clamped", &MotionGenerator::start_clamped);
+      .def_property_readonly("start_clamped", &MotionGenerator::start_clamped)
+      .def_property_readonly("modulation", &MotionGenerator::modulation);
 }
 
 }  // namespace lspbd::python

@@ -42,9 +42,9 @@ Eigen::Vector3d distance_gradient(const Cylinder& c, const Eigen::Vector3d& p) n
   const Eigen::Vector3d cap = h >= 0 ? c.axis : Eigen::Vector3d(-c.axis);
   const double dr = rho - c.radius, dh = std::abs(h) - 0.5 * c.height;
   if (dr > 0 && dh > 0) return (dr * radial + dh * cap) / std::hypot(dr, dh);  // nearest: the rim
-  if (dr > 0) return radial;                                                      // the side
-  if (dh > 0) return cap;                                                         // a cap
-  return dr >= dh ? radial : cap;  // inside: out through the nearer surface
+  if (dr > 0) return radial;                                                   // the side
+  if (dh > 0) return cap;                                                      // a cap
+  return dr >= dh ? radial : cap;                                              // inside: out through the nearer surface
 }
 
 Eigen::Vector3d distance_gradient(const Cuboid& b, const Eigen::Vector3d& p) noexcept {

@@ -297,7 +297,8 @@ void MotionGenerator::fill(GeneratorOutput& out, const std::vector<Obstacle>& ob
 const char* MotionGenerator::set_goal(const VectorXd& goal) noexcept {
   if (goal.size() != model_->dim()) return "goal: not one entry per dimension of the model; kept the previous goal";
   if (!goal.allFinite()) return "goal: a NaN or infinite entry; kept the previous goal";
-  if (opt_.workspace && ((goal.array() < opt_.workspace_min.array()) || (goal.array() > opt_.workspace_max.array())).any())
+  if (opt_.workspace &&
+      ((goal.array() < opt_.workspace_min.array()) || (goal.array() > opt_.workspace_max.array())).any())
     return "goal: outside the workspace box; kept the previous goal";
   if (goal == opt_.goal) return "";
   opt_.goal = goal;  // same size: no allocation

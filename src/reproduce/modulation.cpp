@@ -1,5 +1,7 @@
 #include "lspbd/reproduce/modulation.hpp"
 
+#include <Eigen/Geometry>  // cross
+#include <Eigen/LU>        // the 3 x 3 inverse
 #include <algorithm>
 #include <cmath>
 
@@ -113,8 +115,8 @@ ModulationResult modulate(const Eigen::Ref<const Vector3d>& x_in, Eigen::Ref<Vec
   Vector3d out = v;
   if (u_len > 0) {
     if (count == 1) {
-      out = modulate_one(u, n_near, direction(0), modulation_eigenvalues(res.gamma, p.reactivity), p.tail_effect) +
-            v_obs;
+      out =
+          modulate_one(u, n_near, direction(0), modulation_eigenvalues(res.gamma, p.reactivity), p.tail_effect) + v_obs;
     } else {
       // Each obstacle's modulated relative velocity; their directions averaged on the unit sphere about
       // u's (a weighted sum of their tangent vectors of angle length at u), their magnitudes averaged.

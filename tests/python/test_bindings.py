@@ -195,3 +195,45 @@ def test_task_and_experiment(examples):
     assert "| ds2 |" in out["summary"]
     cyl = task.obstacles[0]
     assert lspbd.signed_distance(cyl, np.array([0.0, -400.0, -300.0])) == pytest.approx(-20.0)
+
+
+def test_modulation_avoids_a_static_and_a_moving_obstacle(examples):
+    model = lspbd.train(lspbd.read_demonstrations(str(examples / "demos_3d.csv")), type="ds1", sigma=60, C=1000)
+    start = model.goal + np.array([80.0, -40.0, 30.0])
+    ball = lspbd.Obstacle("ball", lspbd.Sphere(center=model.goal + np.array([40.0, -20.0, 15.0]), radius=10.0))
+    margin = 5.0
+    # The M of the papers: the reference direction an eigenvector with 1 - 1/Gamma, at Gamma = 2 here.
+    x = ball.shape.center + np.array([0.0, 0.0, 30.0])
+    params = lspbd.ModulationParams(margin=margin)
+    M = lspbd.modulation_matrix(x, ball, params, lspbd.reference_point(ball))
+    assert lspbd.distance_gamma(ball, x, margin) == pytest.approx(2.0)
+    np.testing.assert_allclose(M @ np.array([0.0, 0.0, 1.0]), [0.0, 0.0, 0.5], atol=1e-12)
+    v, found = lspbd.modulate(x, np.array([0.0, 0.0, -10.0]), [ball], params)
+    np.testing.assert_allclose(v, [0.0, 0.0, -5.0], atol=1e-12)
+    assert found.nearest == 0 and found.gamma == pytest.approx(2.0) and not found.inside
+    # reproduce() avoids the options' static obstacles; the unguarded motion would pass through the ball.
+    options = lspbd.ReproductionOptions(velocity_field=10, t_max=60)
+    plain = lspbd.reproduce(model, start, options)
+    options.modulation = params
+    options.obstacles = [ball]
+    avoided = lspbd.reproduce(model, start, options)
+    assert avoided.status == lspbd.Status.Converged
+    dist = lambda r: min(lspbd.signed_distance(ball, p) for p in r.trajectory.x)  # noqa: E731
+    assert dist(plain) < margin <= dist(avoided) + 1e-6
+    # A goal inside the inflated obstacle is refused, naming it.
+    options.goal = ball.shape.center
+    with pytest.raises(lspbd.InvalidArgument, match="goal is inside obstacle 'ball'"):
+        lspbd.reproduce(model, start, options)
+    # The cycle interface: a moving obstacle (pose and velocity this cycle) that jumps onto the reference
+    # is reported and left along its normal, never NaN.
+    options.goal = None
+    options.max_speed = 50.0
+    gen = lspbd.MotionGenerator(model, options)
+    gen.reset(start)
+    out = gen.make_output()
+    mover = lspbd.Obstacle("mover", lspbd.Sphere(center=start + np.array([0.0, -5.0, 0.0]), radius=10.0),
+                           velocity=np.array([0.0, 200.0, 0.0]))
+    np.testing.assert_allclose(mover.velocity, [0.0, 200.0, 0.0])
+    gen.step(lspbd.GeneratorInput(obstacles=[mover]), out)
+    assert out.inside_obstacle and gen.modulation.inside
+    assert np.all(np.isfinite(out.position)) and np.linalg.norm(out.velocity) <= 50.0 + 1e-9

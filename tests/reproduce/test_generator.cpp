@@ -197,31 +197,36 @@ TEST(GeneratorStep, RandomCyclesNeverBreakTheContract) {
 TEST(GeneratorStep, AllocatesNothingWithGoalAndObstaclesChangingEveryCycle) {
   if (!lspbd::test::alloc_counting_available()) GTEST_SKIP() << "malloc interposer off under sanitizers";
   const test::LinearDs2 model(2.0, 2.5, VectorXd::Zero(3), Vector3d::Zero());
-  ReproductionOptions o = options_at(0.001);
-  o.velocity_field.radius = 1.0;
-  o.max_speed = 100;
-  MotionGenerator gen(model, o);
-  gen.reset(Vector3d(30, 20, 10));
-  GeneratorInput in;
-  in.goal = Vector3d::Zero();
-  in.measured_position = Vector3d::Zero();
-  Cylinder cyl;
-  cyl.radius = 3;
-  cyl.height = 10;
-  in.obstacles = {{"ball", Sphere{Vector3d(10, 10, 5), 4.0}}, {"post", cyl}};
-  GeneratorOutput out = gen.make_output();
-  std::size_t count = 0;
-  {
-    lspbd::test::AllocCounter counter;
-    for (int i = 0; i < 5000; ++i) {
-      in.goal(0) = 0.001 * i;  // a goal that moves every cycle
-      std::get<Sphere>(in.obstacles[0].shape).center(0) += 0.01;
-      in.measured_position = out.position;
-      gen.step(in, out);
+  for (const bool modulation : {false, true}) {
+    ReproductionOptions o = options_at(0.001);
+    o.velocity_field.radius = 1.0;
+    o.max_speed = 100;
+    o.modulation.enabled = modulation;  // obstacle avoidance on: moving obstacles modulated every cycle
+    o.modulation.margin = 1.0;
+    MotionGenerator gen(model, o);
+    gen.reset(Vector3d(30, 20, 10));
+    GeneratorInput in;
+    in.goal = Vector3d::Zero();
+    in.measured_position = Vector3d::Zero();
+    Cylinder cyl;
+    cyl.radius = 3;
+    cyl.height = 10;
+    in.obstacles = {{"ball", Sphere{Vector3d(10, 10, 5), 4.0}}, {"post", cyl}};
+    in.obstacles[0].velocity = Vector3d(10, 0, 0);  // moving at 0.01 per cycle of 1 ms
+    GeneratorOutput out = gen.make_output();
+    std::size_t count = 0;
+    {
+      lspbd::test::AllocCounter counter;
+      for (int i = 0; i < 5000; ++i) {
+        in.goal(0) = 0.001 * i;  // a goal that moves every cycle
+        std::get<Sphere>(in.obstacles[0].shape).center(0) += 0.01;
+        in.measured_position = out.position;
+        gen.step(in, out);
+      }
+      count = counter.count();
     }
-    count = counter.count();
+    EXPECT_EQ(count, 0u) << "modulation " << modulation;
   }
-  EXPECT_EQ(count, 0u);
   static_assert(noexcept(std::declval<MotionGenerator&>().step(std::declval<const GeneratorInput&>(),
                                                                std::declval<GeneratorOutput&>())),
                 "step(input, output) is the real-time path");

@@ -5,12 +5,11 @@
 // signed_distance, not with the modulation's own Gamma), and past a sphere crossing the path.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <cstdlib>
 #include <numbers>
 #include <random>
-
-#include <Eigen/Geometry>
 
 #include "lspbd/core/error.hpp"
 #include "lspbd/reproduce/modulation.hpp"
@@ -44,7 +43,9 @@ Matrix3d rotation_rpy(double r, double p, double y) {
 }
 
 Obstacle sphere(Vector3d c, double r, const char* name = "ball") { return {name, Sphere{c, r}}; }
-Obstacle cylinder(Vector3d c, Vector3d axis, double r, double h) { return {"post", Cylinder{c, axis.normalized(), r, h}}; }
+Obstacle cylinder(Vector3d c, Vector3d axis, double r, double h) {
+  return {"post", Cylinder{c, axis.normalized(), r, h}};
+}
 Obstacle box(Vector3d c, Vector3d size, Matrix3d rot) { return {"box", Cuboid{c, size, rot}}; }
 
 std::vector<Obstacle> shapes() {
@@ -101,8 +102,9 @@ TEST(Geometry, DistanceGradientIsTheFiniteDifferenceOfTheExactDistance) {
   EXPECT_NEAR(distance_gradient(sphere(Vector3d::Zero(), 5), Vector3d::Zero()).norm(), 1.0, 1e-15);
   EXPECT_NEAR(distance_gradient(cylinder(Vector3d::Zero(), Vector3d::UnitZ(), 5, 10), Vector3d::Zero()).norm(), 1.0,
               1e-15);
-  EXPECT_NEAR(distance_gradient(box(Vector3d::Zero(), Vector3d(2, 2, 2), Matrix3d::Identity()), Vector3d::Zero()).norm(),
-              1.0, 1e-15);
+  EXPECT_NEAR(
+      distance_gradient(box(Vector3d::Zero(), Vector3d(2, 2, 2), Matrix3d::Identity()), Vector3d::Zero()).norm(), 1.0,
+      1e-15);
 }
 
 TEST(Geometry, GammaIsOneOnTheInflatedSurfaceAndTheRadialRatioForASphere) {
@@ -230,8 +232,8 @@ void expect_avoids(const std::vector<Obstacle>& obstacles, double margin, int ca
         ASSERT_GE(d, margin - 1e-6) << ob.name << ": start " << start.transpose() << ", step " << k;
       }
     }
-    ASSERT_EQ(r.status, Status::Converged) << "start " << start.transpose() << ", ended at "
-                                           << r.trajectory.x.bottomRows(1);
+    ASSERT_EQ(r.status, Status::Converged)
+        << "start " << start.transpose() << ", ended at " << r.trajectory.x.bottomRows(1);
   }
   ::testing::Test::RecordProperty("skipped_near_saddle", skipped);
   ::testing::Test::RecordProperty("closest_approach_beyond_margin", std::to_string(worst));
@@ -247,8 +249,8 @@ TEST(ModulatedReproduction, ALinearDsPassesACylinder) {
 }
 
 TEST(ModulatedReproduction, ALinearDsPassesAnOrientedBox) {
-  expect_avoids({box(Vector3d(130, 0, 0), Vector3d(40, 120, 80), rotation_rpy(0.4, 0.2, -0.3))}, 10.0,
-                case_count(200), 23);
+  expect_avoids({box(Vector3d(130, 0, 0), Vector3d(40, 120, 80), rotation_rpy(0.4, 0.2, -0.3))}, 10.0, case_count(200),
+                23);
 }
 
 TEST(ModulatedReproduction, ALinearDsPassesTwoTouchingSpheres) {
@@ -264,10 +266,13 @@ TEST(ModulatedReproduction, EveryFormalismAvoids) {
   const Obstacle ball = sphere(Vector3d(120, 5, 0), 40);
   class Recursion final : public MotionModel {  // x_{k+1} = g + 0.99 (x_k - g): xdot ~ -(x - g) at dt 0.01
    public:
-    Recursion() : MotionModel(ModelType::PositionRecursion, test::axis_names(3), Vector3d::Zero(), test::test_summary()) {}
+    Recursion()
+        : MotionModel(ModelType::PositionRecursion, test::axis_names(3), Vector3d::Zero(), test::test_summary()) {}
 
    protected:
-    void compute(const Eigen::Ref<const VectorXd>& s, Eigen::Ref<VectorXd> out) const noexcept override { out = 0.99 * s; }
+    void compute(const Eigen::Ref<const VectorXd>& s, Eigen::Ref<VectorXd> out) const noexcept override {
+      out = 0.99 * s;
+    }
   } recursion;
   const test::LinearDs2 ds2(4.0, 4.0, VectorXd::Zero(3), goal);
   const test::LinearDs ds1(-MatrixXd::Identity(3, 3), goal);

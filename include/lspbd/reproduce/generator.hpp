@@ -33,9 +33,9 @@ struct GeneratorOutput {
   Eigen::VectorXd velocity;      //!< its velocity: backward difference over the last step, units/s
   Eigen::VectorXd acceleration;  //!< backward difference of the velocity, units/s^2
   Status status = Status::Running;
-  double time = 0;                  //!< s since reset()
-  double error = 0;                 //!< |reference - goal|, units
-  bool in_velocity_field = false;   //!< inside the goal's sphere (eq. 9-10)
+  double time = 0;                 //!< s since reset()
+  double error = 0;                //!< |reference - goal|, units
+  bool in_velocity_field = false;  //!< inside the goal's sphere (eq. 9-10)
   //! Smallest signed distance from the reference to this cycle's obstacles, units (+inf: none, or not 3-D).
   double clearance = 0;
   //! Index of that distance into the obstacles in use: the input's, or the options' when it has none (-1: none).
@@ -79,7 +79,7 @@ class MotionGenerator {
   [[nodiscard]] const Eigen::VectorXd& velocity() const noexcept { return v_; }
   [[nodiscard]] const Eigen::VectorXd& acceleration() const noexcept { return a_; }
   [[nodiscard]] const Eigen::VectorXd& goal() const noexcept { return opt_.goal; }  //!< the current goal
-  [[nodiscard]] double error() const noexcept { return (x_ - opt_.goal).norm(); }  //!< |x - goal|
+  [[nodiscard]] double error() const noexcept { return (x_ - opt_.goal).norm(); }   //!< |x - goal|
   [[nodiscard]] const VelocityField& velocity_field() const noexcept { return field_; }
   [[nodiscard]] const ResolvedOptions& options() const noexcept { return opt_; }
   [[nodiscard]] const MotionModel& model() const noexcept { return *model_; }

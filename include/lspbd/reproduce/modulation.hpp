@@ -35,8 +35,8 @@ struct ModulationEigenvalues {
 //! What modulate() found at x.
 struct ModulationResult {
   double gamma = std::numeric_limits<double>::infinity();  //!< smallest Gamma over the obstacles (1: on a surface)
-  int nearest = -1;        //!< the obstacle of that Gamma (-1: none)
-  bool inside = false;     //!< x inside that inflated obstacle: v replaced by the escape along its normal
+  int nearest = -1;                                        //!< the obstacle of that Gamma (-1: none)
+  bool inside = false;         //!< x inside that inflated obstacle: v replaced by the escape along its normal
   bool speed_limited = false;  //!< max_speed shortened the tangential part to keep the escape (moving obstacle)
 };
 
