@@ -198,9 +198,14 @@ def test_task_and_experiment(examples):
 
 
 def test_modulation_avoids_a_static_and_a_moving_obstacle(examples):
-    model = lspbd.train(lspbd.read_demonstrations(str(examples / "demos_3d.csv")), type="ds1", sigma=60, C=1000)
-    start = model.goal + np.array([80.0, -40.0, 30.0])
-    ball = lspbd.Obstacle("ball", lspbd.Sphere(center=model.goal + np.array([40.0, -20.0, 15.0]), radius=10.0))
+    demos = lspbd.read_demonstrations(str(examples / "demos_3d.csv"))
+    model = lspbd.train(demos, type="ds1", sigma=60, C=1000)
+    start = demos.demos[0].x[0]
+    options = lspbd.ReproductionOptions(velocity_field=10, t_max=60)
+    plain = lspbd.reproduce(model, start, options)
+    # A ball on the unguarded path, half way along it. (A learned DS converges only near its demonstrations:
+    # deflected too far, as by a ball placed a third of the way, this one diverges.)
+    ball = lspbd.Obstacle("ball", lspbd.Sphere(center=plain.trajectory.x[len(plain.trajectory.x) // 2], radius=10.0))
     margin = 5.0
     # The M of the papers: the reference direction an eigenvector with 1 - 1/Gamma, at Gamma = 2 here.
     x = ball.shape.center + np.array([0.0, 0.0, 30.0])
@@ -211,9 +216,7 @@ def test_modulation_avoids_a_static_and_a_moving_obstacle(examples):
     v, found = lspbd.modulate(x, np.array([0.0, 0.0, -10.0]), [ball], params)
     np.testing.assert_allclose(v, [0.0, 0.0, -5.0], atol=1e-12)
     assert found.nearest == 0 and found.gamma == pytest.approx(2.0) and not found.inside
-    # reproduce() avoids the options' static obstacles; the unguarded motion would pass through the ball.
-    options = lspbd.ReproductionOptions(velocity_field=10, t_max=60)
-    plain = lspbd.reproduce(model, start, options)
+    # reproduce() avoids the options' static obstacles; the unguarded motion passes through the ball.
     options.modulation = params
     options.obstacles = [ball]
     avoided = lspbd.reproduce(model, start, options)
