@@ -46,6 +46,39 @@ BENCHMARK(BM_Step)
     ->Arg(static_cast<int>(ModelType::SecondOrderDs))
     ->Unit(benchmark::kMicrosecond);
 
+// One first-order DS step (N = 2000, 1 kHz) avoiding range(0) obstacles by modulation (0: modulation off,
+// the plain ds1 step; 1: a sphere on the path; 3: two overlapping spheres and a box), with p50/p99.
+void BM_StepAvoiding(benchmark::State& state) {
+  const int count = static_cast<int>(state.range(0));
+  const Demonstrations demos = lspbd::bench::bench_demos();
+  const auto model = train(demos, {ModelType::FirstOrderDs, {300.0, 16.0}, std::nullopt, 1});
+  ReproductionOptions o;
+  o.dt = 0.001;
+  o.velocity_field.radius = 10.0;
+  o.modulation.enabled = count > 0;
+  o.modulation.margin = 10.0;
+  const Eigen::Vector3d mid = demos.demos[0].x.row(250).transpose();
+  if (count >= 1) o.obstacles.push_back({"ball", Sphere{mid, 20.0}});
+  if (count >= 3) {
+    o.obstacles.push_back({"touching", Sphere{mid + Eigen::Vector3d(0, 0, 40), 20.0}});
+    o.obstacles.push_back({"box", Cuboid{mid + Eigen::Vector3d(-100, 50, 0), Eigen::Vector3d(30, 30, 30)}});
+  }
+  MotionGenerator gen(*model, o);
+  const Eigen::VectorXd start = demos.demos[0].x.row(0).transpose();
+  gen.reset(start);
+  lspbd::bench::CallTimes times;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const Status s = gen.step();
+    const auto t1 = std::chrono::steady_clock::now();
+    if (s != Status::Running) gen.reset(start);
+    times.add(t0, t1);
+  }
+  times.report(state);
+  state.counters["obstacles"] = count;
+}
+BENCHMARK(BM_StepAvoiding)->Arg(0)->Arg(1)->Arg(3)->Unit(benchmark::kMicrosecond);
+
 // One query of the benchmark's other learners at about 2000 training pairs: the stabilised DS (attractor
 // + residual LS-SVM, and + the CLF correction) and GMR, with p50/p99.
 void BM_QueryLearner(benchmark::State& state) {
