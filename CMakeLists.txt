@@ -34,6 +34,11 @@ if(LSPBD_USE_OPENBLAS)
 endif()
 
 # One library, its sources by layer (lower before higher; docs/design.md, cmake/layers.txt).
+# Published figures (data/published/) embedded at build time: the numbers live only in the data files.
+file(READ ${PROJECT_SOURCE_DIR}/data/published/seds_lasa.json LSPBD_SEDS_LASA_JSON)
+configure_file(src/benchmark/published.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/published.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/data/published/seds_lasa.json)
+
 add_library(lspbd
   src/core/kernel.cpp
   src/core/geometry.cpp
@@ -50,6 +55,8 @@ add_library(lspbd
   src/learn/clf.cpp
   src/learn/lssvm_file.cpp
   src/motion/motion_model.cpp
+  src/motion/registry.cpp
+  src/motion/lssvm_model.cpp
   src/learn/gmm.cpp
   src/motion/gmr.cpp
   src/motion/stable_ds.cpp
@@ -58,8 +65,12 @@ add_library(lspbd
   src/evaluate/metrics.cpp
   src/evaluate/similarity.cpp
   src/task/task.cpp
+  src/task/task_data.cpp
   src/task/experiment.cpp
   src/benchmark/lasa.cpp
+  src/benchmark/lasa_methods.cpp
+  src/benchmark/lasa_report.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/published.cpp
 )
 add_library(lspbd::lspbd ALIAS lspbd)
 target_compile_features(lspbd PUBLIC cxx_std_20)

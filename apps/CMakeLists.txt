@@ -5,6 +5,7 @@ add_executable(lspbd_cli
   cmd_generate_demos.cpp
   cmd_lasa.cpp
   cmd_lssvm.cpp
+  cmd_models.cpp
   cmd_tune.cpp
   cmd_predict.cpp
   cmd_reproduce.cpp

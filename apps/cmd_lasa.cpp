@@ -27,12 +27,13 @@ void run(const Args& a) {
   LasaOptions opt;
   if (a.methods != "all") {
     opt.methods = split_names(a.methods);
-    for (const auto& m : opt.methods)
-      if (std::find(lasa_methods().begin(), lasa_methods().end(), m) == lasa_methods().end()) {
-        std::string all;
-        for (const auto& n : lasa_methods()) all += (all.empty() ? "" : ", ") + n;
-        throw InvalidArgument("--methods: '" + m + "' is not one of " + all);
+    for (const auto& m : opt.methods) {
+      try {
+        (void)lasa_method(m);  // fail on a typo before any work
+      } catch (const InvalidArgument& e) {
+        throw InvalidArgument(std::string("--methods: ") + e.what());
       }
+    }
   }
   opt.threads = a.threads;
   opt.protocol.start_grid = a.start_grid;
@@ -65,7 +66,8 @@ void add_lasa_command(CLI::App& app) {
   cmd->add_option("--out", a->out, "output directory: results.json, summary.md, rollouts/, figures/")->required();
   cmd->add_option("--shapes", a->shapes, "all, or a list such as Angle,CShape")->capture_default_str();
   cmd->add_option("--methods", a->methods,
-                  "all, or a list of lssvm-ds1, lssvm-ds1-vf, lssvm-ds2, lssvm-prior, lssvm-clf, gmr")
+                  "all (ds1, ds1-vf, ds2, prior-ds1, stable-ds1, gmr), or a list of model kinds (lspbd models), "
+                  "each also as <kind>-vf (with the velocity field)")
       ->capture_default_str();
   cmd->add_option("--protocol", a->protocol, "evaluation protocol (seds)")->capture_default_str();
   cmd->add_option("--start-grid", a->start_grid, "grid convergence: N x N starts")

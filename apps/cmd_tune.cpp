@@ -21,13 +21,16 @@ struct Args {
 
 void run(const Args& a) {
   const Task task = load_task(a.task);
+  if (model_kind(task.model_kind).learner != "lssvm")
+    throw InvalidArgument("tune searches the LS-SVM's sigma x C: the task's model.type must be position, ds1 or ds2, not " +
+                          task.model_kind);
   const auto sigmas = parse_numbers(a.sigmas, "--sigmas"), Cs = parse_numbers(a.Cs, "--Cs");
   std::vector<ExperimentConfig> grid;
   for (double s : sigmas)
     for (double C : Cs) {
       ExperimentConfig c;
       std::ostringstream name;
-      name << to_string(task.model.type) << "-sigma" << s << "-C" << C;
+      name << task.model_kind << "-sigma" << s << "-C" << C;
       c.name = name.str();
       c.model = task.model;
       c.model.lssvm = {s, C};

@@ -16,6 +16,7 @@ namespace lspbd::cli {
 
 void add_lssvm_commands(CLI::App& app);
 void add_train_command(CLI::App& app);
+void add_models_command(CLI::App& app);
 void add_predict_command(CLI::App& app);
 void add_reproduce_command(CLI::App& app);
 void add_generate_demos_command(CLI::App& app);

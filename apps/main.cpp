@@ -139,6 +139,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "lspbd 0.1.0");
   lspbd::cli::add_lssvm_commands(app);
   lspbd::cli::add_train_command(app);
+  lspbd::cli::add_models_command(app);
   lspbd::cli::add_predict_command(app);
   lspbd::cli::add_reproduce_command(app);
   lspbd::cli::add_generate_demos_command(app);

@@ -14,6 +14,7 @@
 #include "lspbd/evaluate/metrics.hpp"
 #include "lspbd/reproduce/reproduction.hpp"
 #include "lspbd/motion/stable_ds.hpp"
+#include "lspbd/motion/lssvm_model.hpp"
 
 namespace {
 using namespace lspbd;

@@ -10,6 +10,7 @@
 #include "lspbd/robot/controller.hpp"
 #include "lspbd/sim/simulation.hpp"
 #include "lspbd/task/task.hpp"
+#include "lspbd/motion/lssvm_model.hpp"
 
 namespace {
 using namespace lspbd;

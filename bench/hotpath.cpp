@@ -8,6 +8,7 @@
 #include "bench_data.hpp"
 #include "lspbd/learn/lssvm.hpp"
 #include "lspbd/reproduce/reproduction.hpp"
+#include "lspbd/motion/lssvm_model.hpp"
 
 using namespace lspbd;
 

@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <lspbd/io/io.hpp>
 #include <lspbd/reproduce/reproduction.hpp>
+#include <lspbd/motion/lssvm_model.hpp>
 
 int main(int argc, char** argv) {
   const char* file = argc > 1 ? argv[1] : "examples/demos_2d.csv";

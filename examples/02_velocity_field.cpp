@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <lspbd/reproduce/reproduction.hpp>
 #include <lspbd/task/task.hpp>
+#include <lspbd/motion/lssvm_model.hpp>
 
 int main(int argc, char** argv) {
   const auto task = lspbd::load_task(argc > 1 ? argv[1] : "examples/paper_task.yaml");

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <lspbd/io/io.hpp>
 #include <lspbd/reproduce/reproduction.hpp>
+#include <lspbd/motion/lssvm_model.hpp>
 
 int main(int argc, char** argv) {
   const char* env = std::getenv("LSPBD_LASA_DIR");

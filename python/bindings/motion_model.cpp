@@ -2,6 +2,7 @@
 
 #include "bindings.hpp"
 #include "lspbd/core/error.hpp"
+#include "lspbd/motion/lssvm_model.hpp"
 
 namespace lspbd::python {
 

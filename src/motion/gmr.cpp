@@ -8,6 +8,7 @@
 #include "core/detail/format.hpp"
 #include "core/detail/json.hpp"
 #include "lspbd/core/error.hpp"
+#include "motion/detail/kinds.hpp"
 
 namespace lspbd {
 using detail::cat;
@@ -86,6 +87,7 @@ void GmrMotionModel::compute(const Eigen::Ref<const VectorXd>& s_G, Eigen::Ref<V
 json GmrMotionModel::to_json() const {
   json j = MotionModel::to_json();
   j["learner"] = "gmr";
+  j["kind"] = "gmr";
   json comps = json::array();
   for (int k = 0; k < gmm_.components(); ++k)
     comps.push_back({{"weight", gmm_.weights(k)},
@@ -123,6 +125,33 @@ std::unique_ptr<GmrMotionModel> train_gmr(const Demonstrations& demos, const Gmr
   BicSelection s = select_gmm_by_bic(joint, options.min_components, options.max_components, options.em);
   return std::make_unique<GmrMotionModel>(demos.names, goal, summarise_demos(demos, goal, options.stride),
                                           std::move(s.best));
+}
+
+ModelKind detail::gmr_kind() {
+  ModelKind k;
+  k.name = "gmr";
+  k.description = "GMM/GMR first-order DS xdot = E[xdot | x], components chosen by BIC (Calinon)";
+  k.type = ModelType::FirstOrderDs;
+  k.stable = false;
+  k.learner = "gmr";
+  k.learn = [](const Demonstrations& demos, const LearnSettings& s, LearnReport* report) {
+    if (s.sigma || s.C) throw InvalidArgument("gmr takes no --sigma or --C (BIC chooses the number of components)");
+    reject_approx(s, "gmr");
+    GmrTrainOptions o;
+    o.goal = s.goal;
+    o.stride = s.stride;
+    o.max_components = s.max_components;
+    auto model = train_gmr(demos, o);
+    const int K = model->gmm().components();
+    report->chosen = {{"components", K}, {"on_edge", K == o.max_components && o.max_components > 1}};
+    report->fit = {{"log_likelihood", model->gmm().log_likelihood}};
+    return std::unique_ptr<MotionModel>(std::move(model));
+  };
+  k.load = [](ModelHeader h, const json& m, const std::string& where) -> std::unique_ptr<MotionModel> {
+    return gmr_from_json(std::move(h.names), std::move(h.goal), h.demos, detail::get_key(m, "gmm", where),
+                         where + ": key 'gmm'");
+  };
+  return k;
 }
 
 }  // namespace lspbd

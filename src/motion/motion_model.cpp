@@ -7,11 +7,10 @@
 #include "core/detail/format.hpp"
 #include "core/detail/json.hpp"
 #include "lspbd/core/error.hpp"
-#include "lspbd/motion/gmr.hpp"
 #include "lspbd/io/io.hpp"
 #include "lspbd/io/model_file.hpp"
-#include "lspbd/learn/lssvm_file.hpp"
-#include "lspbd/motion/stable_ds.hpp"
+#include "lspbd/motion/registry.hpp"
+#include "motion/detail/kinds.hpp"
 
 namespace lspbd {
 using detail::cat;
@@ -104,26 +103,6 @@ json MotionModel::to_json() const {
                 {"extent", summary_.extent}}}};
 }
 
-LssvmMotionModel::LssvmMotionModel(ModelType type, std::vector<std::string> names, VectorXd goal, DemoSummary summary,
-                                   Lssvm regressor)
-    : MotionModel(type, std::move(names), std::move(goal), summary), regressor_(std::move(regressor)) {
-  if (regressor_.input_dim() != state_dim() || regressor_.output_dim() != output_dim())
-    throw InvalidArgument(cat("motion model: the LS-SVM maps ", regressor_.input_dim(), " -> ", regressor_.output_dim(),
-                              " but a ", to_string(type), " model of ", dim(), " dimensions needs ", state_dim(),
-                              " -> ", output_dim()));
-}
-
-void LssvmMotionModel::compute(const Eigen::Ref<const VectorXd>& s_G, Eigen::Ref<VectorXd> out) const noexcept {
-  regressor_.predict(s_G, out);  // eq. 4 / eq. 7 for every output at once
-}
-
-json LssvmMotionModel::to_json() const {
-  json j = MotionModel::to_json();
-  j["learner"] = "lssvm";
-  j["lssvm"] = lssvm_to_json(regressor_);
-  return j;
-}
-
 TrainingPairs training_pairs(const Demonstrations& demos, ModelType type, const Eigen::Ref<const VectorXd>& goal,
                              int stride) {
   demos.validate();
@@ -197,15 +176,6 @@ VectorXd checked_training_goal(const Demonstrations& demos, const std::optional<
   return g;
 }
 
-std::unique_ptr<LssvmMotionModel> train(const Demonstrations& demos, const TrainOptions& options) {
-  const VectorXd goal = checked_training_goal(demos, options.goal, options.stride);
-  const TrainingPairs pairs = training_pairs(demos, options.type, goal, options.stride);
-  return std::make_unique<LssvmMotionModel>(
-      options.type, demos.names, goal, summarise_demos(demos, goal, options.stride),
-      options.approx ? Lssvm::fit_nystrom(pairs.X, pairs.Y, options.lssvm, *options.approx)
-                     : Lssvm::fit(pairs.X, pairs.Y, options.lssvm));
-}
-
 void save_motion_model(const std::filesystem::path& path, const MotionModel& model) {
   json j{{"format", kMotionModelFormat}, {"version", kMotionModelVersion}, {"model", model.to_json()}};
   write_file_atomic(path, j.dump() + "\n");
@@ -240,19 +210,7 @@ std::unique_ptr<MotionModel> motion_model_from_json(const json& m, const std::st
   if (!(s.sample_period > 0) || s.stride < 1 || !(s.longest_duration > 0))
     throw InputError(cat(dwhere, ": sample_period and longest_duration must be > 0 and stride >= 1"));
   const std::string learner = detail::get_string(m, "learner", where);
-  if (learner == "gmr" || learner == "stable-lssvm") {
-    if (type != ModelType::FirstOrderDs) throw InputError(cat(where, ": a ", learner, " model must be of type ds1"));
-    if (learner == "gmr") return gmr_from_json(names, goal, s, detail::get_key(m, "gmm", where), where + ": key 'gmm'");
-    return stable_ds_from_json(names, goal, s, m, where);
-  }
-  if (learner != "lssvm")
-    throw InputError(cat(where, ": learner '", learner, "' is not known (expected lssvm, stable-lssvm or gmr)"));
-  Lssvm reg = lssvm_from_json(detail::get_key(m, "lssvm", where), where + ": key 'lssvm'");
-  try {
-    return std::make_unique<LssvmMotionModel>(type, names, goal, s, std::move(reg));
-  } catch (const InvalidArgument& e) {
-    throw InputError(cat(where, ": ", e.what()));
-  }
+  return detail::kind_of_file(m, type, learner, where).load({type, names, goal, s}, m, where);
 }
 
 }  // namespace lspbd

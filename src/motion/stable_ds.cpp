@@ -14,6 +14,7 @@
 #include "lspbd/core/statistics.hpp"
 #include "lspbd/io/model_file.hpp"
 #include "lspbd/learn/lssvm_file.hpp"
+#include "motion/detail/kinds.hpp"
 
 namespace lspbd {
 using detail::cat;
@@ -69,6 +70,7 @@ void StableDsModel::compute(const Eigen::Ref<const VectorXd>& s_G, Eigen::Ref<Ve
 json StableDsModel::to_json() const {
   json j = MotionModel::to_json();
   j["learner"] = "stable-lssvm";
+  j["kind"] = clf_ ? "stable-ds1" : "prior-ds1";
   j["attractor"] = detail::matrix_to_json(A_);
   j["lssvm"] = lssvm_to_json(residual_);
   if (clf_) {
@@ -175,5 +177,56 @@ std::unique_ptr<StableDsModel> train_stable_ds(const Demonstrations& demos, cons
   if (report) *report = rep;
   return std::make_unique<StableDsModel>(demos.names, goal, summary, A, std::move(residual), std::move(clf), c);
 }
+
+namespace {
+
+// prior-ds1 and stable-ds1: the stated rules of StableDsOptions, with what the settings fix or widen.
+std::unique_ptr<MotionModel> learn_stable(bool clf, const Demonstrations& demos, const LearnSettings& s,
+                                          LearnReport* report) {
+  const char* name = clf ? "stable-ds1" : "prior-ds1";
+  detail::require_sigma_and_C_together(s, name);
+  detail::reject_approx(s, name);
+  StableDsOptions o;
+  o.clf = clf;
+  o.goal = s.goal;
+  o.stride = s.stride;
+  o.threads = s.threads;
+  o.floor_radius = s.floor_radius;
+  if (s.sigma) o.lssvm = LssvmParams{*s.sigma, *s.C, false};
+  if (!s.sigma_factors.empty()) o.sigma_factors = s.sigma_factors;
+  if (!s.Cs.empty()) o.Cs = s.Cs;
+  StableDsReport rep;
+  auto model = train_stable_ds(demos, o, &rep);
+  auto& c = report->chosen;
+  c = {{"sigma", rep.lssvm.sigma}, {"C", rep.lssvm.C}, {"margin", rep.margin}};
+  if (std::isfinite(rep.lodo_rms)) c.insert(c.end(), {{"lodo_rms", rep.lodo_rms}, {"on_edge", rep.on_edge}});
+  if (clf)
+    c.insert(c.end(), {{"clf_terms", rep.clf_terms},
+                       {"clf_violated_share", rep.violated_share},
+                       {"gamma", model->correction().gamma},
+                       {"v0", model->correction().v0},
+                       {"floor_radius", model->correction().r}});
+  report->fit = {{"training_pairs", static_cast<double>(model->residual().size())}};
+  return model;
+}
+
+ModelKind stable_kind(bool clf) {
+  ModelKind k;
+  k.name = clf ? "stable-ds1" : "prior-ds1";
+  k.description = clf ? "linear attractor + no-bias LS-SVM residual + learned CLF correction: converges from every start"
+                      : "linear attractor prior + no-bias LS-SVM residual (falls back to the attractor off the data)";
+  k.type = ModelType::FirstOrderDs;
+  k.stable = clf;
+  k.learner = "stable-lssvm";
+  k.learn = [clf](const Demonstrations& d, const LearnSettings& s, LearnReport* r) { return learn_stable(clf, d, s, r); };
+  k.load = [](ModelHeader h, const json& m, const std::string& where) -> std::unique_ptr<MotionModel> {
+    return stable_ds_from_json(std::move(h.names), std::move(h.goal), h.demos, m, where);
+  };
+  return k;
+}
+
+}  // namespace
+
+std::vector<ModelKind> detail::stable_ds_kinds() { return {stable_kind(false), stable_kind(true)}; }
 
 }  // namespace lspbd

@@ -10,6 +10,7 @@
 
 #include "core/detail/format.hpp"
 #include "lspbd/core/error.hpp"
+#include "lspbd/motion/lssvm_model.hpp"
 
 namespace lspbd {
 using detail::cat;

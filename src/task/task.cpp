@@ -9,6 +9,7 @@
 #include "core/detail/format.hpp"
 #include "lspbd/core/error.hpp"
 #include "lspbd/io/io.hpp"
+#include "lspbd/motion/registry.hpp"
 
 namespace lspbd {
 using detail::cat;
@@ -219,36 +220,9 @@ KinestheticGenerator read_generator(const Reader& rd, const YAML::Node& n) {
 }  // namespace
 
 namespace {
-Task read_task(const std::filesystem::path& path, TaskLoad mode);
-}
 
-Task load_task(const std::filesystem::path& path, TaskLoad mode) {
-  try {
-    return read_task(path, mode);
-  } catch (const YAML::Exception& e) {  // a conversion the checks above did not foresee: still the file's fault
-    throw InputError(cat(path.string(), " line ", e.mark.line + 1, ": ", e.msg));
-  }
-}
-
-namespace {
-Task read_task(const std::filesystem::path& path, TaskLoad mode) {
-  const std::string file = path.string();
-  const std::string text = read_file(path);
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(cat(file, " line ", e.mark.line + 1, ": not valid YAML: ", e.msg));
-  }
-  const Reader rd(file);
-  if (!root.IsMap()) throw InputError(cat(file, ": a task file is a mapping of keys (name, obstacles, ...)"));
-  rd.keys(root, "",
-          {"name", "frame", "axes", "tool", "limits", "boundary", "obstacles", "starts", "demonstrations", "model",
-           "reproduction", "experiment"});
-  Task t;
-  t.path = path;
-  t.name = root["name"] ? rd.string(root, "", "name") : path.stem().string();
-
+// frame, axes, tool, limits and boundary: the space the task is judged in.
+std::vector<std::string> read_space(const Reader& rd, const YAML::Node& root, Task& t) {
   if (const auto f = root["frame"]) {
     rd.keys(f, "frame", {"position", "rpy"});
     t.X_BG.translation() = rd.vec3(f["position"], "frame.position");
@@ -275,6 +249,11 @@ Task read_task(const std::filesystem::path& path, TaskLoad mode) {
     if (!(t.boundary.max.array() > t.boundary.min.array()).all())
       rd.fail(b, "boundary", "max must be > min on every axis");
   }
+  return axes;
+}
+
+// obstacles and starts (inside the boundary).
+void read_scene(const Reader& rd, const YAML::Node& root, Task& t) {
   if (const auto obs = root["obstacles"]) {
     if (!obs.IsSequence()) rd.fail(obs, "obstacles", "expected a list");
     for (size_t i = 0; i < obs.size(); ++i) t.obstacles.push_back(read_obstacle(rd, obs[i], cat("obstacles[", i, "]")));
@@ -285,141 +264,128 @@ Task read_task(const std::filesystem::path& path, TaskLoad mode) {
   for (size_t i = 0; i < t.starts.size(); ++i)
     if (!t.boundary.contains(t.starts[i]))
       rd.fail(starts, "starts", cat("start ", i + 1, " (", t.starts[i].transpose(), ") is outside the boundary"));
+}
 
+DemoSource read_demos(const Reader& rd, const YAML::Node& root, const std::filesystem::path& path,
+                      std::vector<std::string> axes, TaskLoad mode) {
   const auto d = root["demonstrations"];
   if (!d) rd.fail(root, "demonstrations", "is missing");
   rd.keys(d, "demonstrations", {"file", "training_rate", "generator"});
-  t.demos.file = rd.string(d, "demonstrations", "file");
-  if (t.demos.file.is_relative()) t.demos.file = path.parent_path() / t.demos.file;
-  t.demos.columns = axes;
-  t.demos.training_rate = rd.non_negative(d, "demonstrations", "training_rate", 0.0);
-  if (const auto g = d["generator"]) t.demos.generator = read_generator(rd, g);
-  if (mode == TaskLoad::RequireDemos && !std::filesystem::exists(t.demos.file))
+  DemoSource s;
+  s.file = rd.string(d, "demonstrations", "file");
+  if (s.file.is_relative()) s.file = path.parent_path() / s.file;
+  s.columns = std::move(axes);
+  s.training_rate = rd.non_negative(d, "demonstrations", "training_rate", 0.0);
+  if (const auto g = d["generator"]) s.generator = read_generator(rd, g);
+  if (mode == TaskLoad::RequireDemos && !std::filesystem::exists(s.file))
     rd.fail(d["file"], "demonstrations.file",
-            cat("'", t.demos.file.string(), "' does not exist",
-                t.demos.generator ? " (make it with `lspbd generate-demos --task " + file + "`)" : ""));
+            cat("'", s.file.string(), "' does not exist",
+                s.generator ? " (make it with `lspbd generate-demos --task " + path.string() + "`)" : ""));
+  return s;
+}
 
+// model: {type: <a registry kind>, sigma, C, stride}; sigma and C as the kind needs them.
+void read_model(const Reader& rd, const YAML::Node& root, Task& t) {
   const auto m = root["model"];
   if (!m) rd.fail(root, "model", "is missing");
   rd.keys(m, "model", {"type", "sigma", "C", "stride"});
+  const ModelKind* kind = nullptr;
   try {
-    t.model.type = model_type_from_string(rd.string(m, "model", "type"));
+    kind = &model_kind(rd.string(m, "model", "type"));
   } catch (const InvalidArgument& e) {
     rd.fail(m["type"], "model.type", e.what());
   }
-  t.model.lssvm.sigma = rd.positive(m, "model", "sigma");
-  t.model.lssvm.C = rd.positive(m, "model", "C");
+  t.model_kind = kind->name;
+  // The LS-SVM formalisms have no rule for sigma and C; the other kinds choose them when they are left out.
+  if (kind->learner == "lssvm" || m["sigma"] || m["C"]) {
+    t.learn.sigma = rd.positive(m, "model", "sigma");
+    t.learn.C = rd.positive(m, "model", "C");
+    t.model.lssvm = {*t.learn.sigma, *t.learn.C};
+  }
+  if (kind->learner == "lssvm") t.model.type = kind->type;
   const double stride = rd.positive(m, "model", "stride", 1.0);
   if (stride != std::floor(stride) || stride > 1e6)
     rd.fail(m["stride"], "model.stride", "must be a whole number from 1 to 1e6");
-  t.model.stride = static_cast<int>(stride);
-  t.model.goal = Eigen::VectorXd::Zero(3);  // the goal frame is at the target
+  t.model.stride = t.learn.stride = static_cast<int>(stride);
+  t.model.goal = t.learn.goal = Eigen::VectorXd::Zero(3);  // the goal frame is at the target
+}
 
-  if (const auto r = root["reproduction"]) {
-    rd.keys(r, "reproduction",
-            {"dt", "t_max", "tol", "velocity_field", "time_scale", "max_acceleration", "acceleration_limit_duration",
-             "max_speed", "stall_speed", "stall_time"});
-    t.reproduction.max_speed = rd.non_negative(r, "reproduction", "max_speed", 0.0);
-    if (r["dt"]) t.reproduction.dt = rd.positive(r, "reproduction", "dt");
-    if (r["t_max"]) t.reproduction.t_max = rd.positive(r, "reproduction", "t_max");
-    t.reproduction.tol = rd.positive(r, "reproduction", "tol", t.reproduction.tol);
-    t.reproduction.time_scale = rd.positive(r, "reproduction", "time_scale", 1.0);
-    t.reproduction.max_acceleration = rd.non_negative(r, "reproduction", "max_acceleration", 0.0);
-    t.reproduction.acceleration_limit_duration =
-        rd.positive(r, "reproduction", "acceleration_limit_duration", t.reproduction.acceleration_limit_duration);
-    if (r["stall_speed"]) t.reproduction.stall_speed = rd.non_negative(r, "reproduction", "stall_speed", 0.0);
-    t.reproduction.stall_time = rd.positive(r, "reproduction", "stall_time", t.reproduction.stall_time);
-    if (const auto v = r["velocity_field"]) {
-      rd.keys(v, "reproduction.velocity_field", {"radius", "mode", "min_rate"});
-      t.reproduction.velocity_field.radius = rd.non_negative(v, "reproduction.velocity_field", "radius", 0.0);
-      t.reproduction.velocity_field.min_rate =
-          rd.non_negative(v, "reproduction.velocity_field", "min_rate", t.reproduction.velocity_field.min_rate);
-      if (v["mode"]) {
-        try {
-          t.reproduction.velocity_field.mode =
-              velocity_field_mode_from_string(rd.string(v, "reproduction.velocity_field", "mode").c_str());
-        } catch (const InvalidArgument& e) {
-          rd.fail(v["mode"], "reproduction.velocity_field.mode", e.what());
-        }
+ReproductionOptions read_reproduction(const Reader& rd, const YAML::Node& r) {
+  ReproductionOptions o;
+  rd.keys(r, "reproduction",
+          {"dt", "t_max", "tol", "velocity_field", "time_scale", "max_acceleration", "acceleration_limit_duration",
+           "max_speed", "stall_speed", "stall_time"});
+  o.max_speed = rd.non_negative(r, "reproduction", "max_speed", 0.0);
+  if (r["dt"]) o.dt = rd.positive(r, "reproduction", "dt");
+  if (r["t_max"]) o.t_max = rd.positive(r, "reproduction", "t_max");
+  o.tol = rd.positive(r, "reproduction", "tol", o.tol);
+  o.time_scale = rd.positive(r, "reproduction", "time_scale", 1.0);
+  o.max_acceleration = rd.non_negative(r, "reproduction", "max_acceleration", 0.0);
+  o.acceleration_limit_duration =
+      rd.positive(r, "reproduction", "acceleration_limit_duration", o.acceleration_limit_duration);
+  if (r["stall_speed"]) o.stall_speed = rd.non_negative(r, "reproduction", "stall_speed", 0.0);
+  o.stall_time = rd.positive(r, "reproduction", "stall_time", o.stall_time);
+  if (const auto v = r["velocity_field"]) {
+    rd.keys(v, "reproduction.velocity_field", {"radius", "mode", "min_rate"});
+    o.velocity_field.radius = rd.non_negative(v, "reproduction.velocity_field", "radius", 0.0);
+    o.velocity_field.min_rate = rd.non_negative(v, "reproduction.velocity_field", "min_rate", o.velocity_field.min_rate);
+    if (v["mode"]) {
+      try {
+        o.velocity_field.mode = velocity_field_mode_from_string(rd.string(v, "reproduction.velocity_field", "mode").c_str());
+      } catch (const InvalidArgument& e) {
+        rd.fail(v["mode"], "reproduction.velocity_field.mode", e.what());
       }
     }
   }
-  if (const auto e = root["experiment"]) {
-    rd.keys(e, "experiment", {"draws", "start_window"});
-    const double k = rd.positive(e, "experiment", "draws", 10.0);
-    if (k != std::floor(k) || k > 1000)
-      rd.fail(e["draws"], "experiment.draws", "must be a whole number from 1 to 1000");
-    t.draws = static_cast<int>(k);
-    t.start_window = rd.non_negative(e, "experiment", "start_window", t.start_window);
+  return o;
+}
+
+void read_experiment(const Reader& rd, const YAML::Node& e, Task& t) {
+  rd.keys(e, "experiment", {"draws", "start_window"});
+  const double k = rd.positive(e, "experiment", "draws", 10.0);
+  if (k != std::floor(k) || k > 1000) rd.fail(e["draws"], "experiment.draws", "must be a whole number from 1 to 1000");
+  t.draws = static_cast<int>(k);
+  t.start_window = rd.non_negative(e, "experiment", "start_window", t.start_window);
+}
+
+Task read_task(const std::filesystem::path& path, TaskLoad mode) {
+  const std::string file = path.string();
+  const std::string text = read_file(path);
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(cat(file, " line ", e.mark.line + 1, ": not valid YAML: ", e.msg));
   }
+  const Reader rd(file);
+  if (!root.IsMap()) throw InputError(cat(file, ": a task file is a mapping of keys (name, obstacles, ...)"));
+  rd.keys(root, "",
+          {"name", "frame", "axes", "tool", "limits", "boundary", "obstacles", "starts", "demonstrations", "model",
+           "reproduction", "experiment"});
+  Task t;
+  t.path = path;
+  t.name = root["name"] ? rd.string(root, "", "name") : path.stem().string();
+  const std::vector<std::string> axes = read_space(rd, root, t);
+  read_scene(rd, root, t);
+  t.demos = read_demos(rd, root, path, axes, mode);
+  read_model(rd, root, t);
+  if (const auto r = root["reproduction"]) t.reproduction = read_reproduction(rd, r);
+  if (const auto e = root["experiment"]) read_experiment(rd, e, t);
   return t;
 }
 
 }  // namespace
 
-Demonstrations downsample(const Demonstrations& demos, int factor) {
-  if (factor < 1) throw InvalidArgument(cat("downsample: factor must be >= 1, got ", factor));
-  Demonstrations out;
-  out.names = demos.names;
-  for (const auto& d : demos.demos) {
-    std::vector<Eigen::Index> keep;
-    for (Eigen::Index i = 0; i < d.samples(); i += factor) keep.push_back(i);
-    Demonstration s;
-    s.id = d.id;
-    s.t = d.t(keep);
-    s.x = d.x(keep, Eigen::all);
-    out.demos.push_back(std::move(s));
+Task load_task(const std::filesystem::path& path, TaskLoad mode) {
+  try {
+    return read_task(path, mode);
+  } catch (const YAML::Exception& e) {  // a conversion the checks above did not foresee: still the file's fault
+    throw InputError(cat(path.string(), " line ", e.mark.line + 1, ": ", e.msg));
   }
-  return out;
 }
 
-Demonstrations recorded_demonstrations(const Task& task, std::optional<unsigned> seed) {
-  if (!seed) return read_demonstrations_csv(task.demos.file, {task.demos.columns});
-  if (!task.demos.generator)
-    throw InvalidArgument(cat(task.path.string(), ": demonstration draws need demonstrations.generator"));
-  return generate_demonstrations(*task.demos.generator, *seed, task.demos.columns);
-}
-
-Demonstrations at_training_rate(const Demonstrations& recorded, double rate) {
-  if (rate <= 0) return recorded;
-  const double recorded_rate = 1.0 / recorded.mean_sampling_period();
-  return downsample(recorded, std::max(1, static_cast<int>(std::lround(recorded_rate / rate))));
-}
-
-Demonstrations task_demonstrations(const Task& task, std::optional<unsigned> seed) {
-  return at_training_rate(recorded_demonstrations(task, seed), task.demos.training_rate);
-}
-
-nlohmann::json geometry_json(const Task& task) {
-  using nlohmann::json;
-  auto v3 = [](const Eigen::Vector3d& v) { return json::array({v(0), v(1), v(2)}); };
-  json obstacles = json::array();
-  for (const auto& o : task.obstacles) {
-    json j{{"name", o.name}};
-    if (const auto* c = std::get_if<Cylinder>(&o.shape)) {
-      j.update({{"type", "cylinder"},
-                {"center", v3(c->center)},
-                {"axis", v3(c->axis)},
-                {"radius", c->radius},
-                {"height", c->height}});
-    } else if (const auto* b = std::get_if<Cuboid>(&o.shape)) {
-      json rot = json::array();
-      for (int i = 0; i < 3; ++i) rot.push_back(v3(b->rotation.row(i).transpose()));
-      j.update({{"type", "cuboid"}, {"center", v3(b->center)}, {"size", v3(b->size)}, {"rotation", rot}});
-    } else if (const auto* sp = std::get_if<Sphere>(&o.shape)) {
-      j.update({{"type", "sphere"}, {"center", v3(sp->center)}, {"radius", sp->radius}});
-    }
-    obstacles.push_back(j);
-  }
-  json starts = json::array();
-  for (const auto& st : task.starts) starts.push_back(v3(st));
-  return json{{"obstacles", obstacles},
-              {"boundary", {{"min", v3(task.boundary.min)}, {"max", v3(task.boundary.max)}}},
-              {"tool_diameter", task.tool_diameter},
-              {"axes", task.demos.columns},
-              {"starts", starts},
-              {"tol", task.reproduction.tol},
-              {"velocity_field_radius", task.reproduction.velocity_field.radius}};
+std::unique_ptr<MotionModel> learn_task_model(const Task& task, const Demonstrations& demos, LearnReport* report) {
+  return learn_model(task.model_kind, demos, task.learn, report);
 }
 
 }  // namespace lspbd

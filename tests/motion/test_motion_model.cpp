@@ -8,6 +8,7 @@
 #include "lspbd/learn/lssvm_file.hpp"
 #include "lspbd/motion/motion_model.hpp"
 #include "lspbd/reproduce/reproduction.hpp"
+#include "lspbd/motion/lssvm_model.hpp"
 #include "support/matrix_compare.hpp"
 #include "support/temp_dir.hpp"
 

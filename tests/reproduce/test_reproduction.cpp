@@ -5,6 +5,7 @@
 
 #include "lspbd/core/error.hpp"
 #include "lspbd/reproduce/reproduction.hpp"
+#include "lspbd/motion/lssvm_model.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/matrix_compare.hpp"
 #include "support/test_models.hpp"

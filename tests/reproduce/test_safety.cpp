@@ -8,6 +8,7 @@
 
 #include "lspbd/core/error.hpp"
 #include "lspbd/reproduce/reproduction.hpp"
+#include "lspbd/motion/lssvm_model.hpp"
 #include "support/test_models.hpp"
 
 using namespace lspbd;

@@ -7,6 +7,7 @@
 #include "lspbd/robot/controller.hpp"
 #include "lspbd/sim/simulation.hpp"
 #include "lspbd/task/task.hpp"
+#include "lspbd/motion/lssvm_model.hpp"
 #include "support/alloc_counter.hpp"
 
 using namespace lspbd;

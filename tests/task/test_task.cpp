@@ -6,6 +6,7 @@
 #include "lspbd/core/error.hpp"
 #include "lspbd/task/experiment.hpp"
 #include "lspbd/task/task.hpp"
+#include "lspbd/motion/lssvm_model.hpp"
 #include "support/temp_dir.hpp"
 
 using namespace lspbd;

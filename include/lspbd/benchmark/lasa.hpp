@@ -69,10 +69,21 @@ struct Rollout {
 
 // ---- methods and the benchmark ----
 
-//! The benchmark's methods: lssvm-ds1 (the plain first-order DS), lssvm-ds1-vf (+ the velocity field),
-//! lssvm-ds2 (the paper's second-order DS, with the field), lssvm-prior (attractor + no-bias residual,
-//! with the field), lssvm-clf (+ the learned CLF correction), gmr (GMM/GMR by BIC, as is).
+//! The default methods, registry kinds (motion/registry.hpp): ds1 (the plain first-order DS), ds1-vf
+//! (+ the velocity field), ds2 (the paper's second-order DS, with the field), prior-ds1 (attractor + no-bias
+//! residual, with the field), stable-ds1 (+ the learned CLF correction, with the field), gmr (GMM/GMR by BIC,
+//! as is). The names before the registry (lssvm-ds1, lssvm-ds1-vf, lssvm-ds2, lssvm-prior, lssvm-clf) are
+//! accepted as aliases and give the same results.
 [[nodiscard]] const std::vector<std::string>& lasa_methods();
+
+//! A method: a registry kind, and whether the velocity field is on (`<kind>-vf`, or the kind's default).
+struct LasaMethod {
+  std::string name;  //!< as the user gave it (results are reported under it)
+  std::string kind;
+  bool field = false;
+};
+//! Parses a method name; throws InvalidArgument naming the accepted ones.
+[[nodiscard]] LasaMethod lasa_method(const std::string& name);
 
 struct LasaOptions {
   LasaProtocol protocol{};
@@ -115,12 +126,15 @@ struct ShapeResult {
 //! Runs the methods on one shape.
 [[nodiscard]] ShapeResult run_lasa_shape(const LasaShape& shape, const LasaOptions& options);
 
-//! The published SEDS numbers on the 26 single-pattern shapes under this protocol (mean, std).
+//! The published SEDS numbers on the single-pattern shapes under this protocol (mean, std), read from
+//! data/published/seds_lasa.json (embedded at build time; the file cites its source).
 struct AnchorMetric {
-  const char* metric;
+  std::string metric;
   double train, test, test_std;
 };
 [[nodiscard]] const std::vector<AnchorMetric>& seds_anchor();
+//! How many shapes the published figures average over.
+[[nodiscard]] int seds_anchor_shapes();
 
 [[nodiscard]] nlohmann::json to_json(const std::vector<ShapeResult>& results, const LasaOptions& options);
 [[nodiscard]] std::string lasa_summary_markdown(const std::vector<ShapeResult>& results, const LasaOptions& options);

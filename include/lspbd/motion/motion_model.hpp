@@ -30,7 +30,7 @@ enum class ModelType {
 //! Inverse of to_string; throws InvalidArgument naming the accepted values.
 [[nodiscard]] ModelType model_type_from_string(const std::string& name);
 
-//! How a model is trained.
+//! How an LS-SVM model is trained (train() in lssvm_model.hpp; other kinds: learn_model in registry.hpp).
 struct TrainOptions {
   ModelType type = ModelType::SecondOrderDs;
   LssvmParams lssvm{};                   //!< sigma (position units; for ds2 it spans [x, xdot] alike) and C
@@ -99,21 +99,6 @@ class MotionModel {
   DemoSummary summary_;
 };
 
-//! A motion model whose f is an LS-SVM (the paper's method), of any of the three formalisms.
-class LssvmMotionModel final : public MotionModel {
- public:
-  LssvmMotionModel(ModelType type, std::vector<std::string> names, Eigen::VectorXd goal, DemoSummary summary,
-                   Lssvm regressor);
-  [[nodiscard]] const Lssvm& regressor() const noexcept { return regressor_; }
-  [[nodiscard]] nlohmann::json to_json() const override;
-
- protected:
-  void compute(const Eigen::Ref<const Eigen::VectorXd>& s_G, Eigen::Ref<Eigen::VectorXd> out) const noexcept override;
-
- private:
-  Lssvm regressor_;
-};
-
 //! Training pairs of a formalism in the goal frame, all demos concatenated (see docs/design.md):
 //! position x_i -> x_{i+1} (i = 0..n-2), ds1 x_i -> xdot_i (i = 1..n-1), ds2 [x_i, xdot_i] -> [xdot_i, xddot_i]
 //! (i = 2..n-1), where n counts the samples kept after the stride. block[k] is the demo index of pair k.
@@ -134,15 +119,13 @@ struct TrainingPairs {
 [[nodiscard]] Eigen::VectorXd checked_training_goal(const Demonstrations& demos,
                                                     const std::optional<Eigen::VectorXd>& goal, int stride);
 
-//! Trains an LS-SVM motion model (validates demos and options; throws InvalidArgument / NumericalError).
-[[nodiscard]] std::unique_ptr<LssvmMotionModel> train(const Demonstrations& demos, const TrainOptions& options);
-
 inline constexpr const char* kMotionModelFormat = "lspbd-motion-model";
 inline constexpr int kMotionModelVersion = 1;
 
 //! Saves atomically as a versioned JSON file.
 void save_motion_model(const std::filesystem::path& path, const MotionModel& model);
-//! Loads a file written by save_motion_model; throws InputError naming the file and key.
+//! Loads a file written by save_motion_model (the kind from its "kind" key, or for older files from
+//! "learner" and "model_type"; see registry.hpp); throws InputError naming the file and key.
 [[nodiscard]] std::unique_ptr<MotionModel> load_motion_model(const std::filesystem::path& path);
 //! A model from its JSON object (MotionModel::to_json()); `where` prefixes error messages.
 [[nodiscard]] std::unique_ptr<MotionModel> motion_model_from_json(const nlohmann::json& model,

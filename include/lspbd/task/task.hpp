@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <filesystem>
+#include <memory>
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
@@ -13,6 +14,7 @@
 #include "lspbd/core/geometry.hpp"
 #include "lspbd/io/kinesthetic.hpp"
 #include "lspbd/motion/motion_model.hpp"
+#include "lspbd/motion/registry.hpp"
 #include "lspbd/reproduce/reproduction.hpp"
 
 namespace lspbd {
@@ -43,6 +45,9 @@ struct Task {
   Limits limits;
   std::vector<Eigen::Vector3d> starts;  //!< in the goal frame
   DemoSource demos;
+  std::string model_kind = "ds2";  //!< model.type: a registry kind (`lspbd models`)
+  LearnSettings learn;             //!< model.sigma, C (when given), stride; the goal at the frame's origin
+  //! The same for the LS-SVM formalisms (the paper's comparisons and `lspbd tune` vary its sigma and C).
   TrainOptions model;
   ReproductionOptions reproduction;
   int draws = 10;             //!< K seeded demonstration draws per comparison
@@ -58,6 +63,10 @@ enum class TaskLoad { RequireDemos, AllowMissingDemos };
 
 //! Reads and checks a task file; throws InputError "<file> line L, key 'a.b[2].c': <reason>".
 [[nodiscard]] Task load_task(const std::filesystem::path& path, TaskLoad mode = TaskLoad::RequireDemos);
+
+//! The task's model kind learned on `demos` with the task's settings (learn_model).
+[[nodiscard]] std::unique_ptr<MotionModel> learn_task_model(const Task& task, const Demonstrations& demos,
+                                                            LearnReport* report = nullptr);
 
 //! The task's demonstrations as recorded: read from its file, or, with a seed, drawn by its generator.
 [[nodiscard]] Demonstrations recorded_demonstrations(const Task& task, std::optional<unsigned> seed = std::nullopt);
