@@ -13,6 +13,7 @@ add_executable(lspbd_tests
   io/test_io.cpp
   learn/test_model_file.cpp
   motion/test_motion_model.cpp
+  motion/test_registry.cpp
   reproduce/test_reproduction.cpp
   motion/test_velocity_field.cpp
   core/test_geometry.cpp

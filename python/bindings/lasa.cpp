@@ -14,7 +14,8 @@ void bind_lasa(py::module_& m) {
       .def_property_readonly("components", [](const GmrMotionModel& g) { return g.gmm().components(); })
       .def_property_readonly("weights", [](const GmrMotionModel& g) { return g.gmm().weights; })
       .def_property_readonly("means", [](const GmrMotionModel& g) { return g.gmm().means; })
-      .def_property_readonly("covariances", [](const GmrMotionModel& g) { return g.gmm().covariances; });
+      .def_property_readonly("covariances", [](const GmrMotionModel& g) { return g.gmm().covariances; })
+      .def(json_pickle<GmrMotionModel>());
   m.def(
       "train_gmr",
       [](const Demonstrations& d, int min_components, int max_components, std::optional<Eigen::VectorXd> goal,
@@ -44,7 +45,8 @@ void bind_lasa(py::module_& m) {
             const double v = s.clf()->value_gradient(x_G, g);
             return py::make_tuple(v, g);
           },
-          py::arg("x"), "(V, grad V) of the learned CLF at x, in the goal frame.");
+          py::arg("x"), "(V, grad V) of the learned CLF at x, in the goal frame.")
+      .def(json_pickle<StableDsModel>());
   m.def(
       "train_stable_ds",
       [](const Demonstrations& d, bool prior, bool clf, std::optional<double> sigma, std::optional<double> C,

@@ -27,6 +27,7 @@ PYBIND11_MODULE(_lspbd, m) {
   lspbd::python::bind_demonstrations(m);
   lspbd::python::bind_lssvm(m);
   lspbd::python::bind_motion_model(m);
+  lspbd::python::bind_registry(m);
   lspbd::python::bind_velocity_field(m);
   lspbd::python::bind_reproduction(m);
   lspbd::python::bind_geometry(m);

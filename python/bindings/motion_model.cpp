@@ -59,11 +59,7 @@ void bind_motion_model(py::module_& m) {
 
   py::class_<LssvmMotionModel, MotionModel, std::shared_ptr<LssvmMotionModel>>(m, "LssvmMotionModel")
       .def_property_readonly("regressor", &LssvmMotionModel::regressor, py::return_value_policy::reference_internal)
-      .def(py::pickle([](const LssvmMotionModel& s) { return s.to_json().dump(); },
-                      [](const std::string& j) {
-                        auto model = motion_model_from_json(nlohmann::json::parse(j), "pickle");
-                        return std::shared_ptr<LssvmMotionModel>(dynamic_cast<LssvmMotionModel*>(model.release()));
-                      }));
+      .def(json_pickle<LssvmMotionModel>());
 
   m.def(
       "train",

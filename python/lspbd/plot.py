@@ -266,7 +266,8 @@ def fig_lasa_shape(out, shape, results):
     demos = split_by(read_csv(os.path.join(base, "demos.csv")), "demo")
     entry = next(s for s in results["shapes"] if s["name"] == shape)
     methods = list(entry["methods"].keys())
-    order = [m for m in ["lssvm-ds1", "lssvm-ds1-vf", "lssvm-ds2", "lssvm-prior", "lssvm-clf", "gmr"] if m in methods]
+    order = [m for m in ["ds1", "ds1-vf", "ds2", "prior-ds1", "stable-ds1", "gmr",
+                        "lssvm-ds1", "lssvm-ds1-vf", "lssvm-ds2", "lssvm-prior", "lssvm-clf"] if m in methods]
     order += [m for m in methods if m not in order]
     cols = min(3, len(order))
     rows = (len(order) + cols - 1) // cols

@@ -16,6 +16,11 @@ const std::vector<ModelKind>& model_kinds() {
     std::vector<ModelKind> k = detail::lssvm_kinds();
     for (auto& s : detail::stable_ds_kinds()) k.push_back(std::move(s));
     k.push_back(detail::gmr_kind());
+    for (auto& kind : k)  // a kind's learn writes its report; callers may pass none
+      kind.learn = [inner = std::move(kind.learn)](const Demonstrations& d, const LearnSettings& s, LearnReport* r) {
+        LearnReport ignored;
+        return inner(d, s, r ? r : &ignored);
+      };
     return k;
   }();
   return kinds;
@@ -47,8 +52,7 @@ const char* order_name(ModelType type) noexcept {
 
 std::unique_ptr<MotionModel> learn_model(const std::string& kind, const Demonstrations& demos,
                                          const LearnSettings& settings, LearnReport* report) {
-  LearnReport ignored;
-  return model_kind(kind).learn(demos, settings, report ? report : &ignored);
+  return model_kind(kind).learn(demos, settings, report);
 }
 
 namespace detail {

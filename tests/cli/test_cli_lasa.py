@@ -55,7 +55,7 @@ with tempfile.TemporaryDirectory() as tmp:
     res = json.load(open(os.path.join(out, "results.json")))
     check(res["format"] == "lspbd-lasa-results" and res["protocol"]["name"] == "seds", "results header")
     check([s["name"] for s in res["shapes"]] == ["Angle", "Sine"], "both shapes")
-    methods = ["lssvm-ds1", "lssvm-ds1-vf", "lssvm-ds2", "lssvm-prior", "lssvm-clf", "gmr"]
+    methods = ["ds1", "ds1-vf", "ds2", "prior-ds1", "stable-ds1", "gmr"]
     summary = open(os.path.join(out, "summary.md")).read()
     check("SEDS (published, 26 shapes)" in summary and "6.34" in summary, "the SEDS anchor is in the summary")
     for shape in res["shapes"]:
@@ -86,7 +86,7 @@ with tempfile.TemporaryDirectory() as tmp:
                 ends.append(np.hypot(roll["x1"][sel][-1], roll["x2"][sel][-1]) < reach)
             check(len(ends) == 25, "%s %s: 5 x 5 grid" % (name, method))
             check(np.isclose(np.mean(ends), m["grid_convergence"]), "%s %s: grid convergence recomputes" % (name, method))
-            if method != "lssvm-ds2":
+            if method != "ds2":
                 p = table(os.path.join(base, method + "_predictions.csv"))
                 f = np.column_stack([p["f_x1"], p["f_x2"]])
                 t = demos["split"] == 1
@@ -100,8 +100,8 @@ with tempfile.TemporaryDirectory() as tmp:
             else:
                 check(m["test"]["rmse"] is None, "ds2 has no point metrics")
         # The stabilised method's guarantee shows on the grid.
-        check(shape["methods"]["lssvm-clf"]["grid_convergence"] == 1.0, "%s: lssvm-clf converges from every start" % name)
-        s = shape["methods"]["lssvm-ds1"]["settings"]
+        check(shape["methods"]["stable-ds1"]["grid_convergence"] == 1.0, "%s: stable-ds1 converges from every start" % name)
+        s = shape["methods"]["ds1"]["settings"]
         check(s["sigma"] > 0 and s["C"] > 0, "%s: settings reported" % name)
     if "figures skipped" in r.stdout:  # no matplotlib, or no Python package in this build
         print("figures not checked:", r.stdout.split("figures skipped:")[1].strip())

@@ -44,7 +44,23 @@ else
   echo "skip: LASA data not found at $lasa (set LSPBD_LASA_DIR)"
 fi
 
+# the registry's kinds: lspbd models lists them, train takes each; stable-ds1 and gmr choose their settings
+check "models lists stable-ds1 as stable" bash -c "'$lspbd' models | grep -q '^stable-ds1 *first order *stable'"
+check "models --json is JSON with every kind" /usr/bin/python3 -c "
+import json, subprocess, sys
+kinds = json.loads(subprocess.run(['$lspbd', 'models', '--json'], capture_output=True, text=True).stdout)
+sys.exit(0 if [k['name'] for k in kinds] == ['position', 'ds1', 'ds2', 'prior-ds1', 'stable-ds1', 'gmr'] else 1)"
+expect 0 "train: chose sigma = " -- "$lspbd" train --demos "$examples/demos_2d.csv" --model-type stable-ds1 -o m_stable.json
+expect 0 "3 of 3 converged" -- "$lspbd" reproduce --model m_stable.json --starts starts_2d.csv -o traj_stable.csv --summary sum_stable.json
+expect 0 "train: chose components = " -- "$lspbd" train --demos "$examples/demos_2d.csv" --model-type gmr -o m_gmr.json
+expect 0 "" -- "$lspbd" predict --model m_gmr.json --x q.csv -o p_gmr.csv
+check "gmr outputs" test "$(head -1 p_gmr.csv)" = "d_x,d_y"
+
 # errors: exit 3, nothing written
+expect 3 "ds2 needs --sigma and --C" -- "$lspbd" train --demos "$examples/demos_2d.csv" --model-type ds2 -o bad10.json
+expect 3 "gmr takes no --sigma or --C" -- "$lspbd" train --demos "$examples/demos_2d.csv" --model-type gmr --sigma 5 --C 1 -o bad11.json
+expect 3 "give both --sigma and --C, or neither" -- "$lspbd" train --demos "$examples/demos_2d.csv" --model-type prior-ds1 --sigma 5 -o bad12.json
+expect 3 "--cv is for the LS-SVM formalisms" -- "$lspbd" train --demos "$examples/demos_2d.csv" --model-type gmr --cv -o bad13.json
 expect 3 "is a 'lspbd-lssvm' file, expected 'lspbd-motion-model'" -- bash -c \
   "printf 'a\n1\n2\n' > X.csv; printf 'b\n1\n2\n' > Y.csv; '$lspbd' lssvm fit --x X.csv --y Y.csv --sigma 1 --C 1 -o l.json 2>/dev/null; '$lspbd' reproduce --model l.json --start 1 -o bad1.csv"
 expect 3 "--start has 3 entries, the model has 2 dimensions" -- "$lspbd" reproduce --model m_2d_ds1.json --start 1,2,3 -o bad2.csv

@@ -170,3 +170,28 @@ def test_task_and_experiment(examples):
     assert "| ds2 |" in out["summary"]
     cyl = task.obstacles[0]
     assert lspbd.signed_distance(cyl, np.array([0.0, -400.0, -300.0])) == pytest.approx(-20.0)
+
+
+def test_model_kinds_learn_and_pickle(examples):
+    import pickle
+
+    import numpy as np
+
+    kinds = lspbd.model_kinds()
+    assert [k.name for k in kinds] == ["position", "ds1", "ds2", "prior-ds1", "stable-ds1", "gmr"]
+    assert {k.name: k.stable for k in kinds}["stable-ds1"]
+    assert {k.name: k.order for k in kinds}["ds2"] == "second order"
+    demos = lspbd.read_demonstrations(str(examples / "demos_2d.csv"))
+    for k in kinds:
+        if k.learner == "lssvm":
+            model = lspbd.learn(k.name, demos, sigma=60, C=1000, stride=4)
+        else:
+            model = lspbd.learn(k.name, demos, stride=4)
+        again = pickle.loads(pickle.dumps(model))
+        assert type(again) is type(model), k.name
+        X = np.full((3, model.state_dim), 20.0)
+        assert np.array_equal(model.evaluate_rows(X), again.evaluate_rows(X)), k.name
+    with pytest.raises(lspbd.InvalidArgument, match="ds2 needs --sigma and --C"):
+        lspbd.learn("ds2", demos)
+    with pytest.raises(lspbd.InvalidArgument, match="stable-ds1"):
+        lspbd.learn("ds9", demos)

@@ -53,6 +53,7 @@ struct ModelKind {
   std::string description;  //!< one line, for `lspbd models`
   ModelType type{};         //!< the formalism it encodes
   bool stable = false;      //!< converges to the goal from every start by construction
+  //! Learns a model; the report (may be null) gets what training chose. Throws InvalidArgument / NumericalError.
   std::function<std::unique_ptr<MotionModel>(const Demonstrations&, const LearnSettings&, LearnReport*)> learn;
   std::string learner;  //!< the model file's "learner" key
   //! A model from its file's "model" object, the shared part already read; `where` prefixes messages.
