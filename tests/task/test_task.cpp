@@ -142,6 +142,13 @@ TEST(Task, ErrorsNameTheLineAndKey) {
   EXPECT_NE(task_error(dir, missing).find("nope.csv' does not exist"), std::string::npos);
   std::string badtype = kMinimal;
   badtype.replace(badtype.find("ds2"), 3, "ds9");
-  EXPECT_EQ(task_error(dir, badtype), " line 4, key 'model.type': model type 'ds9' is not one of position, ds1, ds2");
+  EXPECT_EQ(task_error(dir, badtype), " line 4, key 'model.type': model kind 'ds9' is not one of position, ds1, ds2, prior-ds1, stable-ds1, gmr");
+  // Kinds with a rule of their own (registry.hpp) take sigma and C as optional; the formalisms need them.
+  std::string stable = kMinimal;
+  stable.replace(stable.find("{type: ds2, sigma: 300, C: 16}"), 30, "{type: stable-ds1}");
+  EXPECT_EQ(task_error(dir, stable), "no error");
+  std::string nosigma = kMinimal;
+  nosigma.replace(nosigma.find("{type: ds2, sigma: 300, C: 16}"), 30, "{type: ds2}");
+  EXPECT_EQ(task_error(dir, nosigma), " line 4, key 'model.sigma': is missing");
   EXPECT_EQ(task_error(dir, "tool: {diameter: 120}\nstarts: [1, 2\n").substr(0, 23), " line 3: not valid YAML");
 }
