@@ -14,6 +14,7 @@ add_executable(lspbd_tests
   io/test_io.cpp
   learn/test_model_file.cpp
   motion/test_motion_model.cpp
+  motion/test_registry.cpp
   reproduce/test_reproduction.cpp
   reproduce/test_generator.cpp
   reproduce/test_modulation.cpp

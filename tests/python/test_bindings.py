@@ -241,3 +241,28 @@ def test_modulation_avoids_a_static_and_a_moving_obstacle(examples):
     gen.step(lspbd.GeneratorInput(obstacles=[mover]), out)
     assert out.inside_obstacle and gen.modulation.inside
     assert np.all(np.isfinite(out.position)) and np.linalg.norm(out.velocity) <= 50.0 + 1e-9
+
+
+def test_model_kinds_learn_and_pickle(examples):
+    import pickle
+
+    import numpy as np
+
+    kinds = lspbd.model_kinds()
+    assert [k.name for k in kinds] == ["position", "ds1", "ds2", "prior-ds1", "stable-ds1", "gmr"]
+    assert {k.name: k.stable for k in kinds}["stable-ds1"]
+    assert {k.name: k.order for k in kinds}["ds2"] == "second order"
+    demos = lspbd.read_demonstrations(str(examples / "demos_2d.csv"))
+    for k in kinds:
+        if k.learner == "lssvm":
+            model = lspbd.learn(k.name, demos, sigma=60, C=1000, stride=4)
+        else:
+            model = lspbd.learn(k.name, demos, stride=4)
+        again = pickle.loads(pickle.dumps(model))
+        assert type(again) is type(model), k.name
+        X = np.full((3, model.state_dim), 20.0)
+        assert np.array_equal(model.evaluate_rows(X), again.evaluate_rows(X)), k.name
+    with pytest.raises(lspbd.InvalidArgument, match="ds2 needs --sigma and --C"):
+        lspbd.learn("ds2", demos)
+    with pytest.raises(lspbd.InvalidArgument, match="stable-ds1"):
+        lspbd.learn("ds9", demos)
