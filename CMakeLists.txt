@@ -40,6 +40,7 @@ add_library(lspbd
   src/core/statistics.cpp
   src/core/detail/json.cpp
   src/core/detail/lapack.cpp
+  src/core/parallel.cpp
   src/io/demonstrations.cpp
   src/io/io.cpp
   src/io/kinesthetic.cpp

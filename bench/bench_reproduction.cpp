@@ -8,7 +8,7 @@
 
 #include "bench_data.hpp"
 #include "call_times.hpp"
-#include "core/detail/parallel.hpp"
+#include "lspbd/core/parallel.hpp"
 #include "lspbd/task/experiment.hpp"
 #include "lspbd/motion/gmr.hpp"
 #include "lspbd/evaluate/metrics.hpp"
@@ -97,7 +97,7 @@ void BM_Sweep(benchmark::State& state) {
   size_t runs = 0, steps = 0;
   for (auto _ : state) {
     std::vector<size_t> n(task.starts.size());
-    detail::parallel_for(static_cast<int>(task.starts.size()), threads, [&](int i) {
+    parallel_for(static_cast<int>(task.starts.size()), threads, [&](int i) {
       const Reproduction rep = reproduce(*model, task.starts[static_cast<size_t>(i)], c.reproduction);
       metrics[static_cast<size_t>(i)] = evaluate(rep, space);
       n[static_cast<size_t>(i)] = static_cast<size_t>(rep.steps);

@@ -13,7 +13,7 @@
 #include "core/detail/kernel_row.hpp"
 #include "learn/detail/kmeanspp.hpp"
 #include "core/detail/lapack.hpp"
-#include "core/detail/parallel.hpp"
+#include "lspbd/core/parallel.hpp"
 #include "lspbd/core/error.hpp"
 
 namespace lspbd {
@@ -61,7 +61,7 @@ MatrixXd regularised_kernel(const Eigen::Ref<const MatrixXd>& X, double sigma, d
   const Index n = X.rows();
   const double g = 1.0 / (sigma * sigma);
   MatrixXd H(n, n);
-  detail::parallel_for(static_cast<int>(n), threads, [&](int jj) {
+  parallel_for(static_cast<int>(n), threads, [&](int jj) {
     const Index j = jj;
     H.col(j).head(j).setZero();  // never read; defined all the same
     detail::kernel_column(X, j, X, j, g, H.col(j).tail(n - j));
@@ -84,7 +84,7 @@ struct Factorised {
 
   Factorised(const Eigen::Ref<const MatrixXd>& X, const LssvmParams& p) {
     const Index n = X.rows();
-    lapack = detail::lapack_available() && n >= kParallelFitMin && !detail::in_parallel_for();
+    lapack = detail::lapack_available() && n >= kParallelFitMin && !in_parallel_for();
     H = regularised_kernel(X, p.sigma, 1.0 / p.C, lapack ? detail::lapack_threads() : 1);
     bool ok = false;
     if (lapack) {
@@ -157,7 +157,8 @@ Dual solve_dual(const Factorised& f, const Eigen::Ref<const MatrixXd>& Y, bool w
 }  // namespace
 
 void set_fit_threads(int threads) noexcept { detail::set_lapack_threads(threads); }
-int fit_threads() noexcept { return detail::lapack_threads(); }
+// One inside a worker: OpenBLAS's count is process-wide, so workers never call it (Eigen's one-core paths).
+int fit_threads() noexcept { return in_parallel_for() ? 1 : detail::lapack_threads(); }
 
 Lssvm Lssvm::fit(const Eigen::Ref<const MatrixXd>& X, const Eigen::Ref<const MatrixXd>& Y, const LssvmParams& params) {
   check_params(params);
@@ -390,9 +391,9 @@ BlockResidualsForEachC block_residuals_for_each_C(const Eigen::Ref<const MatrixX
   const Members members = block_members(X, block);
   const Index n = X.rows(), m = Y.cols();
   // K = Q diag(lambda) Q^T once; then H(C)^-1 = Q diag(1 / (lambda + 1/C)) Q^T for every C.
-  MatrixXd Q = regularised_kernel(X, sigma, 0.0, detail::in_parallel_for() ? 1 : detail::lapack_threads());
+  MatrixXd Q = regularised_kernel(X, sigma, 0.0, fit_threads());
   VectorXd lambda;
-  if (detail::lapack_available() && !detail::in_parallel_for()) {
+  if (detail::lapack_available() && !in_parallel_for()) {
     if (!detail::symmetric_eigen_in_place(Q, lambda))
       throw NumericalError(cat("LS-SVM: the eigendecomposition of K did not converge for sigma=", sigma));
   } else {
@@ -406,7 +407,7 @@ BlockResidualsForEachC block_residuals_for_each_C(const Eigen::Ref<const MatrixX
   BlockResidualsForEachC out;
   out.residuals.resize(Cs.size());
   out.errors.resize(Cs.size());
-  detail::parallel_for(static_cast<int>(Cs.size()), threads, [&](int k) {
+  parallel_for(static_cast<int>(Cs.size()), threads, [&](int k) {
     const LssvmParams params{sigma, Cs[static_cast<size_t>(k)], bias};
     const VectorXd shifted = lambda.array() + 1.0 / params.C;  // the spectrum of H = K + I/C
     // K is positive semi-definite, so H's spectrum is >= 1/C up to round-off of K's.

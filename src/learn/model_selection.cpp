@@ -8,7 +8,7 @@
 
 #include "core/detail/format.hpp"
 #include "core/detail/lapack.hpp"
-#include "core/detail/parallel.hpp"
+#include "lspbd/core/parallel.hpp"
 #include "lspbd/core/error.hpp"
 
 namespace lspbd {
@@ -53,7 +53,7 @@ double per_point_cost(const std::vector<double>& sizes, double n) {
 
 double shared_eigen_cost(const std::vector<double>& sizes, double n, double outputs, int count) {
   // Inside lspbd's own parallel loops the decomposition runs on Eigen's solver (see block_residuals_for_each_C).
-  const double eig = detail::lapack_available() && !detail::in_parallel_for() ? 14.0 : 40.0;
+  const double eig = detail::lapack_available() && !in_parallel_for() ? 14.0 : 40.0;
   double per_c = 2 * n * n * (outputs + 1);
   for (double b : sizes) per_c += n * b * b / 2;
   return eig + count * 2 * per_c / (n * n * n / 3);
@@ -105,7 +105,7 @@ GridSearchResult select_by_block_cv(const Eigen::Ref<const Eigen::MatrixXd>& X,
       }
       for (auto& p : points) done[{p.params.sigma, p.params.C}] = std::move(p);
     }
-    detail::parallel_for(static_cast<int>(todo.size()), options.threads, [&](int i) {
+    parallel_for(static_cast<int>(todo.size()), options.threads, [&](int i) {
       GridPoint& p = todo[static_cast<size_t>(i)];
       try {
         p.score = rms(block_residuals(X, Y, block, p.params));

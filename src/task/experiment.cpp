@@ -6,10 +6,10 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <thread>
 
 #include "core/detail/format.hpp"
 #include "lspbd/core/error.hpp"
+#include "lspbd/core/parallel.hpp"
 
 namespace lspbd {
 using detail::cat;
@@ -135,30 +135,21 @@ ExperimentResult run_experiment(const Task& task, const std::vector<ExperimentCo
   }
   const TaskSpace space = task_space(task);
   const int total = static_cast<int>(configs.size()) * options.draws;
-  std::atomic<int> next{0}, done{0};
+  std::atomic<int> done{0};
   std::mutex progress_mutex;
-  auto worker = [&] {
-    for (int job = next++; job < total; job = next++) {
-      const int c = job / options.draws, k = job % options.draws;
-      const ExperimentConfig& config = configs[static_cast<size_t>(c)];
-      const Demonstrations demos =
-          config.training_rate ? at_training_rate(result.recorded[static_cast<size_t>(k)], *config.training_rate)
-                               : result.demos[static_cast<size_t>(k)];
-      result.configs[static_cast<size_t>(c)].draws[static_cast<size_t>(k)] = run_one(task, space, config, demos, k);
-      const int d = ++done;
-      if (options.progress) {
-        std::lock_guard<std::mutex> lock(progress_mutex);
-        options.progress(d, total);
-      }
+  parallel_for(total, options.threads, [&](int job) {
+    const int c = job / options.draws, k = job % options.draws;
+    const ExperimentConfig& config = configs[static_cast<size_t>(c)];
+    const Demonstrations demos =
+        config.training_rate ? at_training_rate(result.recorded[static_cast<size_t>(k)], *config.training_rate)
+                             : result.demos[static_cast<size_t>(k)];
+    result.configs[static_cast<size_t>(c)].draws[static_cast<size_t>(k)] = run_one(task, space, config, demos, k);
+    const int d = ++done;
+    if (options.progress) {
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      options.progress(d, total);
     }
-  };
-  const int threads = std::max(
-      1,
-      std::min(total, options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency())));
-  std::vector<std::thread> pool;
-  for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
+  });
   result.trends = paper_trends(result.configs);
   return result;
 }

@@ -5,7 +5,7 @@
 #include <Eigen/LU>
 #include <random>
 
-#include "core/detail/parallel.hpp"
+#include "lspbd/core/parallel.hpp"
 #include "lspbd/core/error.hpp"
 #include "lspbd/learn/lssvm.hpp"
 #include "support/alloc_counter.hpp"
@@ -384,7 +384,7 @@ TEST(Lssvm, LargeFitMatchesKktByEitherFactorisation) {
   const LssvmParams p{0.8, 50.0};
   const Lssvm top = Lssvm::fit(X, Y, p);
   Lssvm inner;
-  lspbd::detail::parallel_for(1, 1, [&](int) { inner = Lssvm::fit(X, Y, p); });
+  lspbd::parallel_for(1, 1, [&](int) { inner = Lssvm::fit(X, Y, p); });
   const KktSolution kkt = solve_kkt(X, Y, p.sigma, p.C);
   const double scale = kkt.alpha.cwiseAbs().maxCoeff();
   EXPECT_LT((top.alpha() - kkt.alpha).cwiseAbs().maxCoeff(), 1e-9 * scale);
@@ -413,7 +413,7 @@ TEST(CrossValidation, OneEigendecompositionServesEveryC) {
         by_sample = block_residuals_for_each_C(X, Y, sample, 0.7, Cs, bias, 1);
       };
       if (inner) {
-        lspbd::detail::parallel_for(1, 1, [&](int) { run(); });
+        lspbd::parallel_for(1, 1, [&](int) { run(); });
       } else {
         run();
       }

@@ -36,7 +36,7 @@ struct NystromOptions {
 //! OPENBLAS_NUM_THREADS), the default. Process-wide, as OpenBLAS's setting is: e.g. 1 in a controller
 //! process whose other core must stay free. Fits inside lspbd's parallel loops always use one core each.
 void set_fit_threads(int threads) noexcept;
-//! The threads an exact fit uses now (1 when lspbd was built without LAPACK).
+//! The threads an exact fit made on this thread uses now (1 inside a parallel_for job, and without LAPACK).
 [[nodiscard]] int fit_threads() noexcept;
 
 //! A trained LS-SVM regressor. Immutable after fit; every const member is thread-safe.

@@ -9,6 +9,7 @@
 
 #include "core/detail/format.hpp"
 #include "lspbd/core/error.hpp"
+#include "lspbd/core/parallel.hpp"
 
 #if LSPBD_HAVE_LAPACK
 // Fortran LAPACK (column-major, arguments by pointer, a hidden length after the arguments for each string).
@@ -35,6 +36,12 @@ int lapack_int(Eigen::Index n) {
     throw InvalidArgument(cat("LS-SVM: ", n, " samples are beyond LAPACK's 32-bit sizes"));
   return static_cast<int>(n);
 }
+// OpenBLAS's thread count is process-wide (0.3.21 has no per-thread setting), so a call from a parallel_for
+// job would run on every core under each worker: callers take Eigen's one-core path there instead.
+void check_not_in_worker(const char* what) {
+  if (in_parallel_for())
+    throw Error(cat("internal: LAPACK ", what, " called inside a parallel_for job (it would oversubscribe the cores)"));
+}
 }  // namespace
 
 bool lapack_available() noexcept { return true; }
@@ -47,6 +54,7 @@ void set_lapack_threads(int threads) noexcept {
 
 bool cholesky_lower_in_place(Eigen::MatrixXd& H, double& rcond) {
   assert(H.rows() == H.cols());
+  check_not_in_worker("dpotrf");
   const int n = lapack_int(H.rows());
   // The 1-norm of the symmetric H from its lower triangle: column j's sum is its part on and below the
   // diagonal plus row j's part left of it.
@@ -68,6 +76,7 @@ bool cholesky_lower_in_place(Eigen::MatrixXd& H, double& rcond) {
 
 void cholesky_solve_in_place(const Eigen::MatrixXd& factor, Eigen::MatrixXd& B) {
   assert(factor.rows() == B.rows());
+  check_not_in_worker("dpotrs");
   const int n = lapack_int(factor.rows()), nrhs = lapack_int(B.cols());
   int info = 0;
   dpotrs_("L", &n, &nrhs, factor.data(), &n, B.data(), &n, &info, 1);
@@ -76,6 +85,7 @@ void cholesky_solve_in_place(const Eigen::MatrixXd& factor, Eigen::MatrixXd& B) 
 
 bool symmetric_eigen_in_place(Eigen::MatrixXd& A, Eigen::VectorXd& w) {
   assert(A.rows() == A.cols());
+  check_not_in_worker("dsyevd");
   const int n = lapack_int(A.rows());
   w.resize(n);
   int info = 0, lwork = -1, liwork = -1, iwork_size = 0;
