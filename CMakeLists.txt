@@ -60,6 +60,7 @@ add_library(lspbd
   src/evaluate/similarity.cpp
   src/task/task.cpp
   src/task/experiment.cpp
+  src/task/tune.cpp
   src/benchmark/lasa.cpp
 )
 add_library(lspbd::lspbd ALIAS lspbd)

@@ -1,15 +1,10 @@
 // `lspbd tune`: search sigma x C for the best success rate, then convergence, then closeness to the
-// demonstrations (the closed-form leave-one-demonstration-out error).
-#include <filesystem>
+// demonstrations (the rule lives in lspbd/task/tune.hpp).
 #include <iostream>
 #include <memory>
-#include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "commands.hpp"
-#include "lspbd/core/error.hpp"
-#include "lspbd/task/experiment.hpp"
-#include "lspbd/io/io.hpp"
+#include "lspbd/task/tune.hpp"
 #include "progress.hpp"
 
 namespace lspbd::cli {
@@ -21,92 +16,15 @@ struct Args {
 
 void run(const Args& a) {
   const Task task = load_task(a.task);
-  const auto sigmas = parse_numbers(a.sigmas, "--sigmas"), Cs = parse_numbers(a.Cs, "--Cs");
-  std::vector<ExperimentConfig> grid;
-  for (double s : sigmas)
-    for (double C : Cs) {
-      ExperimentConfig c;
-      std::ostringstream name;
-      name << to_string(task.model.type) << "-sigma" << s << "-C" << C;
-      c.name = name.str();
-      c.model = task.model;
-      c.model.lssvm = {s, C};
-      c.reproduction = task.reproduction;
-      if (c.model.type == ModelType::PositionRecursion) c.reproduction.dt.reset();
-      grid.push_back(c);
-    }
-  ExperimentOptions opt;
-  opt.draws = a.draws;
-  opt.threads = a.threads;
-  opt.progress = progress_bar("tune");
-  const ExperimentResult r = run_experiment(task, grid, opt);
-
-  nlohmann::json cells = nlohmann::json::array();
-  int best = -1;
-  std::tuple<double, double, double> best_key{-1, -1, 0};
-  for (size_t i = 0; i < r.configs.size(); ++i) {
-    std::vector<double> con, suc, lodo;
-    for (const auto& d : r.configs[i].draws)
-      if (d.trained) {
-        con.push_back(d.aggregate.convergence_rate);
-        suc.push_back(d.aggregate.success_rate);
-        lodo.push_back(d.lodo_rms);
-      }
-    const bool ok = !con.empty();
-    const double mc = ok ? median(con) : 0, ms = ok ? median(suc) : 0, ml = ok ? median(lodo) : INFINITY;
-    cells.push_back({{"sigma", r.configs[i].config.model.lssvm.sigma},
-                     {"C", r.configs[i].config.model.lssvm.C},
-                     {"trained", ok},
-                     {"con", mc},
-                     {"suc", ms},
-                     {"lodo_rms", ok ? ml : -1.0}});
-    const std::tuple<double, double, double> key{ms, mc, -ml};  // success, then convergence, then closeness
-    if (ok && key > best_key) {
-      best_key = key;
-      best = static_cast<int>(i);
-    }
-  }
-  if (best < 0) throw NumericalError("tune: no grid point could be trained");
-  const auto& b = r.configs[static_cast<size_t>(best)].config.model.lssvm;
-  const std::filesystem::path out(a.out);
-  std::filesystem::create_directories(out);
-  nlohmann::json j{{"format", "lspbd-tune"},
-                   {"version", 1},
-                   {"task", task.name},
-                   {"model_type", to_string(task.model.type)},
-                   {"draws", a.draws},
-                   {"sigmas", sigmas},
-                   {"Cs", Cs},
-                   {"cells", cells},
-                   {"best", cells[static_cast<size_t>(best)]}};
-  write_file_atomic(out / "tune.json", j.dump(1) + "\n");
-  std::ostringstream md;
-  md << "# Tuning sigma and C on " << task.name << " (" << to_string(task.model.type) << ", " << a.draws
-     << " draw(s))\n\nSuccess rate (convergence rate) [leave-one-demonstration-out RMS]:\n\n| sigma \\ C |";
-  for (double C : Cs) md << " " << C << " |";
-  md << "\n|---|";
-  for (size_t k = 0; k < Cs.size(); ++k) md << "---|";
-  md << "\n";
-  for (size_t i = 0; i < sigmas.size(); ++i) {
-    md << "| " << sigmas[i] << " |";
-    for (size_t k = 0; k < Cs.size(); ++k) {
-      const auto& c = cells[i * Cs.size() + k];
-      if (!c["trained"].get<bool>()) {
-        md << " failed |";
-        continue;
-      }
-      md.precision(3);
-      md << " " << static_cast<int>(std::lround(100 * c["suc"].get<double>())) << "% ("
-         << static_cast<int>(std::lround(100 * c["con"].get<double>())) << "%) [" << c["lodo_rms"].get<double>()
-         << "] |";
-    }
-    md << "\n";
-  }
-  md << "\nBest (success, then convergence, then the smallest leave-one-demonstration-out error): sigma = " << b.sigma
-     << ", C = " << b.C << ": success " << std::lround(100 * std::get<0>(best_key)) << "%, convergence "
-     << std::lround(100 * std::get<1>(best_key)) << "%.\n";
-  write_file_atomic(out / "tune.md", md.str());
-  std::cout << md.str();
+  TuneOptions o;
+  o.sigmas = parse_numbers(a.sigmas, "--sigmas");
+  o.Cs = parse_numbers(a.Cs, "--Cs");
+  o.draws = a.draws;
+  o.threads = a.threads;
+  o.progress = progress_bar("tune");
+  const TuneResult r = run_tune(task, o);
+  write_tune(r, a.out);
+  std::cout << tune_markdown(r);
 }
 }  // namespace
 

@@ -18,6 +18,7 @@ add_executable(lspbd_tests
   core/test_geometry.cpp
   evaluate/test_metrics.cpp
   task/test_task.cpp
+  task/test_tune.cpp
   reproduce/test_safety.cpp
   io/test_atomic_write.cpp
   learn/test_model_selection.cpp
