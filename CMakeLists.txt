@@ -47,6 +47,7 @@ add_library(lspbd
   src/io/lasa_mat.cpp
   src/io/model_file.cpp
   src/learn/lssvm.cpp
+  src/learn/nystrom.cpp
   src/learn/model_selection.cpp
   src/learn/clf.cpp
   src/learn/lssvm_file.cpp
