@@ -99,6 +99,7 @@ if(LSPBD_BUILD_ROBOT)
     src/robot/admittance.cpp
     src/robot/controller.cpp
     src/sim/simulation.cpp
+    src/sim/run.cpp
   )
   add_library(lspbd::robot ALIAS lspbd_robot)
   target_link_libraries(lspbd_robot PUBLIC lspbd PRIVATE ${orocos_kdl_LIBRARIES} ${urdfdom_TARGETS} mujoco::mujoco

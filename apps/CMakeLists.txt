@@ -1,6 +1,8 @@
 find_package(CLI11 2.1 REQUIRED)
 add_executable(lspbd_cli
   main.cpp
+  cli_support.cpp
+  figures.cpp
   cmd_experiment.cpp
   cmd_generate_demos.cpp
   cmd_lasa.cpp
@@ -13,7 +15,7 @@ add_executable(lspbd_cli
 set_target_properties(lspbd_cli PROPERTIES OUTPUT_NAME lspbd)
 target_link_libraries(lspbd_cli PRIVATE lspbd::lspbd CLI11::CLI11)
 if(LSPBD_BUILD_ROBOT)
-  target_sources(lspbd_cli PRIVATE cmd_arm.cpp)
+  target_sources(lspbd_cli PRIVATE cmd_arm_ik.cpp cmd_simulate.cpp)
   target_link_libraries(lspbd_cli PRIVATE lspbd::robot)
   target_compile_definitions(lspbd_cli PRIVATE LSPBD_WITH_ROBOT)
 endif()

@@ -41,19 +41,14 @@ void run_reproduce(const ReproduceArgs& a) {
   opt.integrator = a.integrator == "rk4" ? Integrator::Rk4 : Integrator::Euler;
   opt.ds2_integration =
       a.ds2_integration == "state-velocity" ? Ds2Integration::StateVelocity : Ds2Integration::ModelVelocity;
-  if (!a.goal.empty()) {
-    const auto g = parse_numbers(a.goal, "--goal");
-    opt.goal = Eigen::Map<const Eigen::VectorXd>(g.data(), static_cast<Eigen::Index>(g.size()));
-  }
+  if (!a.goal.empty()) opt.goal = parse_vector(a.goal, "--goal");
   opt.max_speed = a.max_speed;
   opt.max_acceleration = a.max_acceleration;
   if (!a.workspace_min.empty() || !a.workspace_max.empty()) {
     if (a.workspace_min.empty() || a.workspace_max.empty())
       throw InvalidArgument("--workspace-min and --workspace-max go together");
-    const auto lo = parse_numbers(a.workspace_min, "--workspace-min"),
-               hi = parse_numbers(a.workspace_max, "--workspace-max");
-    opt.workspace_min = Eigen::Map<const Eigen::VectorXd>(lo.data(), static_cast<Eigen::Index>(lo.size()));
-    opt.workspace_max = Eigen::Map<const Eigen::VectorXd>(hi.data(), static_cast<Eigen::Index>(hi.size()));
+    opt.workspace_min = parse_vector(a.workspace_min, "--workspace-min");
+    opt.workspace_max = parse_vector(a.workspace_max, "--workspace-max");
   }
   (void)resolve(*model, opt);  // every option checked before any work
 

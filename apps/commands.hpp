@@ -22,10 +22,13 @@ void add_generate_demos_command(CLI::App& app);
 void add_experiment_command(CLI::App& app);
 void add_tune_command(CLI::App& app);
 void add_lasa_command(CLI::App& app);
-void add_arm_commands(CLI::App& app);  // arm ik, simulate
+void add_arm_commands(CLI::App& app);  // arm ik
+void add_simulate_command(CLI::App& app);
 
 //! Parses "a,b,c" into doubles; throws InvalidArgument naming the option.
 std::vector<double> parse_numbers(const std::string& text, const std::string& option);
+//! parse_numbers as a vector.
+Eigen::VectorXd parse_vector(const std::string& text, const std::string& option);
 //! The columns `names` of `table`, in that order, matched by name; throws InputError naming the missing one.
 Eigen::MatrixXd select_columns(const NamedMatrix& table, const std::vector<std::string>& names,
                                const std::string& file);

@@ -1,0 +1,95 @@
+// The commands' shared helpers (commands.hpp): number and name lists, column selection, the trajectory
+// table and --approx.
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+
+#include "commands.hpp"
+#include "lspbd/core/error.hpp"
+
+namespace lspbd::cli {
+
+std::vector<double> parse_numbers(const std::string& text, const std::string& option) {
+  std::vector<double> out;
+  for (const auto& field : split_names(text)) {
+    double v = 0;
+    const char* b = field.data();
+    const char* e = b + field.size();
+    if (b != e && *b == '+') ++b;
+    const auto r = std::from_chars(b, e, v);
+    if (field.empty() || r.ec != std::errc() || r.ptr != e || !std::isfinite(v))
+      throw InvalidArgument(option + ": '" + field + "' is not a finite number (expected a,b,c...)");
+    out.push_back(v);
+  }
+  return out;
+}
+
+Eigen::VectorXd parse_vector(const std::string& text, const std::string& option) {
+  const std::vector<double> v = parse_numbers(text, option);
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+Eigen::MatrixXd select_columns(const NamedMatrix& table, const std::vector<std::string>& names,
+                               const std::string& file) {
+  Eigen::MatrixXd out(table.values.rows(), static_cast<Eigen::Index>(names.size()));
+  for (size_t k = 0; k < names.size(); ++k) {
+    const auto it = std::find(table.names.begin(), table.names.end(), names[k]);
+    if (it == table.names.end())
+      throw InputError(file + ": column '" + names[k] + "' (an input of the model) is missing");
+    out.col(static_cast<Eigen::Index>(k)) = table.values.col(it - table.names.begin());
+  }
+  return out;
+}
+
+NamedMatrix trajectory_table(const std::vector<Reproduction>& runs, const std::vector<std::string>& names) {
+  NamedMatrix table;
+  table.names = {"start", "t"};
+  for (const char* prefix : {"", "d_", "dd_"})
+    for (const auto& n : names) table.names.push_back(prefix + n);
+  Eigen::Index rows = 0;
+  for (const auto& r : runs) rows += r.trajectory.t.size();
+  const auto n = static_cast<Eigen::Index>(names.size());
+  table.values.resize(rows, 2 + 3 * n);
+  Eigen::Index row = 0;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const Trajectory& tr = runs[i].trajectory;
+    const Eigen::Index m = tr.t.size();
+    table.values.block(row, 0, m, 1).setConstant(static_cast<double>(i));
+    table.values.block(row, 1, m, 1) = tr.t;
+    table.values.block(row, 2, m, n) = tr.x;
+    table.values.block(row, 2 + n, m, n) = tr.xdot;
+    table.values.block(row, 2 + 2 * n, m, n) = tr.xddot;
+    row += m;
+  }
+  return table;
+}
+
+std::optional<NystromOptions> parse_approx(const std::string& text) {
+  if (text.empty() || text == "exact") return std::nullopt;
+  const std::string prefix = "nystrom:";
+  if (text.rfind(prefix, 0) == 0) {
+    const std::string count = text.substr(prefix.size());
+    double m = 0;
+    const auto r = std::from_chars(count.data(), count.data() + count.size(), m);
+    if (r.ec == std::errc() && r.ptr == count.data() + count.size() && m >= 1 && m <= 1e7 &&
+        m == static_cast<double>(static_cast<long>(m)))
+      return NystromOptions{static_cast<Eigen::Index>(m), 1};
+  }
+  throw InvalidArgument("--approx: '" + text + "' is not 'exact' or 'nystrom:M' with M a whole number >= 1");
+}
+
+std::vector<std::string> split_names(const std::string& text) {
+  std::vector<std::string> out;
+  size_t start = 0;
+  while (true) {
+    const size_t comma = text.find(',', start);
+    std::string f = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const auto b = f.find_first_not_of(" \t"), e = f.find_last_not_of(" \t");
+    out.push_back(b == std::string::npos ? std::string() : f.substr(b, e - b + 1));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+}  // namespace lspbd::cli

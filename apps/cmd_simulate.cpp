@@ -1,0 +1,83 @@
+// `lspbd simulate`: the task on the simulated 7-DOF arm (MuJoCo); the run and its files are lspbd/sim/run.hpp's.
+#include <iostream>
+#include <memory>
+
+#include "commands.hpp"
+#include "lspbd/core/error.hpp"
+#include "lspbd/sim/run.hpp"
+#include "lspbd/task/task.hpp"
+
+namespace lspbd::cli {
+namespace {
+
+struct SimArgs {
+  std::string task, model, start, push, intruder, out, urdf, mjcf, figures = "auto";
+  bool no_force_loop = false;
+  double t_max = 0;
+};
+
+sim::Intruder parse_intruder(const std::string& text) {
+  const auto p = parse_numbers(text, "--intruder");
+  if ((p.size() != 8 && p.size() != 9) || !(p[1] > 0))
+    throw InvalidArgument(
+        "--intruder needs t0,duration,from_x,from_y,from_z,to_x,to_y,to_z[,radius] (s, s > 0, task frame)");
+  sim::Intruder in;
+  in.t0 = p[0];
+  in.duration = p[1];
+  in.from = Eigen::Vector3d(p[2], p[3], p[4]);
+  in.to = Eigen::Vector3d(p[5], p[6], p[7]);
+  if (p.size() == 9) in.radius = p[8];
+  if (!(in.radius > 0)) throw InvalidArgument("--intruder: the radius must be > 0");
+  return in;
+}
+
+void run_sim(const SimArgs& a) {
+  check_figures_mode(a.figures);
+  const Task task = load_task(a.task);
+  const auto model = load_motion_model(a.model);
+  const robot::Arm arm = sim::load_arm(a.urdf);
+  sim::SimOptions o;
+  if (!a.mjcf.empty()) o.mjcf = a.mjcf;
+  o.t_max = a.t_max;
+  o.control.force_loop = !a.no_force_loop;
+  if (!a.start.empty()) {
+    const auto s = parse_numbers(a.start, "--start");
+    if (s.size() != 3) throw InvalidArgument("--start needs 3 numbers (x', y', z' of the task frame)");
+    o.start = Eigen::Vector3d(s[0], s[1], s[2]);
+  }
+  if (!a.push.empty() && !a.intruder.empty()) throw InvalidArgument("--push and --intruder: give one of them");
+  if (!a.push.empty()) {
+    const auto p = parse_numbers(a.push, "--push");
+    if (p.size() != 5 || !(p[1] > 0))
+      throw InvalidArgument("--push needs t0,duration,fx,fy,fz (s, s > 0, N in the base frame)");
+    o.push = sim::Push{p[0], p[1], Eigen::Vector3d(p[2], p[3], p[4])};
+  }
+  if (!a.intruder.empty()) o.intruder = parse_intruder(a.intruder);
+  const sim::SimRun run = sim::simulate_run(arm, *model, task, o);
+  sim::write_run(run, arm, task, a.task, a.out);
+  std::cout << sim::run_summary(run, arm, a.out);
+  make_figures(a.figures, "simulate", a.out);
+}
+
+}  // namespace
+
+void add_simulate_command(CLI::App& app) {
+  auto s = std::make_shared<SimArgs>();
+  auto* sc = app.add_subcommand("simulate", "Run the task on the simulated 7-DOF arm (MuJoCo, 1 kHz loops)");
+  sc->add_option("--task", s->task, "task file (YAML)")->required();
+  sc->add_option("--model", s->model, "motion model file (lspbd train; a 3-D ds1 or ds2)")->required();
+  sc->add_option("--start", s->start, "x',y',z' in the task frame (default: the first demonstration's start)");
+  sc->add_option("--push", s->push, "t0,duration,fx,fy,fz: an external force on the tool (s, N, base frame)");
+  sc->add_option(
+      "--intruder", s->intruder,
+      "t0,duration,from_x,from_y,from_z,to_x,to_y,to_z[,radius]: a sphere moving into the path (task frame)");
+  sc->add_flag("--no-force-loop", s->no_force_loop, "position control only");
+  sc->add_option("--t-max", s->t_max, "simulated seconds at most (default: the task's reproduction t_max)");
+  sc->add_option("--urdf", s->urdf, "the arm's URDF (default: models/iiwa14.urdf)");
+  sc->add_option("--mjcf", s->mjcf, "the arm's MuJoCo model (default: models/iiwa14.xml)");
+  sc->add_option("--out", s->out, "output directory: sim.csv, metrics.json, figures/")->required();
+  sc->add_option("--figures", s->figures, "auto (if matplotlib is there), on, off")->capture_default_str();
+  sc->callback([s] { run_sim(*s); });
+}
+
+}  // namespace lspbd::cli
