@@ -48,7 +48,7 @@ void bind_task(py::module_& m) {
       "load_task", [](const std::filesystem::path& p) { return load_task(p); }, py::arg("path"));
   m.def("task_demonstrations", &task_demonstrations, py::arg("task"), py::arg("seed") = py::none(),
         "The task's demonstrations at the training rate (seed: a generated draw).");
-  m.def("downsample", &downsample, py::arg("demos"), py::arg("factor"));
+  m.def("downsample", py::overload_cast<const Demonstrations&, int>(&downsample), py::arg("demos"), py::arg("factor"));
 }
 
 }  // namespace lspbd::python

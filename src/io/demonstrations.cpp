@@ -1,6 +1,7 @@
 #include "lspbd/io/demonstrations.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/detail/format.hpp"
 #include "lspbd/core/error.hpp"
@@ -93,6 +94,38 @@ Kinematics differentiate(const Demonstration& demo, int order, int stride) {
     if (order >= 2) k.xddot.row(j) = a.row(i);
   }
   return k;
+}
+
+Demonstration downsample(const Demonstration& d, int factor) {
+  if (factor < 1) throw InvalidArgument(cat("downsample: factor must be >= 1, got ", factor));
+  std::vector<Index> keep;
+  for (Index i = 0; i < d.samples(); i += factor) keep.push_back(i);
+  Demonstration s;
+  s.id = d.id;
+  s.t = d.t(keep);
+  s.x = d.x(keep, Eigen::all);
+  if (d.xdot.size()) s.xdot = d.xdot(keep, Eigen::all);
+  if (d.xddot.size()) s.xddot = d.xddot(keep, Eigen::all);
+  return s;
+}
+
+Demonstrations downsample(const Demonstrations& demos, int factor) {
+  if (factor < 1) throw InvalidArgument(cat("downsample: factor must be >= 1, got ", factor));
+  Demonstrations out;
+  out.names = demos.names;
+  for (const auto& d : demos.demos) {
+    Demonstration s = downsample(d, factor);
+    s.xdot.resize(0, 0);  // differenced again at the new rate
+    s.xddot.resize(0, 0);
+    out.demos.push_back(std::move(s));
+  }
+  return out;
+}
+
+Demonstrations at_training_rate(const Demonstrations& recorded, double rate) {
+  if (rate <= 0) return recorded;
+  const double recorded_rate = 1.0 / recorded.mean_sampling_period();
+  return downsample(recorded, std::max(1, static_cast<int>(std::lround(recorded_rate / rate))));
 }
 
 }  // namespace lspbd

@@ -357,33 +357,11 @@ Task read_task(const std::filesystem::path& path, TaskLoad mode) {
 
 }  // namespace
 
-Demonstrations downsample(const Demonstrations& demos, int factor) {
-  if (factor < 1) throw InvalidArgument(cat("downsample: factor must be >= 1, got ", factor));
-  Demonstrations out;
-  out.names = demos.names;
-  for (const auto& d : demos.demos) {
-    std::vector<Eigen::Index> keep;
-    for (Eigen::Index i = 0; i < d.samples(); i += factor) keep.push_back(i);
-    Demonstration s;
-    s.id = d.id;
-    s.t = d.t(keep);
-    s.x = d.x(keep, Eigen::all);
-    out.demos.push_back(std::move(s));
-  }
-  return out;
-}
-
 Demonstrations recorded_demonstrations(const Task& task, std::optional<unsigned> seed) {
   if (!seed) return read_demonstrations_csv(task.demos.file, {task.demos.columns});
   if (!task.demos.generator)
     throw InvalidArgument(cat(task.path.string(), ": demonstration draws need demonstrations.generator"));
   return generate_demonstrations(*task.demos.generator, *seed, task.demos.columns);
-}
-
-Demonstrations at_training_rate(const Demonstrations& recorded, double rate) {
-  if (rate <= 0) return recorded;
-  const double recorded_rate = 1.0 / recorded.mean_sampling_period();
-  return downsample(recorded, std::max(1, static_cast<int>(std::lround(recorded_rate / rate))));
 }
 
 Demonstrations task_demonstrations(const Task& task, std::optional<unsigned> seed) {

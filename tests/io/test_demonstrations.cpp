@@ -76,3 +76,32 @@ TEST(Demonstrations, SummariesAndValidation) {
   set.demos[1].t(3) = set.demos[1].t(2);
   EXPECT_THROW(set.validate(), InvalidArgument);
 }
+
+// One downsampling for the task's training rate and LASA's protocol: every factor-th sample, recorded
+// derivatives kept for one demonstration and dropped for a training set (differenced again at the new rate).
+TEST(Demonstrations, DownsampleKeepsEveryFactorthSample) {
+  Demonstration d;
+  d.id = 4;
+  d.t = Eigen::VectorXd::LinSpaced(7, 0.0, 0.6);
+  d.x = Eigen::MatrixXd::Random(7, 2);
+  d.xdot = Eigen::MatrixXd::Random(7, 2);
+  const Demonstration s = downsample(d, 3);
+  ASSERT_EQ(s.samples(), 3);
+  EXPECT_EQ(s.id, 4);
+  EXPECT_DOUBLE_EQ(s.t(2), d.t(6));
+  EXPECT_EQ(s.x.row(1), d.x.row(3));
+  EXPECT_EQ(s.xdot.row(2), d.xdot.row(6));
+  EXPECT_EQ(s.xddot.size(), 0);
+  Demonstrations set;
+  set.names = {"x", "y"};
+  set.demos = {d, d};
+  const Demonstrations ds = downsample(set, 2);
+  ASSERT_EQ(ds.demos.size(), 2u);
+  EXPECT_EQ(ds.demos[1].samples(), 4);
+  EXPECT_EQ(ds.demos[1].xdot.size(), 0);
+  EXPECT_EQ(ds.names, set.names);
+  // 10 Hz recorded, 5 Hz wanted: every 2nd sample; rate 0: as recorded.
+  EXPECT_EQ(at_training_rate(set, 5).demos[0].samples(), 4);
+  EXPECT_EQ(at_training_rate(set, 0).demos[0].samples(), 7);
+  EXPECT_THROW((void)downsample(d, 0), InvalidArgument);
+}

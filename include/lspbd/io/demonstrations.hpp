@@ -36,6 +36,15 @@ struct Demonstrations {
   void validate() const;
 };
 
+//! Keeps samples 0, factor, 2 factor, ... of one demonstration, with its recorded derivatives (if any);
+//! throws InvalidArgument for a factor < 1.
+[[nodiscard]] Demonstration downsample(const Demonstration& d, int factor);
+//! Every demonstration downsampled (a uniform training rate), recorded derivatives dropped: training
+//! differences the kept samples at the new rate.
+[[nodiscard]] Demonstrations downsample(const Demonstrations& demos, int factor);
+//! Downsampled to `rate` Hz (the nearest whole factor of the recording rate); rate <= 0: as recorded.
+[[nodiscard]] Demonstrations at_training_rate(const Demonstrations& recorded, double rate);
+
 //! Aligned kinematic samples of one demonstration after differencing: row k holds t, x, xdot, xddot of
 //! the same sample. Columns of derivatives beyond the requested order are empty.
 struct Kinematics {

@@ -61,12 +61,8 @@ enum class TaskLoad { RequireDemos, AllowMissingDemos };
 
 //! The task's demonstrations as recorded: read from its file, or, with a seed, drawn by its generator.
 [[nodiscard]] Demonstrations recorded_demonstrations(const Task& task, std::optional<unsigned> seed = std::nullopt);
-//! Downsampled to `rate` Hz (the nearest whole factor of the recording rate); rate <= 0: as recorded.
-[[nodiscard]] Demonstrations at_training_rate(const Demonstrations& recorded, double rate);
-//! The task's demonstrations prepared for training: recorded_demonstrations at the task's training rate.
+//! The task's demonstrations prepared for training: recorded_demonstrations at the task's training rate
+//! (at_training_rate and downsample are io's, lspbd/io/demonstrations.hpp).
 [[nodiscard]] Demonstrations task_demonstrations(const Task& task, std::optional<unsigned> seed = std::nullopt);
-
-//! Keeps samples 0, factor, 2 factor, ... (a uniform training rate), recorded derivatives dropped.
-[[nodiscard]] Demonstrations downsample(const Demonstrations& demos, int factor);
 
 }  // namespace lspbd
