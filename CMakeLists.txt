@@ -45,6 +45,7 @@ add_library(lspbd
   src/core/statistics.cpp
   src/core/detail/json.cpp
   src/core/detail/lapack.cpp
+  src/core/parallel.cpp
   src/io/demonstrations.cpp
   src/io/io.cpp
   src/io/kinesthetic.cpp
@@ -52,6 +53,7 @@ add_library(lspbd
   src/io/model_file.cpp
   src/preprocess/preprocess.cpp
   src/learn/lssvm.cpp
+  src/learn/nystrom.cpp
   src/learn/model_selection.cpp
   src/learn/clf.cpp
   src/learn/lssvm_file.cpp
@@ -72,6 +74,7 @@ add_library(lspbd
   src/task/task.cpp
   src/task/task_data.cpp
   src/task/experiment.cpp
+  src/task/tune.cpp
   src/benchmark/lasa.cpp
   src/benchmark/lasa_methods.cpp
   src/benchmark/lasa_report.cpp
@@ -112,6 +115,7 @@ if(LSPBD_BUILD_ROBOT)
     src/robot/admittance.cpp
     src/robot/controller.cpp
     src/sim/simulation.cpp
+    src/sim/run.cpp
   )
   add_library(lspbd::robot ALIAS lspbd_robot)
   target_link_libraries(lspbd_robot PUBLIC lspbd PRIVATE ${orocos_kdl_LIBRARIES} ${urdfdom_TARGETS} mujoco::mujoco

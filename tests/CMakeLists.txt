@@ -23,6 +23,7 @@ add_executable(lspbd_tests
   evaluate/test_metrics.cpp
   evaluate/test_convergence_check.cpp
   task/test_task.cpp
+  task/test_tune.cpp
   reproduce/test_safety.cpp
   io/test_atomic_write.cpp
   learn/test_model_selection.cpp
@@ -30,6 +31,7 @@ add_executable(lspbd_tests
   motion/test_stable_ds.cpp
   benchmark/test_lasa.cpp
   core/test_vexp.cpp
+  core/test_parallel.cpp
 )
 target_link_libraries(lspbd_tests PRIVATE lspbd_test_support PkgConfig::MATIO_T)
 target_include_directories(lspbd_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)  # test_vexp: the private kernels

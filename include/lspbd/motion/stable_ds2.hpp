@@ -1,0 +1,41 @@
+#pragma once
+// The stable second-order DS (kind `stable-ds2`): the acceleration field that makes the velocity track a
+// stable first-order DS f (kind `stable-ds1`) exactly,
+//     xddot = -K (xdot - f(x)) + J_f(x) xdot,
+// so that e = xdot - f(x) obeys edot = -K e: the velocity joins f's flow at the rate K, and the motion then
+// converges as f does (the proof is in docs/design.md, "The stable second-order DS"). K comes from the
+// demonstrations; J_f xdot is f's directional derivative along xdot, by a central difference.
+#include <Eigen/Core>
+#include <memory>
+
+#include "lspbd/motion/motion_model.hpp"
+
+namespace lspbd {
+
+class StableDs2Model final : public MotionModel {
+ public:
+  //! `velocity_model`: a first-order DS of the same names and goal; gain K > 0 (1/s); fd_step > 0: the
+  //! length of the difference step along xdot (units). Throws InvalidArgument on mismatches.
+  StableDs2Model(std::vector<std::string> names, Eigen::VectorXd goal, DemoSummary summary,
+                 std::unique_ptr<MotionModel> velocity_model, double gain, double fd_step);
+  [[nodiscard]] const MotionModel& velocity_model() const noexcept { return *f_; }
+  [[nodiscard]] double gain() const noexcept { return gain_; }
+  [[nodiscard]] double fd_step() const noexcept { return fd_step_; }
+  [[nodiscard]] nlohmann::json to_json() const override;
+
+ protected:
+  void compute(const Eigen::Ref<const Eigen::VectorXd>& s_G, Eigen::Ref<Eigen::VectorXd> out) const noexcept override;
+
+ private:
+  std::unique_ptr<MotionModel> f_;
+  double gain_, fd_step_;
+  Eigen::VectorXd zero_;  // f_ is queried in the goal frame: a goal of zeros
+};
+
+//! The stated gain rule: K = factor x the median over the demos' moving samples of |xdot| / |x - goal|
+//! (1/s: how fast the demonstrations close in on the goal), so that the velocity joins f's flow `factor`
+//! times faster than the motion itself converges.
+[[nodiscard]] double stable_ds2_gain(const Demonstrations& demos, const Eigen::Ref<const Eigen::VectorXd>& goal,
+                                     double factor = 10.0);
+
+}  // namespace lspbd

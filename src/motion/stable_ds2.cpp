@@ -1,0 +1,114 @@
+#include "lspbd/motion/stable_ds2.hpp"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "core/detail/format.hpp"
+#include "core/detail/json.hpp"
+#include "lspbd/core/error.hpp"
+#include "lspbd/core/statistics.hpp"
+#include "lspbd/motion/registry.hpp"
+#include "motion/detail/kinds.hpp"
+
+namespace lspbd {
+using detail::cat;
+using Eigen::Index;
+using Eigen::VectorXd;
+using nlohmann::json;
+
+StableDs2Model::StableDs2Model(std::vector<std::string> names, VectorXd goal, DemoSummary summary,
+                               std::unique_ptr<MotionModel> velocity_model, double gain, double fd_step)
+    : MotionModel(ModelType::SecondOrderDs, std::move(names), std::move(goal), summary),
+      f_(std::move(velocity_model)),
+      gain_(gain),
+      fd_step_(fd_step),
+      zero_(VectorXd::Zero(dim())) {
+  if (!f_ || f_->type() != ModelType::FirstOrderDs || f_->dim() != dim())
+    throw InvalidArgument(cat("stable-ds2: the velocity model must be a first-order DS of ", dim(), " dimensions"));
+  if (!(gain_ > 0) || !std::isfinite(gain_) || !(fd_step_ > 0) || !std::isfinite(fd_step_))
+    throw InvalidArgument(cat("stable-ds2: the gain and the difference step must be finite and > 0, got ", gain_,
+                              " and ", fd_step_));
+}
+
+void StableDs2Model::compute(const Eigen::Ref<const VectorXd>& s_G, Eigen::Ref<VectorXd> out) const noexcept {
+  const Index n = dim();
+  alignas(64) double buf[4 * kMaxStateDim / 2];
+  Eigen::Map<VectorXd> f(buf, n), fp(buf + n, n), fm(buf + 2 * n, n), xh(buf + 3 * n, n);
+  const auto x = s_G.head(n);
+  const auto v = s_G.tail(n);
+  f_->evaluate(x, zero_, f);
+  out.head(n) = v;
+  out.tail(n) = -gain_ * (v - f);
+  const double speed = v.norm();
+  if (speed > 0) {  // J_f(x) v by a central difference along v, over fd_step on each side
+    const double h = fd_step_ / speed;
+    xh = x + h * v;
+    f_->evaluate(xh, zero_, fp);
+    xh = x - h * v;
+    f_->evaluate(xh, zero_, fm);
+    out.tail(n) += (fp - fm) / (2 * h);
+  }
+}
+
+json StableDs2Model::to_json() const {
+  json j = MotionModel::to_json();
+  j["learner"] = "stable-ds2";
+  j["kind"] = "stable-ds2";
+  j["gain"] = gain_;
+  j["fd_step"] = fd_step_;
+  j["velocity_model"] = f_->to_json();
+  return j;
+}
+
+double stable_ds2_gain(const Demonstrations& demos, const Eigen::Ref<const VectorXd>& goal, double factor) {
+  std::vector<double> rates;
+  for (const auto& d : demos.demos) {
+    const Kinematics k = differentiate(d, 1);
+    for (Index i = 0; i < k.t.size(); ++i) {
+      const double r = (k.x.row(i).transpose() - goal).norm(), s = k.xdot.row(i).norm();
+      if (r > 0 && s > 0) rates.push_back(s / r);
+    }
+  }
+  const double rate = median(rates);
+  if (!(rate > 0)) throw InvalidArgument("stable-ds2: the demonstrations do not move toward the goal (no rate for K)");
+  return factor * rate;
+}
+
+namespace {
+
+std::unique_ptr<MotionModel> learn(const Demonstrations& demos, const LearnSettings& s, LearnReport* report) {
+  auto f = learn_model("stable-ds1", demos, s, report);
+  const double K = stable_ds2_gain(demos, f->goal());
+  const double step = 1e-6 * std::max(f->demos().extent, 1e-300);
+  if (report) report->chosen.emplace_back("gain", K);
+  auto names = f->names();
+  VectorXd goal = f->goal();
+  const DemoSummary summary = f->demos();
+  return std::make_unique<StableDs2Model>(std::move(names), std::move(goal), summary, std::move(f), K, step);
+}
+
+}  // namespace
+
+ModelKind detail::stable_ds2_kind() {
+  ModelKind k;
+  k.name = "stable-ds2";
+  k.description = "second-order DS whose velocity tracks stable-ds1 exactly (xddot = -K (xdot - f) + J_f xdot): "
+                  "converges from every start";
+  k.type = ModelType::SecondOrderDs;
+  k.stable = true;
+  k.learner = "stable-ds2";
+  k.learn = learn;
+  k.load = [](ModelHeader h, const json& m, const std::string& where) -> std::unique_ptr<MotionModel> {
+    auto f = motion_model_from_json(detail::get_key(m, "velocity_model", where), where + ": key 'velocity_model'");
+    try {
+      return std::make_unique<StableDs2Model>(std::move(h.names), std::move(h.goal), h.demos, std::move(f),
+                                              detail::get_number(m, "gain", where),
+                                              detail::get_number(m, "fd_step", where));
+    } catch (const InvalidArgument& e) {
+      throw InputError(cat(where, ": ", e.what()));
+    }
+  };
+  return k;
+}
+
+}  // namespace lspbd
