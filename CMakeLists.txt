@@ -63,6 +63,7 @@ add_library(lspbd
   src/learn/gmm.cpp
   src/motion/gmr.cpp
   src/motion/stable_ds.cpp
+  src/motion/stable_ds2.cpp
   src/motion/velocity_field.cpp
   src/reproduce/modulation.cpp
   src/reproduce/options.cpp

@@ -6,7 +6,7 @@
 
 #include "benchmark/detail/lasa_grid.hpp"
 #include "core/detail/format.hpp"
-#include "core/detail/parallel.hpp"
+#include "lspbd/core/parallel.hpp"
 #include "lspbd/core/error.hpp"
 #include "lspbd/io/io.hpp"
 
@@ -32,19 +32,6 @@ std::vector<std::string> lasa_shapes_in(const std::filesystem::path& dir) {
   return names;
 }
 
-namespace {
-Demonstration subsample(const Demonstration& d, int n) {
-  std::vector<Index> rows;
-  for (Index i = 0; i < d.samples(); i += n) rows.push_back(i);
-  Demonstration s;
-  s.id = d.id;
-  s.t = d.t(rows);
-  s.x = d.x(rows, Eigen::all);
-  if (d.xdot.size()) s.xdot = d.xdot(rows, Eigen::all);
-  if (d.xddot.size()) s.xddot = d.xddot(rows, Eigen::all);
-  return s;
-}
-}  // namespace
 
 LasaShape load_lasa_shape(const std::filesystem::path& dir, const std::string& name, const LasaProtocol& p) {
   const std::filesystem::path file = dir / (name + ".mat");
@@ -68,7 +55,7 @@ LasaShape load_lasa_shape(const std::filesystem::path& dir, const std::string& n
       if (i < 0 || i >= static_cast<int>(all.demos.size()))
         throw InputError(
             cat(file.string(), ": the protocol needs demo ", i + 1, " but the file has ", all.demos.size()));
-      into.demos.push_back(subsample(all.demos[static_cast<size_t>(i)], p.subsample));
+      into.demos.push_back(downsample(all.demos[static_cast<size_t>(i)], p.subsample));
     }
   };
   take(p.train, s.train);
@@ -189,7 +176,7 @@ SplitMetrics evaluate_split(const MethodResult& m, const Demonstrations& demos, 
   std::vector<double> dtw(static_cast<size_t>(n)), sea(static_cast<size_t>(n)), fin(static_cast<size_t>(n));
   rollouts.assign(static_cast<size_t>(n), MatrixXd());
   const double reach = o.protocol.reach_share * s.start_distance;
-  detail::parallel_for(2 * n, o.threads, [&](int job) {
+  parallel_for(2 * n, o.threads, [&](int job) {
     const int k = job / 2;
     const Demonstration& d = demos.demos[static_cast<size_t>(k)];
     if (job % 2 == 0) {
@@ -237,7 +224,7 @@ ShapeResult run_lasa_shape(const LasaShape& shape, const LasaOptions& o) {
     m.test = evaluate_split(m, shape.test, shape, o, m.test_rollouts, &m.test_predictions);
     m.grid_rollouts.assign(starts.size(), MatrixXd());
     std::vector<int> ok(starts.size(), 0);
-    detail::parallel_for(static_cast<int>(starts.size()), o.threads, [&](int i) {
+    parallel_for(static_cast<int>(starts.size()), o.threads, [&](int i) {
       const VectorXd& x0 = starts[static_cast<size_t>(i)];
       Rollout ro = lasa_rollout(*m.model, x0, VectorXd::Zero(x0.size()), m.field, o.protocol);
       ok[static_cast<size_t>(i)] = (ro.x.row(ro.x.rows() - 1).transpose() - shape.goal).norm() < reach;

@@ -30,7 +30,9 @@ const std::vector<std::pair<std::string, std::string>>& aliases() {
 bool field_by_default(const std::string& kind) { return kind != "ds1" && kind != "position" && kind != "gmr"; }
 
 // A kind whose residual's grid search is another's: only what it adds (the CLF) is new.
-const char* reuses_sigma_C_of(const std::string& kind) { return kind == "stable-ds1" ? "prior-ds1" : nullptr; }
+const char* reuses_sigma_C_of(const std::string& kind) {
+  return kind == "stable-ds1" || kind == "stable-ds2" ? "prior-ds1" : nullptr;
+}
 
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
@@ -38,7 +40,7 @@ double seconds_since(Clock::time_point t0) { return std::chrono::duration<double
 }  // namespace
 
 const std::vector<std::string>& lasa_methods() {
-  static const std::vector<std::string> m = {"ds1", "ds1-vf", "ds2", "prior-ds1", "stable-ds1", "gmr"};
+  static const std::vector<std::string> m = {"ds1", "ds1-vf", "ds2", "prior-ds1", "stable-ds1", "stable-ds2", "gmr"};
   return m;
 }
 

@@ -6,7 +6,7 @@
 
 #include "core/detail/format.hpp"
 #include "lspbd/core/error.hpp"
-#include "core/detail/parallel.hpp"
+#include "lspbd/core/parallel.hpp"
 #include "lspbd/reproduce/reproduction.hpp"
 
 namespace lspbd {
@@ -83,7 +83,7 @@ ConvergenceCheck check_convergence(const MotionModel& model, const Demonstration
       check.starts.push_back({cat("demo ", d.id, " ring ", k + 1, "/", o.ring_points), start + radius * dir});
     }
   }
-  detail::parallel_for(static_cast<int>(check.starts.size()), o.threads, [&](int i) {
+  parallel_for(static_cast<int>(check.starts.size()), o.threads, [&](int i) {
     StartCheck& s = check.starts[static_cast<size_t>(i)];
     const Reproduction r = reproduce(model, s.start, o.reproduction);
     s.status = r.status;

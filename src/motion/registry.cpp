@@ -16,6 +16,7 @@ const std::vector<ModelKind>& model_kinds() {
     std::vector<ModelKind> k = detail::lssvm_kinds();
     for (auto& s : detail::stable_ds_kinds()) k.push_back(std::move(s));
     k.push_back(detail::gmr_kind());
+    k.push_back(detail::stable_ds2_kind());
     for (auto& kind : k)  // a kind's learn writes its report; callers may pass none
       kind.learn = [inner = std::move(kind.learn)](const Demonstrations& d, const LearnSettings& s, LearnReport* r) {
         LearnReport ignored;

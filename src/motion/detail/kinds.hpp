@@ -12,6 +12,7 @@ namespace lspbd::detail {
 std::vector<ModelKind> lssvm_kinds();      // src/motion/lssvm_model.cpp: position, ds1, ds2
 std::vector<ModelKind> stable_ds_kinds();  // src/motion/stable_ds.cpp: prior-ds1, stable-ds1
 ModelKind gmr_kind();                      // src/motion/gmr.cpp: gmr
+ModelKind stable_ds2_kind();               // src/motion/stable_ds2.cpp: stable-ds2
 
 //! Throws InvalidArgument when only one of sigma and C is set (`kind` names who asks).
 void require_sigma_and_C_together(const LearnSettings& s, const std::string& kind);
