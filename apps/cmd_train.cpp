@@ -9,59 +9,55 @@
 #include "lspbd/motion/motion_model.hpp"
 #include "lspbd/motion/registry.hpp"
 #include "lspbd/task/task.hpp"
+#include "lspbd/task/training.hpp"
 
 namespace lspbd::cli {
 namespace {
 
 struct TrainArgs {
-  std::string demos, columns, model_type, goal, out, approx;
-  std::optional<double> sigma, C;
+  std::string demos, columns, model_type = kDefaultModelKind, goal, out, approx;
+  std::optional<double> sigma, C, training_rate;
   int stride = 1;
-  double training_rate = 0;
-  bool cv = false;
+  bool cv = false, no_preprocess = false, no_smooth = false, no_trim = false, no_align = false, no_check = false;
 };
 
 void run_train(const TrainArgs& a) {
   DemoCsvOptions csv;
   if (!a.columns.empty()) csv.columns = split_names(a.columns);
-  // Downsampled before differencing, as the task files' demonstrations.training_rate (0: as recorded).
-  const Demonstrations demos = at_training_rate(read_demonstrations(a.demos, csv), a.training_rate);
-  const ModelKind& kind = model_kind(a.model_type);
-  LearnSettings opt;
-  opt.sigma = a.sigma;
-  opt.C = a.C;
-  opt.stride = a.stride;
-  opt.approx = parse_approx(a.approx);
-  if (!a.goal.empty()) {
-    const auto g = parse_numbers(a.goal, "--goal");
-    opt.goal = Eigen::Map<const Eigen::VectorXd>(g.data(), static_cast<Eigen::Index>(g.size()));
-  }
+  const Demonstrations recorded = read_demonstrations(a.demos, csv);
+  TrainingOptions o;
+  o.kind = a.model_type;
+  const ModelKind& kind = model_kind(o.kind);
+  o.learn.sigma = a.sigma;
+  o.learn.C = a.C;
+  o.learn.stride = a.stride;
+  o.learn.approx = parse_approx(a.approx);
+  if (!a.goal.empty()) o.learn.goal = parse_vector(a.goal, "--goal");
+  o.preprocess = !a.no_preprocess;
+  o.preprocessing.smooth = !a.no_smooth;
+  o.preprocessing.trim = !a.no_trim;
+  o.preprocessing.align_goal = !a.no_align;
+  o.training_rate = a.training_rate;
+  o.check = !a.no_check;
   // --cv's closed form is the exact LS-SVM's: refuse before training rather than after.
   if (a.cv && kind.learner != "lssvm")
     throw InvalidArgument("--cv is for the LS-SVM formalisms (position, ds1, ds2), not " + kind.name);
-  LearnReport report;
-  const auto model = kind.learn(demos, opt, &report);
-  std::cerr << "train: " << kind.name << " model of " << model->dim() << " dimensions from " << demos.demos.size()
-            << " demos";
-  for (const auto& [key, value] : report.fit) {
-    if (key == "training_pairs") std::cerr << ", " << static_cast<long>(value) << " training pairs";
-    if (key == "rcond") std::cerr << "; rcond(K + I/C) = " << value;
+  if (a.cv && !(a.sigma && a.C)) throw InvalidArgument("--cv reports the error at the given --sigma and --C");
+  const TrainingResult r = train_from_recording(recorded, o);
+  for (const auto& line : r.lines) std::cerr << "train: " << line << "\n";
+  for (const auto& [key, value] : r.learning.fit) {
+    if (key == "training_pairs") std::cerr << "train: " << static_cast<long>(value) << " training pairs\n";
+    if (key == "rcond") std::cerr << "train: rcond(K + I/C) = " << value << "\n";
   }
-  std::cerr << "\n";
-  if (!report.chosen.empty()) {  // what the kind's own rule chose
-    std::cerr << "train: chose";
-    const char* sep = " ";
-    for (const auto& [key, value] : report.chosen) std::cerr << std::exchange(sep, ", ") << key << " = " << value;
-    std::cerr << "\n";
-  }
+  for (const auto& w : r.warnings) std::cerr << "train: warning: does not converge from " << w << "\n";
   if (a.cv) {
     // Leave-one-demonstration-out: the honest error for densely sampled demos (see docs/design.md).
-    const TrainingPairs p = training_pairs(demos, kind.type, model->goal(), opt.stride);
-    if (demos.demos.size() < 2) throw InvalidArgument("--cv needs at least 2 demonstrations");
+    const TrainingPairs p = training_pairs(r.demos, kind.type, r.model->goal(), a.stride);
+    if (r.demos.demos.size() < 2) throw InvalidArgument("--cv needs at least 2 demonstrations");
     std::cerr << "train: leave-one-demonstration-out RMS error = "
-              << rms(block_residuals(p.X, p.Y, p.block, LssvmParams{*opt.sigma, *opt.C})) << "\n";
+              << rms(block_residuals(p.X, p.Y, p.block, LssvmParams{*a.sigma, *a.C})) << "\n";
   }
-  save_motion_model(a.out, *model);
+  save_motion_model(a.out, *r.model);
 }
 
 }  // namespace
@@ -73,19 +69,22 @@ void add_train_command(CLI::App& app) {
   cmd->add_option("--columns", a->columns, "position columns of a CSV, e.g. x,y,z (default: all but demo, t)");
   std::vector<std::string> kinds;
   for (const auto& k : model_kinds()) kinds.push_back(k.name);
-  cmd->add_option("--model-type", a->model_type, "model kind: " + model_kind_names() + " (lspbd models)")
-      ->required()
+  cmd->add_option("--model-type", a->model_type,
+                  "model kind (default " + std::string(kDefaultModelKind) + "): " + model_kind_names())
       ->check(CLI::IsMember(kinds));
-  cmd->add_option("--sigma", a->sigma,
-                  "Gaussian kernel width, position units (> 0); position, ds1, ds2 need it, the others choose it");
-  cmd->add_option("--C", a->C, "penalty of the training errors (> 0); needed with --sigma");
+  cmd->add_option("--sigma", a->sigma, "Gaussian kernel width, position units (> 0); default: chosen");
+  cmd->add_option("--C", a->C, "penalty of the training errors (> 0); with --sigma (default: chosen)");
   cmd->add_option("--goal", a->goal, "goal g1,g2,... (default: mean of the demos' last positions)");
   cmd->add_option("--stride", a->stride, "keep every k-th sample after differencing (default 1)")
       ->check(CLI::PositiveNumber);
-  cmd->add_option(
-         "--training-rate", a->training_rate,
-         "Hz: downsample the recording to it before differencing (as a task's training_rate; default: as recorded)")
+  cmd->add_option("--training-rate", a->training_rate,
+                  "Hz: downsample to it before differencing (0: as recorded; default: about 100 samples per demo)")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--no-preprocess", a->no_preprocess, "learn from the recording as it is (no smoothing, trimming, alignment)");
+  cmd->add_flag("--no-smooth", a->no_smooth, "no Savitzky-Golay smoothing of the positions");
+  cmd->add_flag("--no-trim", a->no_trim, "keep the rest at the start and end of each demo");
+  cmd->add_flag("--no-align-goal", a->no_align, "leave each demo's end where it is");
+  cmd->add_flag("--no-check", a->no_check, "skip the reproductions from the demos' starts after training");
   cmd->add_flag("--cv", a->cv, "also report the leave-one-demonstration-out error (of the exact LS-SVM)");
   cmd->add_option("--approx", a->approx, "exact (default) or nystrom:M, a fixed-size LS-SVM with M landmarks");
   cmd->add_option("-o,--output", a->out, "model file to write (JSON)")->required();

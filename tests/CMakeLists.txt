@@ -29,6 +29,7 @@ add_executable(lspbd_tests
   learn/test_model_selection.cpp
   motion/test_gmr.cpp
   motion/test_stable_ds.cpp
+  motion/test_stable_ds2.cpp
   benchmark/test_lasa.cpp
   core/test_vexp.cpp
   core/test_parallel.cpp

@@ -14,6 +14,16 @@
 namespace lspbd {
 using detail::cat;
 
+const std::vector<double>& default_sigma_factors() {
+  static const std::vector<double> f = {0.01, 0.02, 0.04, 0.08, 0.16, 0.32, 0.64};
+  return f;
+}
+
+const std::vector<double>& default_Cs() {
+  static const std::vector<double> c = {1, 10, 100, 1e3, 1e4, 1e5};
+  return c;
+}
+
 std::vector<double> geometric_grid(double lo, double hi, int count) {
   if (!(lo > 0 && hi >= lo && std::isfinite(hi)) || count < 1)
     throw InvalidArgument(

@@ -162,8 +162,9 @@ Demonstrations preprocess(const Demonstrations& demos, const PreprocessOptions& 
   for (const auto& d : out.demos)
     ranges.push_back(o.trim ? moving_range(d, o.trimming) : std::pair<Index, Index>{0, d.samples() - 1});
   const VectorXd goal = o.goal ? *o.goal : out.mean_final_position();
-  if (goal.size() != demos.dim() || !goal.allFinite())
-    throw InvalidArgument(cat("preprocessing: the goal needs ", demos.dim(), " finite entries"));
+  if (goal.size() != demos.dim())
+    throw InvalidArgument(cat("goal has ", goal.size(), " entries, the demonstrations have ", demos.dim(), " dimensions"));
+  if (!goal.allFinite()) throw InvalidArgument("goal has a NaN or infinite entry");
   if (o.trim) {
     for (size_t k = 0; k < out.demos.size(); ++k) {
       Demonstration& d = out.demos[k];

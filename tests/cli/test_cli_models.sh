@@ -49,15 +49,19 @@ check "models lists stable-ds1 as stable" bash -c "'$lspbd' models | grep -q '^s
 check "models --json is JSON with every kind" /usr/bin/python3 -c "
 import json, subprocess, sys
 kinds = json.loads(subprocess.run(['$lspbd', 'models', '--json'], capture_output=True, text=True).stdout)
-sys.exit(0 if [k['name'] for k in kinds] == ['position', 'ds1', 'ds2', 'prior-ds1', 'stable-ds1', 'gmr'] else 1)"
-expect 0 "train: chose sigma = " -- "$lspbd" train --demos "$examples/demos_2d.csv" --model-type stable-ds1 -o m_stable.json
+sys.exit(0 if [k['name'] for k in kinds] == ['position', 'ds1', 'ds2', 'prior-ds1', 'stable-ds1', 'gmr', 'stable-ds2'] else 1)"
+expect 0 "chose sigma = " -- "$lspbd" train --demos "$examples/demos_2d.csv" --model-type stable-ds1 -o m_stable.json
 expect 0 "3 of 3 converged" -- "$lspbd" reproduce --model m_stable.json --starts starts_2d.csv -o traj_stable.csv --summary sum_stable.json
-expect 0 "train: chose components = " -- "$lspbd" train --demos "$examples/demos_2d.csv" --model-type gmr -o m_gmr.json
+expect 0 "chose components = " -- "$lspbd" train --demos "$examples/demos_2d.csv" --model-type gmr -o m_gmr.json
 expect 0 "" -- "$lspbd" predict --model m_gmr.json --x q.csv -o p_gmr.csv
 check "gmr outputs" test "$(head -1 p_gmr.csv)" = "d_x,d_y"
 
 # errors: exit 3, nothing written
-expect 3 "ds2 needs --sigma and --C" -- "$lspbd" train --demos "$examples/demos_2d.csv" --model-type ds2 -o bad10.json
+# without --sigma and --C every kind chooses them (leave-one-demonstration-out over the default grid)
+expect 0 "chose sigma = " -- "$lspbd" train --demos "$examples/demos_2d.csv" --model-type ds2 -o m_ds2_auto.json
+expect 0 "stable-ds2 (second order, stable)" -- "$lspbd" train --demos "$examples/demos_2d.csv" --model-type stable-ds2 -o m_sds2.json
+expect 0 "3 of 3 converged" -- "$lspbd" reproduce --model m_sds2.json --starts starts_2d.csv -o traj_sds2.csv
+check "models lists stable-ds2 as second order and stable" bash -c "'$lspbd' models | grep -q '^stable-ds2 *second order *stable'"
 expect 3 "gmr takes no --sigma or --C" -- "$lspbd" train --demos "$examples/demos_2d.csv" --model-type gmr --sigma 5 --C 1 -o bad11.json
 expect 3 "give both --sigma and --C, or neither" -- "$lspbd" train --demos "$examples/demos_2d.csv" --model-type prior-ds1 --sigma 5 -o bad12.json
 expect 3 "--cv is for the LS-SVM formalisms" -- "$lspbd" train --demos "$examples/demos_2d.csv" --model-type gmr --cv -o bad13.json

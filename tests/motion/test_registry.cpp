@@ -48,8 +48,10 @@ LearnSettings settings_for(const ModelKind& k) {
 TEST(Registry, NamesAreThePublicContract) {
   std::vector<std::string> names;
   for (const auto& k : model_kinds()) names.push_back(k.name);
-  EXPECT_EQ(names, (std::vector<std::string>{"position", "ds1", "ds2", "prior-ds1", "stable-ds1", "gmr"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"position", "ds1", "ds2", "prior-ds1", "stable-ds1", "gmr", "stable-ds2"}));
   EXPECT_TRUE(model_kind("stable-ds1").stable);
+  EXPECT_TRUE(model_kind("stable-ds2").stable);
+  EXPECT_EQ(model_kind("stable-ds2").type, ModelType::SecondOrderDs);
   EXPECT_FALSE(model_kind("ds2").stable);
   EXPECT_EQ(model_kind("ds2").type, ModelType::SecondOrderDs);
   for (const auto& k : model_kinds()) EXPECT_FALSE(k.description.empty()) << k.name;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "lspbd/evaluate/similarity.hpp"
+#include "lspbd/learn/model_selection.hpp"
 #include "lspbd/io/demonstrations.hpp"
 #include "lspbd/motion/motion_model.hpp"
 #include "lspbd/reproduce/reproduction.hpp"
@@ -89,8 +90,8 @@ struct LasaOptions {
   LasaProtocol protocol{};
   std::vector<std::string> methods = lasa_methods();
   //! LS-SVM hyperparameter grid: sigma = factor x the demos' extent; C as listed; extended past an edge.
-  std::vector<double> sigma_factors = {0.01, 0.02, 0.04, 0.08, 0.16, 0.32, 0.64};
-  std::vector<double> Cs = {1, 10, 100, 1e3, 1e4, 1e5};
+  std::vector<double> sigma_factors = default_sigma_factors();
+  std::vector<double> Cs = default_Cs();
   double field_radius_share = 0.1;  //!< velocity field R = share x the mean training start distance
   int gmr_max_components = 10;
   int threads = 0;

@@ -10,6 +10,12 @@
 
 namespace lspbd {
 
+//! The one default grid of sigma x C for every trainer that chooses them itself (LS-SVM formalisms without
+//! --sigma/--C, the stabilised DS, the LASA benchmark): sigma as factors of the demos' extent (their largest
+//! distance from the goal), 1% to 64% doubling, and C from 1 to 1e5 by decades; the search grows past an edge.
+[[nodiscard]] const std::vector<double>& default_sigma_factors();
+[[nodiscard]] const std::vector<double>& default_Cs();
+
 //! `count` values from lo to hi, evenly spaced in log scale (count >= 1; lo, hi > 0).
 [[nodiscard]] std::vector<double> geometric_grid(double lo, double hi, int count);
 

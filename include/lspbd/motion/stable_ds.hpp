@@ -51,8 +51,8 @@ struct StableDsOptions {
   //! The residual's sigma and C: leave-one-demonstration-out over this grid (sigmas in units of the
   //! demos' extent are multiplied by it), or fixed when set.
   std::optional<LssvmParams> lssvm;
-  std::vector<double> sigma_factors = {0.02, 0.04, 0.08, 0.16, 0.32, 0.64};
-  std::vector<double> Cs = {1, 10, 100, 1e3, 1e4, 1e5};
+  std::vector<double> sigma_factors = default_sigma_factors();
+  std::vector<double> Cs = default_Cs();
   double margin_factor = 0.1;  //!< attractor margin = factor * median |xdot| / |x| over the samples, 1/s
   ClfFitOptions clf_fit{};
   double gamma_factor = 0.1;            //!< gamma = factor * median |xdot| / |x|

@@ -1,0 +1,50 @@
+#pragma once
+// Training as a user meets it (`lspbd train`, Python's lspbd.train_pipeline): recorded demonstrations in,
+// a checked model out, every choice stated. Each step has a default a new user can rely on:
+//   1. preprocessing (smoothing, rest trimming, goal alignment: preprocess.hpp), on;
+//   2. the training rate, by the stated rule (suggest_training_rate) unless given;
+//   3. the model kind, `stable-ds1` (it converges from every start) unless given;
+//   4. sigma and C, by leave-one-demonstration-out over the default grid unless given;
+//   5. a check that reproduces from every demo's start and a ring around it (convergence_check.hpp).
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "lspbd/evaluate/convergence_check.hpp"
+#include "lspbd/motion/registry.hpp"
+#include "lspbd/preprocess/preprocess.hpp"
+
+namespace lspbd {
+
+inline constexpr const char* kDefaultModelKind = "stable-ds1";
+
+struct TrainingOptions {
+  std::string kind = kDefaultModelKind;  //!< a registry name (`lspbd models`)
+  LearnSettings learn{};                 //!< sigma, C unset: chosen by leave-one-demonstration-out
+  bool preprocess = true;                //!< false: the recording as it is (every step below off)
+  PreprocessOptions preprocessing{};     //!< each step switchable
+  //! Hz; unset: suggest_training_rate; 0: as recorded.
+  std::optional<double> training_rate;
+  bool check = true;  //!< reproduce from the demos' starts and rings after training
+  ConvergenceCheckOptions checking{};
+};
+
+struct TrainingResult {
+  std::unique_ptr<MotionModel> model;
+  Demonstrations demos;    //!< what was learned from (preprocessed, at the training rate)
+  double training_rate = 0;  //!< Hz (the recorded rate when not downsampled)
+  bool rate_by_rule = false;
+  PreprocessReport preprocessing;
+  LearnReport learning;
+  std::optional<ConvergenceCheck> check;
+  //! What was done and chosen, one line each, for the user (what a command prints on stderr).
+  std::vector<std::string> lines;
+  //! One line per failed start of the check (empty when every start converged, or no check).
+  std::vector<std::string> warnings;
+};
+
+//! Runs the steps above on `recorded`. Throws InvalidArgument / NumericalError (bad demos or options).
+[[nodiscard]] TrainingResult train_from_recording(const Demonstrations& recorded, const TrainingOptions& options = {});
+
+}  // namespace lspbd

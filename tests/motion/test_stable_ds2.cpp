@@ -1,0 +1,111 @@
+// The stable second-order DS: its velocity error e = xdot - f(x) decays as exp(-K t) (the closed form of
+// edot = -K e) on a linear f, where the central difference of J_f xdot is exact; from random starts and
+// start velocities a learned one converges; its query allocates nothing.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "lspbd/core/error.hpp"
+#include "lspbd/motion/registry.hpp"
+#include "lspbd/motion/stable_ds2.hpp"
+#include "lspbd/reproduce/reproduction.hpp"
+#include "support/alloc_counter.hpp"
+#include "support/test_models.hpp"
+
+using namespace lspbd;
+using Eigen::MatrixXd;
+using Eigen::Vector2d;
+using Eigen::VectorXd;
+
+namespace {
+
+std::unique_ptr<StableDs2Model> linear_ds2(double K) {
+  MatrixXd A(2, 2);
+  A << -1.0, 0.5, -0.5, -1.0;  // a stable spiral
+  auto f = std::make_unique<test::LinearDs>(A, VectorXd::Zero(2));
+  return std::make_unique<StableDs2Model>(test::axis_names(2), VectorXd::Zero(2), test::test_summary(),
+                                          std::move(f), K, 1e-3);
+}
+
+}  // namespace
+
+TEST(StableDs2, TheVelocityErrorDecaysAtTheGain) {
+  const double K = 8.0, dt = 1e-4;
+  const auto model = linear_ds2(K);
+  ReproductionOptions o;
+  o.dt = dt;
+  o.t_max = 2.0;
+  o.tol = 1e-9;
+  o.stall_speed = 0.0;
+  o.ds2_integration = Ds2Integration::StateVelocity;  // x += v dt + a dt^2 / 2, v += a dt
+  MotionGenerator gen(*model, o);
+  const Vector2d x0(3, -2), v0(-5, 7);
+  gen.reset(x0, v0);
+  MatrixXd A(2, 2);
+  A << -1.0, 0.5, -0.5, -1.0;
+  const double e0 = (v0 - A * x0).norm();
+  for (int k = 1; k <= 10000; ++k) {
+    gen.step();
+    if (k % 2000) continue;
+    // The executed velocity is the backward difference over the step: compare the state's own velocity error
+    // through f at the midpoint, to first order in dt.
+    const VectorXd x = gen.position(), v = gen.velocity();
+    const double e = (v - A * (x - 0.5 * dt * v)).norm();
+    const double expected = e0 * std::exp(-K * k * dt);
+    EXPECT_NEAR(e, expected, 2e-3 * e0 + 1e-3 * expected) << "t = " << k * dt;
+  }
+}
+
+TEST(StableDs2, ALearnedOneConvergesFromRandomStartsAndVelocities) {
+  Demonstrations d;
+  d.names = {"x", "y"};
+  for (int k = 0; k < 4; ++k) {
+    const double a = 0.3 + k * 1.3;
+    Demonstration demo;
+    demo.id = k;
+    demo.t = VectorXd::LinSpaced(151, 0.0, 3.0);
+    demo.x.resize(151, 2);
+    for (int i = 0; i < 151; ++i) {
+      const double t = demo.t(i), r = 100 * std::exp(-1.5 * t), phi = a + 0.8 * t;
+      demo.x.row(i) << r * std::cos(phi), r * std::sin(phi);
+    }
+    d.demos.push_back(demo);
+  }
+  const auto model = learn_model("stable-ds2", d);
+  ASSERT_EQ(model->type(), ModelType::SecondOrderDs);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-200, 200), w(-100, 100);
+  ReproductionOptions o;
+  o.t_max = 60;
+  o.tol = 1.0;
+  int converged = 0;
+  const int starts = 30;
+  for (int i = 0; i < starts; ++i) {
+    MotionGenerator gen(*model, o);
+    gen.reset(Vector2d(u(rng), u(rng)), Vector2d(w(rng), w(rng)));
+    while (gen.step() == Status::Running) {
+    }
+    converged += gen.status() == Status::Converged;
+    EXPECT_EQ(gen.status(), Status::Converged) << "start " << i << ": " << to_string(gen.status()) << " at "
+                                               << gen.error();
+  }
+  EXPECT_EQ(converged, starts);
+}
+
+TEST(StableDs2, QueryAllocatesNothingAndRefusesAMismatchedVelocityModel) {
+  const auto model = linear_ds2(5.0);
+  VectorXd s(4), out(4);
+  s << 1, 2, 3, 4;
+  if (test::alloc_counting_available()) {
+    test::AllocCounter counter;
+    for (int i = 0; i < 1000; ++i) model->evaluate(s, out);
+    EXPECT_EQ(counter.count(), 0u);
+  }
+  auto f3 = std::make_unique<test::LinearDs>(-MatrixXd::Identity(3, 3), VectorXd::Zero(3));
+  EXPECT_THROW(StableDs2Model(test::axis_names(2), VectorXd::Zero(2), test::test_summary(), std::move(f3), 1.0, 1e-3),
+               InvalidArgument);
+  auto f2 = std::make_unique<test::LinearDs>(-MatrixXd::Identity(2, 2), VectorXd::Zero(2));
+  EXPECT_THROW(StableDs2Model(test::axis_names(2), VectorXd::Zero(2), test::test_summary(), std::move(f2), 0.0, 1e-3),
+               InvalidArgument);
+}
