@@ -74,6 +74,16 @@ Eigen::Vector3d distance_gradient(const Obstacle& o, const Eigen::Vector3d& p) n
   return std::visit([&](const auto& shape) { return distance_gradient(shape, p); }, o.shape);
 }
 
+void obstacles_at(const std::vector<Obstacle>& initial, double t, std::vector<Obstacle>& now) {
+  if (now.size() != initial.size()) now = initial;
+  for (size_t i = 0; i < initial.size(); ++i) {
+    if (now[i].shape.index() != initial[i].shape.index()) now[i] = initial[i];
+    const Eigen::Vector3d c0 = std::visit([](const auto& s) { return s.center; }, initial[i].shape);
+    std::visit([&](auto& s) { s.center = c0 + t * initial[i].velocity; }, now[i].shape);
+    now[i].velocity = initial[i].velocity;
+  }
+}
+
 Eigen::Vector3d reference_point(const Obstacle& o) noexcept {
   return std::visit([](const auto& shape) { return Eigen::Vector3d(shape.center); }, o.shape);
 }

@@ -27,9 +27,12 @@ TrajectoryMetrics evaluate(const Reproduction& r, const TaskSpace& s) {
         tr.x.row(k).head(std::min<Eigen::Index>(3, tr.x.cols())).transpose();
     return p;
   };
-  auto check = [&](const Eigen::Vector3d& p) {
+  // A moving obstacle is at centre + velocity * t: the distance of p to it is that of p - velocity * t to its
+  // pose at t = 0 (a static one: p itself).
+  auto check = [&](const Eigen::Vector3d& p, double t) {
     for (size_t o = 0; o < s.obstacles.size(); ++o)
-      m.clearance[o] = std::min(m.clearance[o], signed_distance(s.obstacles[o], p) - s.tool_radius);
+      m.clearance[o] = std::min(m.clearance[o],
+                                signed_distance(s.obstacles[o], p - t * s.obstacles[o].velocity) - s.tool_radius);
     m.boundary_margin = std::min(m.boundary_margin, boundary_margin(s.boundary, p));
   };
   for (Eigen::Index k = 0; k < rows; ++k) {
@@ -41,9 +44,12 @@ TrajectoryMetrics evaluate(const Reproduction& r, const TaskSpace& s) {
       const double len = (p - q).norm();
       m.path_length += len;
       const int pieces = static_cast<int>(std::ceil(len / s.resolution));
-      for (int i = 1; i < pieces; ++i) check(q + (p - q) * (static_cast<double>(i) / pieces));
+      for (int i = 1; i < pieces; ++i) {
+        const double u = static_cast<double>(i) / pieces;
+        check(q + (p - q) * u, tr.t(k - 1) + u * (tr.t(k) - tr.t(k - 1)));
+      }
     }
-    check(p);
+    check(p, tr.t(k));
     const double v = tr.xdot.row(k).norm(), a = tr.xddot.row(k).norm();
     m.max_speed = std::max(m.max_speed, v);
     m.max_acceleration = std::max(m.max_acceleration, a);

@@ -1,27 +1,50 @@
 #include "lspbd/reproduce/reproduction.hpp"
 
+#include <cmath>
+#include <nlohmann/json.hpp>
 #include <vector>
 
 namespace lspbd {
 using Eigen::Index;
 using Eigen::VectorXd;
 
-Reproduction reproduce(const MotionModel& model, const Eigen::Ref<const VectorXd>& start,
-                       const ReproductionOptions& options) {
+namespace {
+
+// Smallest signed distance from p to the obstacles (+inf: none, or not 3-D).
+double nearest_distance(const VectorXd& x, const std::vector<Obstacle>& obstacles) {
+  if (x.size() != 3) return std::numeric_limits<double>::infinity();
+  const Eigen::Vector3d p = x;
+  double d = std::numeric_limits<double>::infinity();
+  for (const Obstacle& o : obstacles) d = std::min(d, signed_distance(o, p));
+  return d;
+}
+
+// The run and its record. moving == nullptr: the plain open-loop step() (reproduce()'s motion, unchanged);
+// else each cycle's input carries the moving obstacles at the step's start.
+Reproduction run(const MotionModel& model, const Eigen::Ref<const VectorXd>& start, const ReproductionOptions& options,
+                 const std::vector<Obstacle>* moving) {
   MotionGenerator gen(model, options);
+  const std::vector<Obstacle>& fixed = options.obstacles;
+  GeneratorInput in;
+  GeneratorOutput out = gen.make_output();
   gen.reset(start);
   const Index n = model.dim();
   std::vector<double> t, x, v, a;
+  Reproduction r;
   auto record = [&] {
     t.push_back(gen.time());
     x.insert(x.end(), gen.position().data(), gen.position().data() + n);
     v.insert(v.end(), gen.velocity().data(), gen.velocity().data() + n);
     a.insert(a.end(), gen.acceleration().data(), gen.acceleration().data() + n);
+    if (moving) obstacles_at(*moving, gen.time(), in.obstacles);  // where they are now, for this record and the next step
+    r.clearance = std::min(r.clearance, nearest_distance(gen.position(), moving ? in.obstacles : fixed));
   };
   record();
-  Reproduction r;
   while (gen.status() == Status::Running) {
-    gen.step();
+    if (moving && !in.obstacles.empty())
+      gen.step(in, out);
+    else
+      gen.step();
     record();
     r.max_speed = std::max(r.max_speed, gen.velocity().norm());
     r.max_acceleration = std::max(r.max_acceleration, gen.acceleration().norm());
@@ -38,6 +61,38 @@ Reproduction reproduce(const MotionModel& model, const Eigen::Ref<const VectorXd
   r.final_error = gen.error();
   r.steps = gen.steps();
   return r;
+}
+
+}  // namespace
+
+Reproduction reproduce(const MotionModel& model, const Eigen::Ref<const VectorXd>& start,
+                       const ReproductionOptions& options) {
+  return run(model, start, options, nullptr);
+}
+
+Reproduction reproduce_among(const MotionModel& model, const Eigen::Ref<const VectorXd>& start,
+                             const ReproductionOptions& options, const std::vector<Obstacle>& obstacles) {
+  ReproductionOptions o = options;
+  o.obstacles = obstacles;  // their poses at t = 0: reset() refuses a start inside one, resolve() a goal
+  for (Obstacle& ob : o.obstacles) ob.velocity.setZero();
+  return run(model, start, o, &obstacles);
+}
+
+nlohmann::json summary_json(const Reproduction& r, double tool_radius) {
+  const Index m = r.trajectory.t.size();
+  nlohmann::json j = {{"status", to_string(r.status)},
+                      {"final_error", r.final_error},
+                      {"steps", r.steps},
+                      {"duration", m ? r.trajectory.t(m - 1) : 0.0},
+                      {"max_speed", r.max_speed},
+                      {"max_acceleration", r.max_acceleration},
+                      {"entered_velocity_field", r.entered_velocity_field},
+                      {"fault_reason", r.fault_reason}};
+  if (std::isfinite(r.clearance)) {
+    j["clearance"] = r.clearance;
+    j["min_clearance"] = r.clearance - tool_radius;
+  }
+  return j;
 }
 
 }  // namespace lspbd

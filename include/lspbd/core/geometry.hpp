@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <string>
 #include <variant>
+#include <vector>
 
 namespace lspbd {
 
@@ -50,6 +51,11 @@ struct Obstacle {
 [[nodiscard]] Eigen::Vector3d distance_gradient(const Cuboid& b, const Eigen::Vector3d& p) noexcept;
 [[nodiscard]] Eigen::Vector3d distance_gradient(const Sphere& s, const Eigen::Vector3d& p) noexcept;
 [[nodiscard]] Eigen::Vector3d distance_gradient(const Obstacle& o, const Eigen::Vector3d& p) noexcept;
+
+//! The obstacles `initial` (their poses at t = 0) at time t, each moving at its constant velocity: the obstacle
+//! at t is at its centre + velocity * t. `now` is sized like `initial` (allocating only when it was not) and
+//! only its centres are written after that, so a control loop can call it every cycle.
+void obstacles_at(const std::vector<Obstacle>& initial, double t, std::vector<Obstacle>& now);
 
 //! A point inside the solid from which it is star-shaped (its centre: every shape here is convex), the
 //! origin of the modulation's reference direction (Huber et al. 2019).

@@ -12,7 +12,7 @@ namespace lspbd {
 
 //! What a trajectory is judged against.
 struct TaskSpace {
-  std::vector<Obstacle> obstacles;
+  std::vector<Obstacle> obstacles;  //!< poses at t = 0; a moving one is at centre + velocity * t
   Boundary boundary;
   double tool_radius = 0;          //!< obstacles are inflated by it
   double speed_limit = 50;         //!< units/s

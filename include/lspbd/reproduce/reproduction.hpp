@@ -2,7 +2,10 @@
 // Reproducing a motion from a new start (paper Phase 2): reproduce() runs a MotionGenerator (generator.hpp)
 // to its end and records the trajectory.
 #include <Eigen/Core>
+#include <limits>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
+#include <vector>
 
 #include "lspbd/reproduce/generator.hpp"
 #include "lspbd/reproduce/options.hpp"
@@ -25,10 +28,25 @@ struct Reproduction {
   double max_acceleration = 0;  //!< units/s^2
   bool entered_velocity_field = false;
   std::string fault_reason;  //!< for Status::Fault
+  //! Smallest signed distance from the recorded positions to the obstacles over the run, units (+inf: none):
+  //! reproduce(), the options' static obstacles; reproduce_among(), each obstacle where it is at that time.
+  double clearance = std::numeric_limits<double>::infinity();
 };
 
 //! Runs a reproduction from `start` to its end (converged, stalled, diverged or timeout).
 [[nodiscard]] Reproduction reproduce(const MotionModel& model, const Eigen::Ref<const Eigen::VectorXd>& start,
                                      const ReproductionOptions& options = {});
+
+//! reproduce() among obstacles that move at constant velocity: `obstacles` are their poses at t = 0, the
+//! obstacle at time t is at its centre + velocity * t (obstacles_at). Each cycle's GeneratorInput carries
+//! them at the step's start, so with options.modulation on the motion avoids them where they are; the
+//! clearance is measured at each recorded time against the obstacles at that time. Static obstacles
+//! (velocity 0) give reproduce()'s motion with options.obstacles = obstacles.
+[[nodiscard]] Reproduction reproduce_among(const MotionModel& model, const Eigen::Ref<const Eigen::VectorXd>& start,
+                                           const ReproductionOptions& options, const std::vector<Obstacle>& obstacles);
+
+//! One reproduction's summary as the CLI's summary JSON has it: status, final error, steps, duration, peaks;
+//! with a finite clearance also "clearance" and "min_clearance" = clearance - tool_radius (the tool's).
+[[nodiscard]] nlohmann::json summary_json(const Reproduction& r, double tool_radius = 0);
 
 }  // namespace lspbd
