@@ -104,7 +104,7 @@ Obstacle read_obstacle(const Reader& rd, const YAML::Node& n, const std::string&
   o.name = n["name"] ? rd.string(n, path, "name") : path;
   const std::string type = rd.string(n, path, "type");
   if (type == "cylinder") {
-    rd.keys(n, path, {"name", "type", "center", "axis", "radius", "height"});
+    rd.keys(n, path, {"name", "type", "center", "axis", "radius", "height", "velocity"});
     Cylinder c;
     c.center = rd.vec3(n["center"], path + ".center");
     c.axis = n["axis"] ? rd.vec3(n["axis"], path + ".axis") : Vector3d::UnitX();
@@ -114,7 +114,7 @@ Obstacle read_obstacle(const Reader& rd, const YAML::Node& n, const std::string&
     c.height = rd.positive(n, path, "height");
     o.shape = c;
   } else if (type == "cuboid") {
-    rd.keys(n, path, {"name", "type", "center", "size", "rpy"});
+    rd.keys(n, path, {"name", "type", "center", "size", "rpy", "velocity"});
     Cuboid b;
     b.center = rd.vec3(n["center"], path + ".center");
     b.size = rd.vec3(n["size"], path + ".size");
@@ -122,7 +122,7 @@ Obstacle read_obstacle(const Reader& rd, const YAML::Node& n, const std::string&
     if (n["rpy"]) b.rotation = rpy_deg(rd.vec3(n["rpy"], path + ".rpy"));
     o.shape = b;
   } else if (type == "sphere") {
-    rd.keys(n, path, {"name", "type", "center", "radius"});
+    rd.keys(n, path, {"name", "type", "center", "radius", "velocity"});
     Sphere s;
     s.center = rd.vec3(n["center"], path + ".center");
     s.radius = rd.positive(n, path, "radius");
@@ -130,6 +130,8 @@ Obstacle read_obstacle(const Reader& rd, const YAML::Node& n, const std::string&
   } else {
     rd.fail(n["type"], path + ".type", "'" + type + "' is not one of cylinder, cuboid, sphere");
   }
+  // A moving obstacle: at time t it is at center + velocity * t (task units per second).
+  if (n["velocity"]) o.velocity = rd.vec3(n["velocity"], path + ".velocity");
   return o;
 }
 
@@ -310,11 +312,18 @@ void read_model(const Reader& rd, const YAML::Node& root, Task& t) {
   t.model.goal = t.learn.goal = Eigen::VectorXd::Zero(3);  // the goal frame is at the target
 }
 
-ReproductionOptions read_reproduction(const Reader& rd, const YAML::Node& r) {
+ReproductionOptions read_reproduction(const Reader& rd, const YAML::Node& r, Task& t) {
   ReproductionOptions o;
   rd.keys(r, "reproduction",
           {"dt", "t_max", "tol", "velocity_field", "time_scale", "max_acceleration", "acceleration_limit_duration",
-           "max_speed", "stall_speed", "stall_time"});
+           "max_speed", "stall_speed", "stall_time", "avoid_obstacles", "safety_margin"});
+  if (const auto a = r["avoid_obstacles"]) {
+    bool on = false;
+    if (!a.IsScalar() || !YAML::convert<bool>::decode(a, on))
+      rd.fail(a, "reproduction.avoid_obstacles", "expected true or false");
+    t.avoid_obstacles = on;
+  }
+  t.safety_margin = rd.non_negative(r, "reproduction", "safety_margin", 0.0);
   o.max_speed = rd.non_negative(r, "reproduction", "max_speed", 0.0);
   if (r["dt"]) o.dt = rd.positive(r, "reproduction", "dt");
   if (r["t_max"]) o.t_max = rd.positive(r, "reproduction", "t_max");
@@ -338,6 +347,30 @@ ReproductionOptions read_reproduction(const Reader& rd, const YAML::Node& r) {
     }
   }
   return o;
+}
+
+// No start and not the goal inside an obstacle inflated by the avoidance margin, at t = 0 (a moving obstacle
+// may pass over them later: the modulation handles that). Obstacles may touch or overlap each other.
+void check_clear(const Reader& rd, const YAML::Node& root, const Task& t) {
+  const double margin = avoidance_margin(t);
+  const std::string inflated =
+      cat("inflated by ", margin, " (the tool's radius ", t.tool_diameter / 2, " + reproduction.safety_margin ",
+          t.safety_margin, ")");
+  for (size_t k = 0; k < t.obstacles.size(); ++k) {
+    const Obstacle& o = t.obstacles[k];
+    const double goal = signed_distance(o, Vector3d::Zero());  // the goal is the task frame's origin
+    if (goal < margin)
+      rd.fail(root["obstacles"][k], cat("obstacles[", k, "]"),
+              cat("the goal (the task frame's origin) is inside obstacle '", o.name, "' ", inflated,
+                  ": its distance is ", goal, "; move the obstacle or the frame"));
+    for (size_t i = 0; i < t.starts.size(); ++i) {
+      const double d = signed_distance(o, t.starts[i]);
+      if (d < margin)
+        rd.fail(root["starts"], "starts",
+                cat("start ", i + 1, " (", t.starts[i].transpose(), ") is inside obstacle '", o.name, "' ", inflated,
+                    ": its distance is ", d, "; move the start or the obstacle"));
+    }
+  }
 }
 
 void read_experiment(const Reader& rd, const YAML::Node& e, Task& t) {
@@ -369,8 +402,10 @@ Task read_task(const std::filesystem::path& path, TaskLoad mode) {
   read_scene(rd, root, t);
   t.demos = read_demos(rd, root, path, axes, mode);
   read_model(rd, root, t);
-  if (const auto r = root["reproduction"]) t.reproduction = read_reproduction(rd, r);
+  if (const auto r = root["reproduction"]) t.reproduction = read_reproduction(rd, r, t);
   if (const auto e = root["experiment"]) read_experiment(rd, e, t);
+  check_clear(rd, root, t);
+  if (t.avoid_obstacles) t.reproduction = avoiding(t, t.reproduction);
   return t;
 }
 
@@ -382,6 +417,21 @@ Task load_task(const std::filesystem::path& path, TaskLoad mode) {
   } catch (const YAML::Exception& e) {  // a conversion the checks above did not foresee: still the file's fault
     throw InputError(cat(path.string(), " line ", e.mark.line + 1, ": ", e.msg));
   }
+}
+
+double avoidance_margin(const Task& task) noexcept { return 0.5 * task.tool_diameter + task.safety_margin; }
+
+ReproductionOptions avoiding(const Task& task, ReproductionOptions options) {
+  options.modulation.enabled = true;
+  options.modulation.margin = avoidance_margin(task);
+  options.obstacles = task.obstacles;
+  for (Obstacle& o : options.obstacles) o.velocity.setZero();  // held still at t = 0; reproduce_among moves them
+  return options;
+}
+
+Reproduction reproduce_task(const Task& task, const MotionModel& model, const Eigen::Ref<const Eigen::VectorXd>& start,
+                            const ReproductionOptions& options) {
+  return reproduce_among(model, start, options, task.obstacles);
 }
 
 std::unique_ptr<MotionModel> learn_task_model(const Task& task, const Demonstrations& demos, LearnReport* report) {

@@ -49,10 +49,29 @@ struct Task {
   LearnSettings learn;             //!< model.sigma, C (when given), stride; the goal at the frame's origin
   //! The same for the LS-SVM formalisms (the paper's comparisons and `lspbd tune` vary its sigma and C).
   TrainOptions model;
+  //! The reproduction options (reproduction.*). With avoid_obstacles they avoid the obstacles (avoiding()).
   ReproductionOptions reproduction;
+  //! reproduction.avoid_obstacles: the reproduction avoids the obstacles by DS modulation, moving ones where
+  //! they are at each time (reproduce_among); off: the paper's unguarded motion.
+  bool avoid_obstacles = false;
+  //! reproduction.safety_margin, units: kept beyond the tool's radius (avoidance_margin()).
+  double safety_margin = 0;
   int draws = 10;             //!< K seeded demonstration draws per comparison
   double start_window = 2.0;  //!< s: the velocity characteristic is also reported after it
 };
+
+//! The distance the tool centre keeps from every obstacle: the tool's radius plus the safety margin.
+[[nodiscard]] double avoidance_margin(const Task& task) noexcept;
+
+//! `options` avoiding the task's obstacles: modulation on at avoidance_margin(), options.obstacles the
+//! obstacles at t = 0 held still (for reproduce() and the start and goal checks; reproduce_among moves them).
+[[nodiscard]] ReproductionOptions avoiding(const Task& task, ReproductionOptions options);
+
+//! One reproduction of the task from `start` among its obstacles, moving ones moving (reproduce_among):
+//! avoided when options has modulation on, measured (Reproduction::clearance) either way.
+[[nodiscard]] Reproduction reproduce_task(const Task& task, const MotionModel& model,
+                                          const Eigen::Ref<const Eigen::VectorXd>& start,
+                                          const ReproductionOptions& options);
 
 //! Whether load_task insists that the demonstrations file exists (generate-demos makes it).
 enum class TaskLoad { RequireDemos, AllowMissingDemos };
