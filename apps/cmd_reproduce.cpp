@@ -1,4 +1,5 @@
-// `lspbd reproduce`: run a motion model from one or more starts; write the trajectories and a summary.
+// `lspbd reproduce`: run a motion model from one or more starts; write the trajectories and a summary. With
+// --task, among the task's obstacles (avoided with its avoid_obstacles or --avoid; moving ones moving).
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -7,20 +8,44 @@
 #include "lspbd/core/error.hpp"
 #include "lspbd/io/io.hpp"
 #include "lspbd/reproduce/reproduction.hpp"
+#include "lspbd/task/task.hpp"
 
 namespace lspbd::cli {
 namespace {
 
+// Unset options keep the base options' value: the defaults, or the task's reproduction section.
 struct ReproduceArgs {
-  std::string model, start, starts, out, summary, field_mode = "radial", integrator = "euler",
-                                                  ds2_integration = "model-velocity", goal;
-  std::optional<double> dt, t_max;
-  double tol = 1.0, field_radius = 0.0, time_scale = 1.0, max_speed = 0.0, max_acceleration = 0.0;
+  std::string model, task, start, starts, out, summary, field_mode, integrator, ds2_integration, goal;
+  std::optional<double> dt, t_max, tol, field_radius, time_scale, max_speed, max_acceleration;
   std::string workspace_min, workspace_max;
+  bool avoid = false;
 };
 
+ReproductionOptions options_from(const ReproduceArgs& a, ReproductionOptions opt) {
+  opt.dt = a.dt ? a.dt : opt.dt, opt.t_max = a.t_max ? a.t_max : opt.t_max;
+  opt.tol = a.tol.value_or(opt.tol);
+  opt.velocity_field.radius = a.field_radius.value_or(opt.velocity_field.radius);
+  if (!a.field_mode.empty()) opt.velocity_field.mode = velocity_field_mode_from_string(a.field_mode.c_str());
+  opt.time_scale = a.time_scale.value_or(opt.time_scale);
+  if (!a.integrator.empty()) opt.integrator = a.integrator == "rk4" ? Integrator::Rk4 : Integrator::Euler;
+  if (!a.ds2_integration.empty())
+    opt.ds2_integration = a.ds2_integration[0] == 's' ? Ds2Integration::StateVelocity : Ds2Integration::ModelVelocity;
+  if (!a.goal.empty()) opt.goal = parse_vector(a.goal, "--goal");
+  opt.max_speed = a.max_speed.value_or(opt.max_speed);
+  opt.max_acceleration = a.max_acceleration.value_or(opt.max_acceleration);
+  if (a.workspace_min.empty() != a.workspace_max.empty())
+    throw InvalidArgument("--workspace-min and --workspace-max go together");
+  if (!a.workspace_min.empty()) {
+    opt.workspace_min = parse_vector(a.workspace_min, "--workspace-min");
+    opt.workspace_max = parse_vector(a.workspace_max, "--workspace-max");
+  }
+  return opt;
+}
+
 void run_reproduce(const ReproduceArgs& a) {
-  const auto model = load_motion_model(a.model);
+  if (a.avoid && a.task.empty()) throw InvalidArgument("--avoid needs --task (the obstacles are the task's)");
+  const std::optional<Task> task = a.task.empty() ? std::nullopt : std::optional<Task>(load_task(a.task));
+  const auto model = !a.model.empty() ? load_motion_model(a.model) : learn_task_model(*task, task_demonstrations(*task));
   Eigen::MatrixXd starts;
   if (!a.start.empty()) {
     const auto s = parse_numbers(a.start, "--start");
@@ -31,53 +56,29 @@ void run_reproduce(const ReproduceArgs& a) {
   if (starts.cols() != model->dim())
     throw InvalidArgument("--start has " + std::to_string(starts.cols()) + " entries, the model has " +
                           std::to_string(model->dim()) + " dimensions");
-  ReproductionOptions opt;
-  opt.dt = a.dt;
-  opt.t_max = a.t_max;
-  opt.tol = a.tol;
-  opt.velocity_field.radius = a.field_radius;
-  opt.velocity_field.mode = velocity_field_mode_from_string(a.field_mode.c_str());
-  opt.time_scale = a.time_scale;
-  opt.integrator = a.integrator == "rk4" ? Integrator::Rk4 : Integrator::Euler;
-  opt.ds2_integration =
-      a.ds2_integration == "state-velocity" ? Ds2Integration::StateVelocity : Ds2Integration::ModelVelocity;
-  if (!a.goal.empty()) opt.goal = parse_vector(a.goal, "--goal");
-  opt.max_speed = a.max_speed;
-  opt.max_acceleration = a.max_acceleration;
-  if (!a.workspace_min.empty() || !a.workspace_max.empty()) {
-    if (a.workspace_min.empty() || a.workspace_max.empty())
-      throw InvalidArgument("--workspace-min and --workspace-max go together");
-    opt.workspace_min = parse_vector(a.workspace_min, "--workspace-min");
-    opt.workspace_max = parse_vector(a.workspace_max, "--workspace-max");
-  }
+  ReproductionOptions opt = options_from(a, task ? task->reproduction : ReproductionOptions{});
+  if (a.avoid) opt = avoiding(*task, opt);
   (void)resolve(*model, opt);  // every option checked before any work
 
   std::vector<Reproduction> runs;
-  for (Eigen::Index i = 0; i < starts.rows(); ++i) runs.push_back(reproduce(*model, starts.row(i).transpose(), opt));
-  const Eigen::Index n = model->dim();
+  for (Eigen::Index i = 0; i < starts.rows(); ++i)
+    runs.push_back(task ? reproduce_task(*task, *model, starts.row(i).transpose(), opt)
+                        : reproduce(*model, starts.row(i).transpose(), opt));
   nlohmann::json summary = nlohmann::json::array();
   int converged = 0;
+  double clearance = INFINITY;  // the tool's: signed distance minus its radius
   for (size_t i = 0; i < runs.size(); ++i) {
-    const Trajectory& tr = runs[i].trajectory;
-    const Eigen::Index m = tr.t.size();
-    const Reproduction& rep = runs[i];
-    converged += rep.status == Status::Converged;
-    std::vector<double> start(static_cast<size_t>(n));
-    for (Eigen::Index k = 0; k < n; ++k) start[static_cast<size_t>(k)] = starts(static_cast<Eigen::Index>(i), k);
-    summary.push_back({{"start_index", i},
-                       {"start", start},
-                       {"status", to_string(rep.status)},
-                       {"final_error", rep.final_error},
-                       {"steps", rep.steps},
-                       {"duration", tr.t(m - 1)},
-                       {"max_speed", rep.max_speed},
-                       {"max_acceleration", rep.max_acceleration},
-                       {"entered_velocity_field", rep.entered_velocity_field},
-                       {"fault_reason", rep.fault_reason}});
+    converged += runs[i].status == Status::Converged;
+    const Eigen::RowVectorXd s = starts.row(static_cast<Eigen::Index>(i));
+    summary.push_back(summary_json(runs[i], task ? task->tool_diameter / 2 : 0.0));
+    summary.back().update({{"start_index", i}, {"start", std::vector<double>(s.data(), s.data() + s.size())}});
+    if (task) clearance = std::min(clearance, runs[i].clearance - task->tool_diameter / 2);
   }
   write_matrix_csv(a.out, trajectory_table(runs, model->names()));
   if (!a.summary.empty()) write_file_atomic(a.summary, summary.dump(1) + "\n");
-  std::cerr << "reproduce: " << converged << " of " << runs.size() << " converged -> " << a.out << "\n";
+  std::cerr << "reproduce: " << converged << " of " << runs.size() << " converged"
+            << (std::isfinite(clearance) ? ", smallest clearance " + std::to_string(clearance) : "") << " -> " << a.out
+            << "\n";
 }
 
 }  // namespace
@@ -85,7 +86,9 @@ void run_reproduce(const ReproduceArgs& a) {
 void add_reproduce_command(CLI::App& app) {
   auto a = std::make_shared<ReproduceArgs>();
   auto* cmd = app.add_subcommand("reproduce", "Reproduce the learned motion from new starts");
-  cmd->add_option("--model", a->model, "model file written by `lspbd train`")->required();
+  auto* model = cmd->add_option("--model", a->model, "model file (lspbd train); with --task, default: the task's");
+  auto* task = cmd->add_option("--task", a->task, "task file: its reproduction options and obstacles (task frame)");
+  cmd->add_flag("--avoid", a->avoid, "avoid the task's obstacles (as its reproduction.avoid_obstacles: true)");
   auto* start = cmd->add_option("--start", a->start, "one start a,b,... (absolute coordinates)");
   auto* starts = cmd->add_option("--starts", a->starts, "CSV of starts, header = the model's position names");
   start->excludes(starts);
@@ -98,8 +101,7 @@ void add_reproduce_command(CLI::App& app) {
   cmd->add_option("--time-scale", a->time_scale, "> 1 faster, < 1 slower (DS models; default 1)");
   cmd->add_option("--integrator", a->integrator, "euler | rk4 (first-order DS; default euler)")
       ->check(CLI::IsMember({"euler", "rk4"}));
-  cmd->add_option("--ds2-integration", a->ds2_integration,
-                  "model-velocity (eq. 8 with f_xdot, default) | state-velocity")
+  cmd->add_option("--ds2-integration", a->ds2_integration, "model-velocity (eq. 8 with f_xdot, default) | state-velocity")
       ->check(CLI::IsMember({"model-velocity", "state-velocity"}));
   cmd->add_option("--goal", a->goal, "goal g1,g2,... (default: the model's)");
   cmd->add_option("--max-speed", a->max_speed, "speed limit, units/s (0 = off)");
@@ -107,9 +109,10 @@ void add_reproduce_command(CLI::App& app) {
   cmd->add_option("--workspace-min", a->workspace_min, "workspace box: lower corner a,b,... (with --workspace-max)");
   cmd->add_option("--workspace-max", a->workspace_max, "workspace box: upper corner a,b,...");
   cmd->add_option("-o,--output", a->out, "trajectories CSV: start,t,<names>,d_<names>,dd_<names>")->required();
-  cmd->add_option("--summary", a->summary, "summary JSON: one record per start");
-  cmd->callback([a, start, starts] {
+  cmd->add_option("--summary", a->summary, "summary JSON: one record per start (with --task: min_clearance)");
+  cmd->callback([a, start, starts, model, task] {
     if (start->count() == 0 && starts->count() == 0) throw CLI::RequiredError("--start or --starts");
+    if (model->count() == 0 && task->count() == 0) throw CLI::RequiredError("--model or --task");
     run_reproduce(*a);
   });
 }
