@@ -26,6 +26,8 @@ std::vector<ExperimentConfig> paper_configs(const Task& task) {
     c.model.type = type;
     c.model.lssvm = {sigma, C};
     c.reproduction = task.reproduction;
+    c.reproduction.modulation = {};  // the paper's motion, unguarded, even when the task avoids its obstacles
+    c.reproduction.obstacles.clear();
     if (type == ModelType::PositionRecursion) c.reproduction.dt.reset();  // it steps at its training period
     c.paper = paper;
     out.push_back(std::move(c));
@@ -71,6 +73,22 @@ std::vector<ExperimentConfig> paper_configs(const Task& task) {
     about << "position recursion trained at " << rate << " Hz";
     add(name.str(), about.str(), ModelType::PositionRecursion, 300, 16, {})->training_rate = rate;
   }
+  // Issue 16: the stable kinds avoiding the task's obstacles (moving ones moving), margin = the tool's radius
+  // plus the task's safety margin; sigma and C by each kind's own rule (no per-task tuning).
+  for (const std::string kind : {"stable-ds1", "stable-ds2"}) {
+    ExperimentConfig c;
+    c.name = kind + "-avoid";
+    c.about = kind + " (its own sigma, C rule) avoiding the obstacles by DS modulation, margin " +
+              detail::cat(avoidance_margin(task));
+    c.model = task.model;
+    c.model.type = model_kind(kind).type;
+    c.model_kind = kind;
+    c.learn = task.learn;
+    c.learn.sigma.reset();
+    c.learn.C.reset();
+    c.reproduction = avoiding(task, task.reproduction);
+    out.push_back(std::move(c));
+  }
   return out;
 }
 
@@ -87,22 +105,32 @@ TaskSpace task_space(const Task& task) {
 
 namespace {
 
+// The configuration's model on these demonstrations: its registry kind, or its LS-SVM formalism.
+std::unique_ptr<MotionModel> learn_config(const ExperimentConfig& c, const Demonstrations& demos) {
+  if (!c.model_kind.empty()) return learn_model(c.model_kind, demos, c.learn);
+  return train(demos, c.model);
+}
+
 DrawResult run_one(const Task& task, const TaskSpace& space, const ExperimentConfig& c, const Demonstrations& demos,
                    int draw) {
   DrawResult r;
   r.draw = draw;
-  std::unique_ptr<LssvmMotionModel> model;
+  std::unique_ptr<MotionModel> model;
   try {
-    model = train(demos, c.model);
-    const TrainingPairs p = training_pairs(demos, c.model.type, model->goal(), c.model.stride);
-    r.lodo_rms = rms(block_residuals(p.X, p.Y, p.block, c.model.lssvm));
+    model = learn_config(c, demos);
+    if (c.model_kind.empty()) {
+      const TrainingPairs p = training_pairs(demos, c.model.type, model->goal(), c.model.stride);
+      r.lodo_rms = rms(block_residuals(p.X, p.Y, p.block, c.model.lssvm));
+    }
     r.trained = true;
   } catch (const Error& e) {
     r.error = e.what();
     return r;
   }
   for (const auto& s : task.starts) {
-    Reproduction rep = reproduce(*model, s, c.reproduction);
+    // Avoiding: among the task's obstacles where they are at each time; else the unguarded motion.
+    Reproduction rep = c.reproduction.modulation.enabled ? reproduce_task(task, *model, s, c.reproduction)
+                                                         : reproduce(*model, s, c.reproduction);
     r.starts.push_back(evaluate(rep, space));
     if (draw == 0) r.reproductions.push_back(std::move(rep));
   }
@@ -124,10 +152,9 @@ ExperimentResult run_experiment(const Task& task, const std::vector<ExperimentCo
   }
   for (const auto& c : configs) {
     // Every reproduction option is checked before the run (a model of draw 0 gives the defaults).
-    std::unique_ptr<LssvmMotionModel> probe;
+    std::unique_ptr<MotionModel> probe;
     try {
-      probe =
-          train(c.training_rate ? at_training_rate(result.recorded[0], *c.training_rate) : result.demos[0], c.model);
+      probe = learn_config(c, c.training_rate ? at_training_rate(result.recorded[0], *c.training_rate) : result.demos[0]);
     } catch (const NumericalError&) {
       // reported per draw
     }
@@ -288,11 +315,14 @@ json to_json(const ExperimentResult& r, const Task& task) {
     if (c.config.paper.con) paper["con"] = *c.config.paper.con;
     if (c.config.paper.suc) paper["suc"] = *c.config.paper.suc;
     const auto& vf = c.config.reproduction.velocity_field;
+    const bool kind = !c.config.model_kind.empty();  // sigma and C chosen per draw by the kind's rule
     configs.push_back({{"name", c.config.name},
                        {"about", c.config.about},
                        {"model_type", to_string(c.config.model.type)},
-                       {"sigma", c.config.model.lssvm.sigma},
-                       {"C", c.config.model.lssvm.C},
+                       {"model_kind", kind ? c.config.model_kind : std::string()},
+                       {"avoid_obstacles", c.config.reproduction.modulation.enabled},
+                       {"sigma", kind ? json() : json(c.config.model.lssvm.sigma)},
+                       {"C", kind ? json() : json(c.config.model.lssvm.C)},
                        {"velocity_field_radius", vf.radius},
                        {"velocity_field_mode", to_string(vf.mode)},
                        {"max_acceleration", c.config.reproduction.max_acceleration},

@@ -21,14 +21,19 @@ struct PaperFigure {
 struct ExperimentConfig {
   std::string name;   //!< e.g. "ds2-sigma210"
   std::string about;  //!< what it varies, for the report
-  TrainOptions model;
+  TrainOptions model;  //!< the LS-SVM formalism and its sigma, C (when model_kind is empty)
+  //! A registry kind (`lspbd models`) learned with `learn` instead of `model`'s LS-SVM; empty: `model`.
+  std::string model_kind;
+  LearnSettings learn;
   ReproductionOptions reproduction;
   PaperFigure paper;
   std::optional<double> training_rate;  //!< Hz; default the task's (demonstrations.training_rate)
 };
 
 //! The paper's configurations on `task`: formalisms, sigma in {210, 300, 1166} at C = 16, C in {0.2, 16, 50}
-//! at sigma = 300, the velocity field off, a soft start, the per-axis field, and other training rates.
+//! at sigma = 300, the velocity field off, a soft start, the per-axis field, and other training rates; all
+//! unguarded (no obstacle avoidance, as the paper measures). Beside them the stable kinds (stable-ds1,
+//! stable-ds2, their own sigma and C rules) avoiding the task's obstacles by modulation at the task's margin.
 [[nodiscard]] std::vector<ExperimentConfig> paper_configs(const Task& task);
 
 //! One configuration on one demonstration draw.
@@ -36,7 +41,7 @@ struct DrawResult {
   int draw = 0;  //!< 0 = the task's demonstration file, k > 0 = generated with seed base + k
   bool trained = false;
   std::string error;    //!< why training failed, if it did
-  double lodo_rms = 0;  //!< leave-one-demonstration-out RMS error of the fit
+  double lodo_rms = 0;  //!< leave-one-demonstration-out RMS error of the LS-SVM fit (0 for a model_kind config)
   AggregateMetrics aggregate;
   std::vector<TrajectoryMetrics> starts;
   std::vector<Reproduction> reproductions;  //!< kept for draw 0 only (trajectory files, figures)
