@@ -122,19 +122,25 @@ std::string scene_xml(const std::filesystem::path& arm_mjcf, const Task& task, c
   const Eigen::Matrix3d R = frame.pose.linear();
   for (const auto& o : task.obstacles) {
     const std::string name = "obstacle_" + o.name;
+    // A moving obstacle is a mocap body at its centre, moved every step (simulate()); its geom sits at the body.
+    const bool moving = !o.velocity.isZero();
+    const Vector3d centre = frame.to_base(reference_point(o));
+    auto pos = [&](const Vector3d& c) { return moving ? std::string("0 0 0") : vec(frame.to_base(c)); };
+    if (moving) s << "<body name=\"" << name << "\" mocap=\"true\" pos=\"" << vec(centre) << "\">";
     if (const auto* c = std::get_if<Cylinder>(&o.shape)) {
       s << "<geom name=\"" << name << "\" class=\"scene\" type=\"cylinder\" size=\"" << frame.unit * c->radius << " "
-        << frame.unit * c->height / 2 << "\" pos=\"" << vec(frame.to_base(c->center)) << "\" zaxis=\""
+        << frame.unit * c->height / 2 << "\" pos=\"" << pos(c->center) << "\" zaxis=\""
         << vec(R * c->axis.normalized()) << "\"/>\n";
     } else if (const auto* b = std::get_if<Cuboid>(&o.shape)) {
       const Eigen::Quaterniond q(R * b->rotation);
       s << "<geom name=\"" << name << "\" class=\"scene\" type=\"box\" size=\"" << vec(frame.unit * b->size / 2)
-        << "\" pos=\"" << vec(frame.to_base(b->center)) << "\" quat=\"" << q.w() << " " << q.x() << " " << q.y() << " "
+        << "\" pos=\"" << pos(b->center) << "\" quat=\"" << q.w() << " " << q.x() << " " << q.y() << " "
         << q.z() << "\"/>\n";
     } else if (const auto* p = std::get_if<Sphere>(&o.shape)) {
       s << "<geom name=\"" << name << "\" class=\"scene\" type=\"sphere\" size=\"" << frame.unit * p->radius
-        << "\" pos=\"" << vec(frame.to_base(p->center)) << "\"/>\n";
+        << "\" pos=\"" << pos(p->center) << "\"/>\n";
     }
+    if (moving) s << "</body>\n";
   }
   if (intruder)
     s << "<body name=\"intruder\" mocap=\"true\" pos=\"" << vec(frame.to_base(intruder->from))
@@ -182,6 +188,14 @@ SimResult simulate(const robot::Arm& arm, const MotionModel& model, const Task& 
   const int fadr = m->sensor_adr[force_sensor];
   const int intruder_body = o.intruder ? id_of(m.get(), mjOBJ_BODY, "intruder", mjcf.string()) : -1;
   const int mocap = intruder_body >= 0 ? m->body_mocapid[intruder_body] : -1;
+  std::vector<int> obstacle_mocap;  // per task obstacle: its mocap index when it moves, else -1
+  bool any_moving = false;
+  for (const auto& ob : task.obstacles) {
+    const bool moving = !ob.velocity.isZero();
+    any_moving = any_moving || moving;
+    obstacle_mocap.push_back(moving ? m->body_mocapid[id_of(m.get(), mjOBJ_BODY, "obstacle_" + ob.name, mjcf.string())]
+                                    : -1);
+  }
 
   VectorXd kp = o.kp, kd = o.kd;
   if (kp.size() == 0) {
@@ -203,7 +217,9 @@ SimResult simulate(const robot::Arm& arm, const MotionModel& model, const Task& 
   mj_forward(m.get(), d.get());
 
   // The offline reproduction from the same start: what an ideal arm would execute, to compare against.
-  const Reproduction offline = reproduce(model, start, ro);
+  const Reproduction offline =
+      ro.modulation.enabled ? reproduce_task(task, model, start, ro) : reproduce(model, start, ro);
+  std::vector<Obstacle> obstacles_now;  // the task's obstacles at the motion's time (moving ones moved)
   std::vector<Vector3d> executed;  // the tool every 10 ms, task frame
   VectorXd q(n), qd(n), q_hold = q0, qd_zero = VectorXd::Zero(n);
   std::vector<std::string> names = {"t"};
@@ -243,6 +259,16 @@ SimResult simulate(const robot::Arm& arm, const MotionModel& model, const Task& 
     const VectorXd* qr = &q_hold;
     const VectorXd* qdr = &qd_zero;
     if (step == settle_steps) ctrl.reset(q);
+    const double tm = t - o.settle;  // motion time
+    if (any_moving) {  // the obstacles where they are now, for the controller (clearance, avoidance) and MuJoCo
+      obstacles_at(task.obstacles, std::max(tm, 0.0), obstacles_now);
+      if (step >= settle_steps) ctrl.set_obstacles(obstacles_now);
+      for (size_t k = 0; k < obstacles_now.size(); ++k)
+        if (obstacle_mocap[k] >= 0) {
+          const Vector3d p = frame.to_base(reference_point(obstacles_now[k]));
+          for (int i = 0; i < 3; ++i) d->mocap_pos[3 * obstacle_mocap[k] + i] = p(i);
+        }
+    }
     if (step >= settle_steps) {
       const robot::ControlStep cs = ctrl.step(q, F);
       status = cs.status;
@@ -257,7 +283,6 @@ SimResult simulate(const robot::Arm& arm, const MotionModel& model, const Task& 
       const double tau = kp(j) * ((*qr)(j)-q(j)) + kd(j) * ((*qdr)(j)-qd(j)) + d->qfrc_bias[j];
       d->ctrl[j] = std::clamp(tau, m->actuator_ctrlrange[2 * j], m->actuator_ctrlrange[2 * j + 1]);
     }
-    const double tm = t - o.settle;  // motion time
     for (int k = 0; k < 6; ++k) d->xfrc_applied[6 * tool_body + k] = 0;
     if (o.push && tm >= o.push->t0 && tm < o.push->t0 + o.push->duration)
       for (int k = 0; k < 3; ++k) d->xfrc_applied[6 * tool_body + k] = o.push->force(k);
