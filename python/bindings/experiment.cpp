@@ -10,6 +10,7 @@ void bind_experiment(py::module_& m) {
       .def_readwrite("name", &ExperimentConfig::name)
       .def_readwrite("about", &ExperimentConfig::about)
       .def_readwrite("model", &ExperimentConfig::model)
+      .def_readwrite("model_kind", &ExperimentConfig::model_kind, "a registry kind (empty: model's LS-SVM)")
       .def_readwrite("reproduction", &ExperimentConfig::reproduction);
   m.def("paper_configs", &paper_configs, py::arg("task"), "The paper's configurations (section 3.2) on a task.");
   m.def("task_space", &task_space, py::arg("task"));

@@ -101,8 +101,18 @@ void bind_reproduction(py::module_& m) {
       .def_readonly("max_speed", &Reproduction::max_speed)
       .def_readonly("max_acceleration", &Reproduction::max_acceleration)
       .def_readonly("entered_velocity_field", &Reproduction::entered_velocity_field)
-      .def_readonly("fault_reason", &Reproduction::fault_reason);
+      .def_readonly("fault_reason", &Reproduction::fault_reason)
+      .def_readonly("clearance", &Reproduction::clearance, "Smallest signed distance to the obstacles over the run.");
 
+  m.def(
+      "reproduce_among",
+      [](const MotionModel& model, const Eigen::VectorXd& start, const ReproductionOptions& options,
+         const std::vector<Obstacle>& obstacles) {
+        py::gil_scoped_release release;
+        return reproduce_among(model, start, options, obstacles);
+      },
+      py::arg("model"), py::arg("start"), py::arg("options"), py::arg("obstacles"),
+      "reproduce() among obstacles moving at constant velocity (the obstacle at t: centre + velocity * t).");
   m.def(
       "reproduce",
       [](const MotionModel& model, const Eigen::VectorXd& start, const ReproductionOptions& options) {

@@ -42,8 +42,20 @@ void bind_task(py::module_& m) {
       .def_readonly("demos", &Task::demos)
       .def_readwrite("model", &Task::model)
       .def_readwrite("reproduction", &Task::reproduction)
+      .def_readonly("avoid_obstacles", &Task::avoid_obstacles, "reproduction.avoid_obstacles")
+      .def_readonly("safety_margin", &Task::safety_margin, "reproduction.safety_margin (beyond the tool's radius)")
       .def_readwrite("draws", &Task::draws)
       .def_readwrite("start_window", &Task::start_window);
+  m.def("avoidance_margin", &avoidance_margin, py::arg("task"), "The tool's radius plus the safety margin.");
+  m.def("avoiding", &avoiding, py::arg("task"), py::arg("options"), "options avoiding the task's obstacles.");
+  m.def(
+      "reproduce_task",
+      [](const Task& task, const MotionModel& model, const Eigen::VectorXd& start, const ReproductionOptions& options) {
+        py::gil_scoped_release release;
+        return reproduce_task(task, model, start, options);
+      },
+      py::arg("task"), py::arg("model"), py::arg("start"), py::arg("options"),
+      "One reproduction among the task's obstacles, moving ones moving.");
   m.def(
       "load_task", [](const std::filesystem::path& p) { return load_task(p); }, py::arg("path"));
   m.def("task_demonstrations", &task_demonstrations, py::arg("task"), py::arg("seed") = py::none(),
