@@ -74,21 +74,27 @@ std::vector<ExperimentConfig> paper_configs(const Task& task) {
     add(name.str(), about.str(), ModelType::PositionRecursion, 300, 16, {})->training_rate = rate;
   }
   // Issue 16: the stable kinds avoiding the task's obstacles (moving ones moving), margin = the tool's radius
-  // plus the task's safety margin; sigma and C by each kind's own rule (no per-task tuning).
-  for (const std::string kind : {"stable-ds1", "stable-ds2"}) {
-    ExperimentConfig c;
-    c.name = kind + "-avoid";
-    c.about = kind + " (its own sigma, C rule) avoiding the obstacles by DS modulation, margin " +
-              detail::cat(avoidance_margin(task));
-    c.model = task.model;
-    c.model.type = model_kind(kind).type;
-    c.model_kind = kind;
-    c.learn = task.learn;
-    c.learn.sigma.reset();
-    c.learn.C.reset();
-    c.reproduction = avoiding(task, task.reproduction);
-    out.push_back(std::move(c));
-  }
+  // plus the task's safety margin, and unguarded beside them (what the modulation adds); sigma and C by each
+  // kind's own rule (no per-task tuning).
+  for (const std::string kind : {"stable-ds1", "stable-ds2"})
+    for (const bool avoid : {false, true}) {
+      ExperimentConfig c;
+      c.name = avoid ? kind + "-avoid" : kind;
+      c.about = kind + " (its own sigma, C rule), " +
+                (avoid ? detail::cat("avoiding the obstacles by DS modulation, margin ", avoidance_margin(task))
+                       : std::string("unguarded"));
+      c.model = task.model;
+      c.model.type = model_kind(kind).type;
+      c.model_kind = kind;
+      c.learn = task.learn;
+      c.learn.sigma.reset();
+      c.learn.C.reset();
+      c.reproduction = task.reproduction;
+      c.reproduction.modulation = {};
+      c.reproduction.obstacles.clear();
+      if (avoid) c.reproduction = avoiding(task, c.reproduction);
+      out.push_back(std::move(c));
+    }
   return out;
 }
 
