@@ -142,7 +142,7 @@ TEST(Task, ErrorsNameTheLineAndKey) {
   EXPECT_NE(task_error(dir, missing).find("nope.csv' does not exist"), std::string::npos);
   std::string badtype = kMinimal;
   badtype.replace(badtype.find("ds2"), 3, "ds9");
-  EXPECT_EQ(task_error(dir, badtype), " line 4, key 'model.type': model kind 'ds9' is not one of position, ds1, ds2, prior-ds1, stable-ds1, gmr");
+  EXPECT_EQ(task_error(dir, badtype), " line 4, key 'model.type': model kind 'ds9' is not one of position, ds1, ds2, prior-ds1, stable-ds1, gmr, stable-ds2");
   // Kinds with a rule of their own (registry.hpp) take sigma and C as optional; the formalisms need them.
   std::string stable = kMinimal;
   stable.replace(stable.find("{type: ds2, sigma: 300, C: 16}"), 30, "{type: stable-ds1}");
@@ -151,4 +151,97 @@ TEST(Task, ErrorsNameTheLineAndKey) {
   nosigma.replace(nosigma.find("{type: ds2, sigma: 300, C: 16}"), 30, "{type: ds2}");
   EXPECT_EQ(task_error(dir, nosigma), " line 4, key 'model.sigma': is missing");
   EXPECT_EQ(task_error(dir, "tool: {diameter: 120}\nstarts: [1, 2\n").substr(0, 23), " line 3: not valid YAML");
+}
+
+namespace {
+Task load_text(const lspbd::test::TempDir& dir, const std::string& yaml) {
+  std::filesystem::copy_file(kTask.parent_path() / "paper_demos.csv", dir.path() / "paper_demos.csv",
+                             std::filesystem::copy_options::overwrite_existing);
+  return load_task(dir.write_text("task.yaml", yaml));
+}
+}  // namespace
+
+TEST(Task, ObstaclesMayMoveAndTheReproductionMayAvoidThem) {
+  lspbd::test::TempDir dir;
+  const Task plain = load_text(dir, kMinimal);
+  EXPECT_FALSE(plain.avoid_obstacles);
+  EXPECT_FALSE(plain.reproduction.modulation.enabled);
+  EXPECT_DOUBLE_EQ(avoidance_margin(plain), 60.0);
+  const Task t = load_text(dir, std::string(kMinimal) + R"(obstacles:
+  - {name: ball, type: sphere, center: [0, -300, -50], radius: 20, velocity: [0, 10, -40]}
+  - {name: post, type: cylinder, center: [0, -400, -300], radius: 20, height: 200, velocity: [1, 2, 3]}
+  - {name: box, type: cuboid, center: [0, -71, -420], size: [200, 40, 80]}
+reproduction: {avoid_obstacles: true, safety_margin: 5}
+)");
+  ASSERT_EQ(t.obstacles.size(), 3u);
+  EXPECT_EQ(t.obstacles[0].velocity, Vector3d(0, 10, -40));
+  EXPECT_EQ(t.obstacles[1].velocity, Vector3d(1, 2, 3));
+  EXPECT_EQ(t.obstacles[2].velocity, Vector3d::Zero());
+  EXPECT_TRUE(t.avoid_obstacles);
+  EXPECT_DOUBLE_EQ(t.safety_margin, 5.0);
+  EXPECT_TRUE(t.reproduction.modulation.enabled);
+  EXPECT_DOUBLE_EQ(t.reproduction.modulation.margin, 65.0);  // the tool's radius + the safety margin
+  ASSERT_EQ(t.reproduction.obstacles.size(), 3u);
+  EXPECT_EQ(t.reproduction.obstacles[0].velocity, Vector3d::Zero());  // held at t = 0; reproduce_among moves them
+  // The obstacle at t is at centre + velocity * t.
+  std::vector<Obstacle> now;
+  obstacles_at(t.obstacles, 2.0, now);
+  EXPECT_EQ(std::get<Sphere>(now[0].shape).center, Vector3d(0, -280, -130));
+  EXPECT_EQ(std::get<Cylinder>(now[1].shape).center, Vector3d(2, -396, -294));
+}
+
+TEST(Task, AvoidanceKeysAndStartsOrGoalInsideAnObstacleAreRefusedWithTheLine) {
+  lspbd::test::TempDir dir;
+  EXPECT_EQ(task_error(dir, std::string(kMinimal) + "reproduction: {avoid_obstacles: maybe}\n"),
+            " line 5, key 'reproduction.avoid_obstacles': expected true or false");
+  EXPECT_EQ(task_error(dir, std::string(kMinimal) + "reproduction: {safety_margin: -1}\n"),
+            " line 5, key 'reproduction.safety_margin': must be >= 0, got -1");
+  EXPECT_EQ(task_error(dir, std::string(kMinimal) +
+                                "obstacles: [{type: sphere, center: [0, 0, 0], radius: 5, velocity: [1, 2]}]\n"),
+            " line 5, key 'obstacles[0].velocity': expected a list of 3 numbers");
+  // The start (0, -600, -100) is 50 from the ball's surface: inside it inflated by 60 (tool radius).
+  EXPECT_EQ(task_error(dir, std::string(kMinimal) + "obstacles: [{name: ball, type: sphere, center: [0, -600, -170], "
+                                                    "radius: 20}]\n"),
+            " line 2, key 'starts': start 1 (   0 -600 -100) is inside obstacle 'ball' inflated by 60 (the tool's "
+            "radius 60 + reproduction.safety_margin 0): its distance is 50; move the start or the obstacle");
+  // ... and clear of it with a tool of diameter 90, until a safety margin of 10 is asked for.
+  std::string small = kMinimal;
+  small.replace(small.find("120"), 3, "90");
+  const std::string ball = "obstacles: [{name: ball, type: sphere, center: [0, -600, -170], radius: 20}]\n";
+  EXPECT_EQ(task_error(dir, small + ball), "no error");
+  EXPECT_NE(task_error(dir, small + ball + "reproduction: {safety_margin: 10}\n").find("inside obstacle 'ball' inflated by 55"),
+            std::string::npos);
+  EXPECT_EQ(task_error(dir, std::string(kMinimal) + "obstacles:\n  - {name: b, type: cuboid, center: [0, 0, 30], size: "
+                                                    "[10, 10, 10]}\n"),
+            " line 6, key 'obstacles[0]': the goal (the task frame's origin) is inside obstacle 'b' inflated by 60 "
+            "(the tool's radius 60 + reproduction.safety_margin 0): its distance is 25; move the obstacle or the frame");
+  // Obstacles that touch or overlap each other are allowed (the modulation shares a reference point).
+  EXPECT_EQ(task_error(dir, std::string(kMinimal) + "obstacles:\n  - {type: sphere, center: [0, -300, -300], radius: 30}\n"
+                                                    "  - {type: sphere, center: [0, -300, -250], radius: 30}\n"),
+            "no error");
+}
+
+TEST(Experiment, TheStableKindsAvoidTheObstaclesBesideThePapersUnguardedConfigs) {
+  const Task t = load_task(kTask);
+  for (const auto& c : paper_configs(t)) {
+    const bool avoid = c.name.size() > 6 && c.name.substr(c.name.size() - 6) == "-avoid";
+    EXPECT_EQ(c.reproduction.modulation.enabled, avoid) << c.name;
+    if (!avoid) continue;
+    EXPECT_TRUE(c.model_kind == "stable-ds1" || c.model_kind == "stable-ds2") << c.name;
+    EXPECT_DOUBLE_EQ(c.reproduction.modulation.margin, 0.5 * t.tool_diameter);
+    EXPECT_EQ(c.reproduction.obstacles.size(), t.obstacles.size());
+  }
+}
+
+TEST(Task, ReproduceTaskAmongStaticObstaclesIsReproduce) {
+  const Task t = load_task(kTask);
+  const auto model = learn_task_model(t, task_demonstrations(t));
+  const ReproductionOptions o = avoiding(t, t.reproduction);
+  const Reproduction a = reproduce(*model, t.starts[10], o), b = reproduce_task(t, *model, t.starts[10], o);
+  EXPECT_EQ(a.trajectory.x, b.trajectory.x);
+  EXPECT_EQ(a.clearance, b.clearance);
+  EXPECT_GE(a.clearance, o.modulation.margin - 1e-6);
+  // Without modulation reproduce() is the unguarded motion, and still reports its clearance.
+  const Reproduction plain = reproduce(*model, t.starts[10], t.reproduction);
+  EXPECT_TRUE(std::isinf(plain.clearance));  // the task's options hold no obstacles when avoidance is off
 }
