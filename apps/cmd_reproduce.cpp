@@ -46,17 +46,14 @@ void run_reproduce(const ReproduceArgs& a) {
   if (a.avoid && a.task.empty()) throw InvalidArgument("--avoid needs --task (the obstacles are the task's)");
   const std::optional<Task> task = a.task.empty() ? std::nullopt : std::optional<Task>(load_task(a.task));
   const auto model = !a.model.empty() ? load_motion_model(a.model) : learn_task_model(*task, task_demonstrations(*task));
-  Eigen::MatrixXd starts;
-  if (!a.start.empty()) {
-    const auto s = parse_numbers(a.start, "--start");
-    starts = Eigen::Map<const Eigen::RowVectorXd>(s.data(), static_cast<Eigen::Index>(s.size()));
-  } else {
-    starts = select_columns(read_matrix_csv(a.starts), model->names(), a.starts);
-  }
+  const Eigen::MatrixXd starts = a.start.empty() ? select_columns(read_matrix_csv(a.starts), model->names(), a.starts)
+                                                 : Eigen::MatrixXd(parse_vector(a.start, "--start").transpose());
   if (starts.cols() != model->dim())
     throw InvalidArgument("--start has " + std::to_string(starts.cols()) + " entries, the model has " +
                           std::to_string(model->dim()) + " dimensions");
-  ReproductionOptions opt = options_from(a, task ? task->reproduction : ReproductionOptions{});
+  ReproductionOptions base = task ? task->reproduction : ReproductionOptions{};
+  if (!task) base.velocity_field.radius = suggested_field_radius(*model);  // on unless --velocity-field 0
+  ReproductionOptions opt = options_from(a, base);
   if (a.avoid) opt = avoiding(*task, opt);
   (void)resolve(*model, opt);  // every option checked before any work
 
@@ -95,7 +92,7 @@ void add_reproduce_command(CLI::App& app) {
   cmd->add_option("--dt", a->dt, "step, s (default: the demos' mean sampling period)");
   cmd->add_option("--t-max", a->t_max, "time limit, s (default: 3 x the longest demo)");
   cmd->add_option("--tol", a->tol, "convergence tolerance, position units (default 1)");
-  cmd->add_option("--velocity-field", a->field_radius, "velocity field radius R around the goal (0 = off)");
+  cmd->add_option("--velocity-field", a->field_radius, "velocity field radius R at the goal (0 = off; default: the task's, or a tenth of the demos' reach)");
   cmd->add_option("--velocity-field-mode", a->field_mode, "radial | per-axis (default radial)")
       ->check(CLI::IsMember({"radial", "per-axis"}));
   cmd->add_option("--time-scale", a->time_scale, "> 1 faster, < 1 slower (DS models; default 1)");

@@ -5,6 +5,7 @@
 #include "lspbd/motion/gmr.hpp"
 #include "lspbd/learn/model_selection.hpp"
 #include "lspbd/motion/stable_ds.hpp"
+#include "lspbd/motion/stable_ds2.hpp"
 
 namespace lspbd::python {
 
@@ -68,6 +69,11 @@ void bind_lasa(py::module_& m) {
       py::arg("demos"), py::kw_only(), py::arg("prior") = true, py::arg("clf") = false, py::arg("sigma") = py::none(),
       py::arg("C") = py::none(), py::arg("goal") = py::none(), py::arg("threads") = 0,
       "Trains the stabilised DS; sigma and C by leave-one-demonstration-out unless given. Returns (model, report).");
+  py::class_<StableDs2Model, MotionModel, std::shared_ptr<StableDs2Model>>(
+      m, "StableDs2Model", "ds2 whose velocity tracks a stable ds1 exactly: xddot = -K (xdot - f) + J_f xdot.")
+      .def_property_readonly("gain", &StableDs2Model::gain)
+      .def_property_readonly("velocity_model", &StableDs2Model::velocity_model, py::return_value_policy::reference_internal)
+      .def(json_pickle<StableDs2Model>());
   py::class_<StableDsReport>(m, "StableDsReport")
       .def_readonly("lssvm", &StableDsReport::lssvm)
       .def_readonly("lodo_rms", &StableDsReport::lodo_rms)

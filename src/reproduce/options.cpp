@@ -36,6 +36,8 @@ const char* to_string(Status status) noexcept {
   return "?";
 }
 
+double suggested_field_radius(const MotionModel& model) noexcept { return 0.1 * model.demos().extent; }
+
 ResolvedOptions resolve(const MotionModel& model, const ReproductionOptions& o) {
   const DemoSummary& d = model.demos();
   const bool position = model.type() == ModelType::PositionRecursion;

@@ -6,6 +6,7 @@
 #include "core/detail/format.hpp"
 #include "lspbd/core/error.hpp"
 #include "lspbd/learn/model_selection.hpp"
+#include "lspbd/reproduce/options.hpp"
 
 namespace lspbd {
 using detail::cat;
@@ -44,6 +45,8 @@ TrainingResult train_from_recording(const Demonstrations& recorded, const Traini
   if (o.check) {
     ConvergenceCheckOptions c = o.checking;
     c.threads = c.threads ? c.threads : s.threads;
+    // As `lspbd reproduce` runs it by default: with the velocity field at the goal (eq. 9-10).
+    if (c.reproduction.velocity_field.radius == 0) c.reproduction.velocity_field.radius = suggested_field_radius(*r.model);
     r.check = check_convergence(*r.model, recorded, c);
     r.warnings = r.check->warnings();
     r.lines.push_back(cat("check: ", r.check->starts.size() - static_cast<size_t>(r.check->failed()), " of ",

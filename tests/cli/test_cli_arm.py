@@ -20,7 +20,7 @@ run = runner(cli)
 with tempfile.TemporaryDirectory() as tmp:
     model = os.path.join(tmp, "m.json")
     r = run("train", "--demos", os.path.join(examples, "paper_demos.csv"), "--model-type", "ds2", "--sigma", "300",
-            "--C", "16", "--training-rate", "2", "-o", model)
+            "--C", "16", "--training-rate", "2", "--no-preprocess", "-o", model)
     check(r.returncode == 0, "train: %s" % r.stderr)
 
     # arm ik on a reproduced trajectory.

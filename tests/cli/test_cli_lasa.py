@@ -55,7 +55,7 @@ with tempfile.TemporaryDirectory() as tmp:
     res = json.load(open(os.path.join(out, "results.json")))
     check(res["format"] == "lspbd-lasa-results" and res["protocol"]["name"] == "seds", "results header")
     check([s["name"] for s in res["shapes"]] == ["Angle", "Sine"], "both shapes")
-    methods = ["ds1", "ds1-vf", "ds2", "prior-ds1", "stable-ds1", "gmr"]
+    methods = ["ds1", "ds1-vf", "ds2", "prior-ds1", "stable-ds1", "stable-ds2", "gmr"]
     summary = open(os.path.join(out, "summary.md")).read()
     check("SEDS (published, 26 shapes)" in summary and "6.34" in summary, "the SEDS anchor is in the summary")
     for shape in res["shapes"]:
@@ -86,7 +86,7 @@ with tempfile.TemporaryDirectory() as tmp:
                 ends.append(np.hypot(roll["x1"][sel][-1], roll["x2"][sel][-1]) < reach)
             check(len(ends) == 25, "%s %s: 5 x 5 grid" % (name, method))
             check(np.isclose(np.mean(ends), m["grid_convergence"]), "%s %s: grid convergence recomputes" % (name, method))
-            if method != "ds2":
+            if method not in ("ds2", "stable-ds2"):  # second order: no point metrics
                 p = table(os.path.join(base, method + "_predictions.csv"))
                 f = np.column_stack([p["f_x1"], p["f_x2"]])
                 t = demos["split"] == 1

@@ -18,8 +18,10 @@ def read_csv(path):
 
 def test_train_and_reproduce_equal_the_cli_bit_for_bit(tmp_path, examples, cli):
     demos_file = examples / "demos_2d.csv"
+    # The LS-SVM path alone: the CLI's preprocessing and training-rate rule off (lspbd.train has neither).
     subprocess.run([cli, "train", "--demos", str(demos_file), "--model-type", "ds2", "--sigma", "60", "--C", "1000",
-                    "-o", str(tmp_path / "m.json")], check=True, capture_output=True)
+                    "--no-preprocess", "--training-rate", "0", "-o", str(tmp_path / "m.json")], check=True,
+                   capture_output=True)
     subprocess.run([cli, "reproduce", "--model", str(tmp_path / "m.json"), "--start", "-120,60", "--velocity-field",
                     "10", "-o", str(tmp_path / "traj.csv"), "--summary", str(tmp_path / "s.json")], check=True,
                    capture_output=True)
@@ -249,7 +251,7 @@ def test_model_kinds_learn_and_pickle(examples):
     import numpy as np
 
     kinds = lspbd.model_kinds()
-    assert [k.name for k in kinds] == ["position", "ds1", "ds2", "prior-ds1", "stable-ds1", "gmr"]
+    assert [k.name for k in kinds] == ["position", "ds1", "ds2", "prior-ds1", "stable-ds1", "gmr", "stable-ds2"]
     assert {k.name: k.stable for k in kinds}["stable-ds1"]
     assert {k.name: k.order for k in kinds}["ds2"] == "second order"
     demos = lspbd.read_demonstrations(str(examples / "demos_2d.csv"))

@@ -80,6 +80,11 @@ struct ResolvedOptions {
   std::vector<Obstacle> obstacles;
 };
 
+//! The velocity field's radius a command uses when the user gives none (eq. 9-10): a tenth of the demos'
+//! largest distance from the goal, so that every reproduction ends on the field's exponential approach
+//! (|k| >= min_rate: bounded time) instead of creeping toward the goal where the learned speed fades.
+[[nodiscard]] double suggested_field_radius(const MotionModel& model) noexcept;
+
 //! Resolves defaults against the model and validates (InvalidArgument naming the option).
 [[nodiscard]] ResolvedOptions resolve(const MotionModel& model, const ReproductionOptions& options);
 

@@ -27,6 +27,7 @@ struct TrainingOptions {
   //! Hz; unset: suggest_training_rate; 0: as recorded.
   std::optional<double> training_rate;
   bool check = true;  //!< reproduce from the demos' starts and rings after training
+  //! The check's settings; a velocity field radius of 0 takes suggested_field_radius, as `lspbd reproduce` does.
   ConvergenceCheckOptions checking{};
 };
 
