@@ -123,3 +123,8 @@ endif()
 
 # The layers (scripts/layers.txt): no include goes up; a planted back-edge of each kind is caught.
 add_test(NAME layer_check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layers/test_check_layers.sh ${PROJECT_SOURCE_DIR})
+
+# A new user's path with no options on noisy 3-D reaches: every reproduction ends within 1 mm of the goal.
+add_test(NAME cli_defaults COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_defaults.py
+  $<TARGET_FILE:lspbd_cli>)
+set_tests_properties(cli_defaults PROPERTIES TIMEOUT 600)

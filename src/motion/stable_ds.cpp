@@ -192,6 +192,7 @@ std::unique_ptr<MotionModel> learn_stable(bool clf, const Demonstrations& demos,
   o.stride = s.stride;
   o.threads = s.threads;
   o.floor_radius = s.floor_radius;
+  if (s.convergence_rate_factor) o.gamma_factor = *s.convergence_rate_factor;
   if (s.sigma) o.lssvm = LssvmParams{*s.sigma, *s.C, false};
   if (!s.sigma_factors.empty()) o.sigma_factors = s.sigma_factors;
   if (!s.Cs.empty()) o.Cs = s.Cs;

@@ -32,6 +32,7 @@ TrainingResult train_from_recording(const Demonstrations& recorded, const Traini
                                    r.rate_by_rule ? "; the rule: about 100 samples per demo" : "", ")")
                              : cat("training rate: as recorded, ", recorded_rate, " Hz"));
   LearnSettings s = o.learn;
+  if (!s.convergence_rate_factor) s.convergence_rate_factor = 1.0;  // a bounded time to converge (training.hpp)
   if (pre.align_goal && !s.goal) s.goal = r.preprocessing.goal;  // the goal the ends were aligned to
   if (!s.sigma && !s.C && s.sigma_factors.empty()) {  // the one default grid, for every kind that takes one
     s.sigma_factors = default_sigma_factors();

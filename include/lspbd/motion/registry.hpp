@@ -30,6 +30,9 @@ struct LearnSettings {
   //! Empty: the kind's own grid (the LS-SVM formalisms have none and then need sigma and C).
   std::vector<double> sigma_factors, Cs;
   double floor_radius = 0;  //!< stable-ds1: r of the CLF's speed floor; 0 = the kind's rule
+  //! stable-ds1/2: the CLF's decay rate gamma as this factor x the demos' median |xdot| / |x - goal| (V decays
+  //! at least like exp(-gamma t), |x| like exp(-gamma t / 2)); unset: the kind's 0.1 (StableDsOptions).
+  std::optional<double> convergence_rate_factor;
   int max_components = 10;  //!< gmr: BIC chooses among 1 .. max components
 };
 

@@ -5,6 +5,9 @@
 //   2. the training rate, by the stated rule (suggest_training_rate) unless given;
 //   3. the model kind, `stable-ds1` (it converges from every start) unless given;
 //   4. sigma and C, by leave-one-demonstration-out over the default grid unless given;
+//   4b. for the stable kinds, a guaranteed rate: the CLF makes |x - goal| decay at least at half the demos'
+//       median rate |xdot| / |x - goal| (convergence_rate_factor 1; the library's 0.1, kept by the LASA
+//       benchmark, lets the learned field creep near the goal: stalls 2-8 mm short on noisy 3-D reaches);
 //   5. a check that reproduces from every demo's start and a ring around it (convergence_check.hpp).
 #include <memory>
 #include <optional>
@@ -21,7 +24,8 @@ inline constexpr const char* kDefaultModelKind = "stable-ds1";
 
 struct TrainingOptions {
   std::string kind = kDefaultModelKind;  //!< a registry name (`lspbd models`)
-  LearnSettings learn{};                 //!< sigma, C unset: chosen by leave-one-demonstration-out
+  //! sigma, C unset: chosen by leave-one-demonstration-out; convergence_rate_factor unset: 1, below.
+  LearnSettings learn{};
   bool preprocess = true;                //!< false: the recording as it is (every step below off)
   PreprocessOptions preprocessing{};     //!< each step switchable
   //! Hz; unset: suggest_training_rate; 0: as recorded.
