@@ -75,6 +75,7 @@ add_library(lspbd
   src/task/task.cpp
   src/task/task_data.cpp
   src/task/experiment.cpp
+  src/task/paper_configs.cpp
   src/task/training.cpp
   src/task/tune.cpp
   src/benchmark/lasa.cpp

@@ -10,87 +10,14 @@
 #include "lspbd/core/error.hpp"
 #include "lspbd/io/io.hpp"
 #include "lspbd/motion/registry.hpp"
+#include "task/detail/yaml_reader.hpp"
 
 namespace lspbd {
 using detail::cat;
 using Eigen::Vector3d;
 
 namespace {
-
-// Reads YAML with messages "<file> line L, key 'a.b[2].c': <reason>".
-class Reader {
- public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
-
-  [[noreturn]] void fail(const YAML::Node& at, const std::string& key, const std::string& why) const {
-    const int line = at.IsDefined() ? at.Mark().line : -1;
-    throw InputError(line >= 0 ? cat(file_, " line ", line + 1, ", key '", key, "': ", why)
-                               : cat(file_, ", key '", key, "': ", why));
-  }
-
-  void keys(const YAML::Node& map, const std::string& path, const std::set<std::string>& allowed) const {
-    if (!map.IsMap()) fail(map, path, "expected a mapping of keys");
-    for (const auto& kv : map) {
-      if (!kv.first.IsScalar()) fail(kv.first, path, "a key must be a plain name");
-      const auto k = kv.first.as<std::string>();
-      if (!allowed.count(k)) {
-        std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail(kv.first, join(path, k), "unknown key (expected one of: " + list + ")");
-      }
-    }
-  }
-
-  static std::string join(const std::string& path, const std::string& key) {
-    return path.empty() ? key : path + "." + key;
-  }
-
-  double number(const YAML::Node& map, const std::string& path, const char* key) const {
-    const YAML::Node n = map[key];
-    if (!n) fail(map, join(path, key), "is missing");
-    return to_number(n, join(path, key));
-  }
-  double number(const YAML::Node& map, const std::string& path, const char* key, double fallback) const {
-    const YAML::Node n = map[key];
-    return n ? to_number(n, join(path, key)) : fallback;
-  }
-  double positive(const YAML::Node& map, const std::string& path, const char* key,
-                  std::optional<double> fallback = {}) const {
-    const double v = fallback && !map[key] ? *fallback : number(map, path, key);
-    if (!(v > 0)) fail(map[key] ? map[key] : map, join(path, key), cat("must be > 0, got ", v));
-    return v;
-  }
-  double non_negative(const YAML::Node& map, const std::string& path, const char* key, double fallback) const {
-    const double v = number(map, path, key, fallback);
-    if (!(v >= 0)) fail(map[key], join(path, key), cat("must be >= 0, got ", v));
-    return v;
-  }
-  std::string string(const YAML::Node& map, const std::string& path, const char* key) const {
-    const YAML::Node n = map[key];
-    if (!n) fail(map, join(path, key), "is missing");
-    if (!n.IsScalar()) fail(n, join(path, key), "expected a string");
-    return n.as<std::string>();
-  }
-  Vector3d vec3(const YAML::Node& n, const std::string& key) const {
-    if (!n) fail(n, key, "is missing");
-    if (!n.IsSequence() || n.size() != 3) fail(n, key, "expected a list of 3 numbers");
-    return Vector3d(to_number(n[0], key + "[0]"), to_number(n[1], key + "[1]"), to_number(n[2], key + "[2]"));
-  }
-
- private:
-  double to_number(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar()) fail(n, key, "expected a number");
-    double v = 0;
-    try {
-      v = n.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(n, key, "'" + n.as<std::string>() + "' is not a number");
-    }
-    if (!std::isfinite(v)) fail(n, key, "is not finite");
-    return v;
-  }
-  std::string file_;
-};
+using detail::Reader;
 
 Eigen::Matrix3d rpy_deg(const Vector3d& rpy) {
   const Vector3d r = rpy * M_PI / 180.0;
