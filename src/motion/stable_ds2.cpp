@@ -99,7 +99,12 @@ ModelKind detail::stable_ds2_kind() {
   k.learner = "stable-ds2";
   k.learn = learn;
   k.load = [](ModelHeader h, const json& m, const std::string& where) -> std::unique_ptr<MotionModel> {
-    auto f = motion_model_from_json(detail::get_key(m, "velocity_model", where), where + ": key 'velocity_model'");
+    const json& vm = detail::get_key(m, "velocity_model", where);
+    const std::string vwhere = where + ": key 'velocity_model'";
+    // A first-order model only: checked before reading it, so that no file can nest models without end.
+    if (!vm.is_object() || detail::get_string(vm, "model_type", vwhere) != "ds1")
+      throw InputError(cat(vwhere, ": the velocity model must be a first-order DS (model_type ds1)"));
+    auto f = motion_model_from_json(vm, vwhere);
     try {
       return std::make_unique<StableDs2Model>(std::move(h.names), std::move(h.goal), h.demos, std::move(f),
                                               detail::get_number(m, "gain", where),

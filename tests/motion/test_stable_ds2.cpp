@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <random>
 
 #include "lspbd/core/error.hpp"
@@ -108,4 +109,18 @@ TEST(StableDs2, QueryAllocatesNothingAndRefusesAMismatchedVelocityModel) {
   auto f2 = std::make_unique<test::LinearDs>(-MatrixXd::Identity(2, 2), VectorXd::Zero(2));
   EXPECT_THROW(StableDs2Model(test::axis_names(2), VectorXd::Zero(2), test::test_summary(), std::move(f2), 0.0, 1e-3),
                InvalidArgument);
+}
+
+TEST(StableDs2, AModelFileCannotNestSecondOrderModels) {
+  const auto model = linear_ds2(5.0);
+  // Not a registry model inside: build the file's JSON by hand from a stable-ds2 whose velocity model claims
+  // to be second order (a hand-edited or hostile file).
+  nlohmann::json j = model->to_json();
+  j["velocity_model"] = j;  // a stable-ds2 inside a stable-ds2
+  try {
+    (void)motion_model_from_json(j, "m.json: key 'model'");
+    FAIL() << "a nested second-order velocity model was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("the velocity model must be a first-order DS"), std::string::npos) << e.what();
+  }
 }
