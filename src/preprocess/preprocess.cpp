@@ -18,13 +18,6 @@ namespace {
 
 int round_down_odd(int n) { return n % 2 ? n : n - 1; }
 
-double peak_speed(const Demonstration& d) {
-  double peak = 0;
-  for (Index i = 1; i < d.samples(); ++i)
-    peak = std::max(peak, (d.x.row(i) - d.x.row(i - 1)).norm() / (d.t(i) - d.t(i - 1)));
-  return peak;
-}
-
 Demonstration rows(const Demonstration& d, Index first, Index count) {
   Demonstration out;
   out.id = d.id;
