@@ -27,7 +27,16 @@ Eigen::MatrixXd double_field(matvar_t* s, const char* field, const std::string& 
   if (!f) throw InputError(cat(where, ": field '", field, "' is missing"));
   if (f->class_type != MAT_C_DOUBLE || f->isComplex || f->rank != 2 || !f->data)
     throw InputError(cat(where, ": field '", field, "' is not a real double matrix"));
-  const auto rows = static_cast<Index>(f->dims[0]), cols = static_cast<Index>(f->dims[1]);
+  const size_t r = f->dims[0], c = f->dims[1];
+  // A LASA recording holds about 10^4 values a field: a header declaring more than 10^7 is not one, and is
+  // refused before anything is copied (a few bytes of a file could otherwise ask for gigabytes).
+  constexpr size_t kMaxValues = 10'000'000;
+  if (c != 0 && r > kMaxValues / c)
+    throw InputError(cat(where, ": field '", field, "' declares ", r, " x ", c, " values, more than the ", kMaxValues,
+                         " a demonstration file may hold"));
+  if (f->nbytes < r * c * sizeof(double))
+    throw InputError(cat(where, ": field '", field, "' holds fewer values than it declares (a truncated file?)"));
+  const auto rows = static_cast<Index>(r), cols = static_cast<Index>(c);
   return Eigen::Map<const Eigen::MatrixXd>(static_cast<const double*>(f->data), rows, cols);
 }
 
