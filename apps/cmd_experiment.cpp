@@ -6,8 +6,8 @@
 
 #include "commands.hpp"
 #include "lspbd/core/error.hpp"
-#include "lspbd/task/experiment.hpp"
 #include "lspbd/io/io.hpp"
+#include "lspbd/task/experiment.hpp"
 #include "progress.hpp"
 
 namespace lspbd::cli {

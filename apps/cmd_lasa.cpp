@@ -6,9 +6,9 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "lspbd/benchmark/lasa.hpp"
 #include "lspbd/core/error.hpp"
 #include "lspbd/io/io.hpp"
-#include "lspbd/benchmark/lasa.hpp"
 
 namespace lspbd::cli {
 namespace {

@@ -26,8 +26,8 @@ void add_models_command(CLI::App& app) {
     }
     for (const auto& k : model_kinds())
       std::cout << k.name << std::string(k.name.size() < 12 ? 12 - k.name.size() : 1, ' ') << order_name(k.type)
-                << std::string(14 - std::string(order_name(k.type)).size(), ' ') << (k.stable ? "stable    " : "-         ")
-                << k.description << "\n";
+                << std::string(14 - std::string(order_name(k.type)).size(), ' ')
+                << (k.stable ? "stable    " : "-         ") << k.description << "\n";
   });
 }
 

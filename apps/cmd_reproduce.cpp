@@ -45,7 +45,8 @@ ReproductionOptions options_from(const ReproduceArgs& a, ReproductionOptions opt
 void run_reproduce(const ReproduceArgs& a) {
   if (a.avoid && a.task.empty()) throw InvalidArgument("--avoid needs --task (the obstacles are the task's)");
   const std::optional<Task> task = a.task.empty() ? std::nullopt : std::optional<Task>(load_task(a.task));
-  const auto model = !a.model.empty() ? load_motion_model(a.model) : learn_task_model(*task, task_demonstrations(*task));
+  const auto model =
+      !a.model.empty() ? load_motion_model(a.model) : learn_task_model(*task, task_demonstrations(*task));
   const Eigen::MatrixXd starts = a.start.empty() ? select_columns(read_matrix_csv(a.starts), model->names(), a.starts)
                                                  : Eigen::MatrixXd(parse_vector(a.start, "--start").transpose());
   if (starts.cols() != model->dim())
@@ -92,13 +93,15 @@ void add_reproduce_command(CLI::App& app) {
   cmd->add_option("--dt", a->dt, "step, s (default: the demos' mean sampling period)");
   cmd->add_option("--t-max", a->t_max, "time limit, s (default: 3 x the longest demo)");
   cmd->add_option("--tol", a->tol, "convergence tolerance, position units (default 1)");
-  cmd->add_option("--velocity-field", a->field_radius, "velocity field radius R at the goal (0 = off; default: the task's, or a tenth of the demos' reach)");
+  cmd->add_option("--velocity-field", a->field_radius,
+                  "velocity field radius R at the goal (0 = off; default: the task's, or a tenth of the demos' reach)");
   cmd->add_option("--velocity-field-mode", a->field_mode, "radial | per-axis (default radial)")
       ->check(CLI::IsMember({"radial", "per-axis"}));
   cmd->add_option("--time-scale", a->time_scale, "> 1 faster, < 1 slower (DS models; default 1)");
   cmd->add_option("--integrator", a->integrator, "euler | rk4 (first-order DS; default euler)")
       ->check(CLI::IsMember({"euler", "rk4"}));
-  cmd->add_option("--ds2-integration", a->ds2_integration, "model-velocity (eq. 8 with f_xdot, default) | state-velocity")
+  cmd->add_option("--ds2-integration", a->ds2_integration,
+                  "model-velocity (eq. 8 with f_xdot, default) | state-velocity")
       ->check(CLI::IsMember({"model-velocity", "state-velocity"}));
   cmd->add_option("--goal", a->goal, "goal g1,g2,... (default: the model's)");
   cmd->add_option("--max-speed", a->max_speed, "speed limit, units/s (0 = off)");

@@ -80,7 +80,8 @@ void add_train_command(CLI::App& app) {
   cmd->add_option("--training-rate", a->training_rate,
                   "Hz: downsample to it before differencing (0: as recorded; default: about 100 samples per demo)")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_flag("--no-preprocess", a->no_preprocess, "learn from the recording as it is (no smoothing, trimming, alignment)");
+  cmd->add_flag("--no-preprocess", a->no_preprocess,
+                "learn from the recording as it is (no smoothing, trimming, alignment)");
   cmd->add_flag("--no-smooth", a->no_smooth, "no Savitzky-Golay smoothing of the positions");
   cmd->add_flag("--no-trim", a->no_trim, "keep the rest at the start and end of each demo");
   cmd->add_flag("--no-align-goal", a->no_align, "leave each demo's end where it is");

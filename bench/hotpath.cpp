@@ -72,7 +72,7 @@ int main(int argc, char** argv) {
     r = lspbd_guard_fit(bench::smooth_curves(500));
   } else if (c == "nystrom") {
     r = lspbd_guard_nystrom(bench::smooth_curves(4000));
-  } else if (c == "step") {
+  } else if (c == "step" || c == "cycle") {  // the same generator, through step() or step(input, output)
     const Demonstrations demos = bench::bench_demos();
     const auto model = train(demos, {ModelType::SecondOrderDs, {300.0, 16.0}, std::nullopt, 4});
     ReproductionOptions o;
@@ -81,17 +81,7 @@ int main(int argc, char** argv) {
     MotionGenerator gen(*model, o);
     const Eigen::VectorXd start = demos.demos[0].x.row(0).transpose();
     gen.reset(start);
-    r = lspbd_guard_step(gen, start);
-  } else if (c == "cycle") {
-    const Demonstrations demos = bench::bench_demos();
-    const auto model = train(demos, {ModelType::SecondOrderDs, {300.0, 16.0}, std::nullopt, 4});
-    ReproductionOptions o;
-    o.dt = 0.001;
-    o.velocity_field.radius = 10.0;
-    MotionGenerator gen(*model, o);
-    const Eigen::VectorXd start = demos.demos[0].x.row(0).transpose();
-    gen.reset(start);
-    r = lspbd_guard_cycle(gen, start);
+    r = c == "step" ? lspbd_guard_step(gen, start) : lspbd_guard_cycle(gen, start);
   } else {
     std::cerr << "lspbd_bench_hotpath: unknown case '" << c << "'\n";
     return 2;

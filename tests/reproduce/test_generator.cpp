@@ -9,19 +9,16 @@
 
 #include "lspbd/reproduce/generator.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/case_count.hpp"
 #include "support/test_models.hpp"
 
 using namespace lspbd;
+using lspbd::test::case_count;
 using Eigen::MatrixXd;
 using Eigen::Vector3d;
 using Eigen::VectorXd;
 
 namespace {
-
-int case_count(int fallback) {  // LSPBD_TEST_CASES raises the random case count (CI can run millions)
-  const char* s = std::getenv("LSPBD_TEST_CASES");
-  return s ? std::max(1, std::atoi(s)) : fallback;
-}
 
 ReproductionOptions options_at(double dt) {
   ReproductionOptions o;

@@ -15,20 +15,17 @@
 #include "lspbd/reproduce/modulation.hpp"
 #include "lspbd/reproduce/reproduction.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/case_count.hpp"
 #include "support/test_models.hpp"
 
 using namespace lspbd;
+using lspbd::test::case_count;
 using Eigen::Matrix3d;
 using Eigen::MatrixXd;
 using Eigen::Vector3d;
 using Eigen::VectorXd;
 
 namespace {
-
-int case_count(int fallback) {  // LSPBD_TEST_CASES raises the random case count (CI can run millions)
-  const char* s = std::getenv("LSPBD_TEST_CASES");
-  return s ? std::max(1, std::atoi(s)) : fallback;
-}
 
 Vector3d random_unit(std::mt19937& rng) {
   std::normal_distribution<double> n(0, 1);
