@@ -16,6 +16,7 @@ struct Args {
   std::string task, out, configs;
   std::optional<int> draws;
   int threads = 0;
+  std::string trajectories = "draw0";
 };
 
 void run(const Args& a) {
@@ -35,13 +36,16 @@ void run(const Args& a) {
   opt.draws = a.draws.value_or(task.draws);
   opt.threads = a.threads;
   opt.progress = progress_bar("experiment");
+  opt.keep_every_draw = a.trajectories == "all";
   const ExperimentResult r = run_experiment(task, configs, opt);
 
   const std::filesystem::path out(a.out);
   std::filesystem::create_directories(out / "trajectories");
   for (const auto& c : r.configs)
-    write_matrix_csv(out / "trajectories" / (c.config.name + ".csv"),
-                     trajectory_table(c.draws[0].reproductions, r.demos[0].names));
+    for (size_t k = 0; k < c.draws.size(); ++k)  // draw 0 as <config>.csv; the others with --trajectories all
+      if (k == 0 || opt.keep_every_draw)
+        write_matrix_csv(out / "trajectories" / (c.config.name + (k ? ".draw" + std::to_string(k) : "") + ".csv"),
+                         trajectory_table(c.draws[k].reproductions, r.demos[0].names));
   write_demonstrations_csv(out / "training_demos.csv", r.demos[0]);
   nlohmann::json j = to_json(r, task);
   j["demonstrations_file"] = std::filesystem::absolute(task.demos.file).string();
@@ -63,6 +67,10 @@ void add_experiment_command(CLI::App& app) {
       ->check(CLI::Range(1, 1000));
   cmd->add_option("--threads", a->threads, "worker threads (default: every core)")->check(CLI::Range(0, 256));
   cmd->add_option("--configs", a->configs, "only these configurations, e.g. ds2,position");
+  cmd->add_option("--trajectories", a->trajectories,
+                  "draw0: trajectories/<config>.csv of draw 0; all: also <config>.draw<k>.csv of every draw k")
+      ->check(CLI::IsMember({"draw0", "all"}))
+      ->capture_default_str();
   cmd->callback([a] { run(*a); });
 }
 

@@ -12,6 +12,7 @@ namespace {
 struct Args {
   std::string task, out, sigmas = "100,150,210,300,450,700,1166", Cs = "0.2,1,4,16,50,200";
   int draws = 1, threads = 0;
+  bool avoid = false;
 };
 
 void run(const Args& a) {
@@ -21,6 +22,7 @@ void run(const Args& a) {
   o.Cs = parse_numbers(a.Cs, "--Cs");
   o.draws = a.draws;
   o.threads = a.threads;
+  o.avoid = a.avoid;
   o.progress = progress_bar("tune");
   const TuneResult r = run_tune(task, o);
   write_tune(r, a.out);
@@ -39,6 +41,7 @@ void add_tune_command(CLI::App& app) {
   cmd->add_option("--draws", a->draws, "demonstration draws per grid point (default 1: the task's file)")
       ->check(CLI::Range(1, 1000));
   cmd->add_option("--threads", a->threads, "worker threads (default: every core)")->check(CLI::Range(0, 256));
+  cmd->add_flag("--avoid", a->avoid, "avoid the task's obstacles by DS modulation (as reproduction.avoid_obstacles)");
   cmd->callback([a] { run(*a); });
 }
 

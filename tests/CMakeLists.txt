@@ -128,3 +128,9 @@ add_test(NAME layer_check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layers/test_c
 add_test(NAME cli_defaults COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_defaults.py
   $<TARGET_FILE:lspbd_cli>)
 set_tests_properties(cli_defaults PROPERTIES TIMEOUT 600)
+
+# The paper task, every seeded draw, the stable models avoiding the obstacles: con 100%, suc >= 98%,
+# recomputed from the written trajectories by the test's own geometry.
+add_test(NAME cli_paper_draws COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_paper_draws.py
+  $<TARGET_FILE:lspbd_cli> ${PROJECT_SOURCE_DIR}/examples)
+set_tests_properties(cli_paper_draws PROPERTIES TIMEOUT 900)

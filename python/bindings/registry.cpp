@@ -18,8 +18,9 @@ void bind_registry(py::module_& m) {
   m.def(
       "learn",
       [](const std::string& kind, const Demonstrations& demos, std::optional<double> sigma, std::optional<double> C,
-         std::optional<Eigen::VectorXd> goal, int stride) {
+         std::optional<Eigen::VectorXd> goal, int stride, std::optional<double> convergence_rate_factor) {
         LearnSettings s;
+        s.convergence_rate_factor = convergence_rate_factor;
         s.sigma = sigma;
         s.C = C;
         s.goal = std::move(goal);
@@ -29,8 +30,9 @@ void bind_registry(py::module_& m) {
         return std::shared_ptr<MotionModel>(k.learn(demos, s, nullptr));
       },
       py::arg("kind"), py::arg("demos"), py::kw_only(), py::arg("sigma") = py::none(), py::arg("C") = py::none(),
-      py::arg("goal") = py::none(), py::arg("stride") = 1,
-      "learn('stable-ds1', demos): a model of any kind, as `lspbd train --model-type KIND`.");
+      py::arg("goal") = py::none(), py::arg("stride") = 1, py::arg("convergence_rate_factor") = py::none(),
+      "learn('stable-ds1', demos): a model of any kind, as `lspbd train --model-type KIND` (whose default "
+      "convergence_rate_factor is 1; unset here: the library's 0.1).");
 }
 
 }  // namespace lspbd::python

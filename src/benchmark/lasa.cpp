@@ -94,7 +94,12 @@ Rollout lasa_rollout(const MotionModel& model, const Eigen::Ref<const VectorXd>&
     const Status st = gen.step();
     xs.push_back(gen.position());
     if (fixed_steps <= 0) {
-      slow = gen.velocity().norm() < p.stop_speed ? slow + 1 : 0;
+      // At rest: slow, and (second order) not accelerating out of it. A second-order motion passes through
+      // zero speed where it turns back; it is at rest only if its speed cannot leave the threshold within
+      // the window (acceleration x window < stop_speed). A first-order one's speed is f(x) itself.
+      const bool still = model.type() != ModelType::SecondOrderDs ||
+                         gen.acceleration().norm() * p.stop_steps * *o.dt < p.stop_speed;
+      slow = gen.velocity().norm() < p.stop_speed && still ? slow + 1 : 0;
       if (slow >= p.stop_steps) {
         r.stopped_slow = true;
         break;

@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
 #include <cassert>
 #include <cmath>
 #include <random>
@@ -62,7 +63,8 @@ double Wsaqf::value_gradient(const Eigen::Ref<const VectorXd>& x, Eigen::Ref<Vec
 
 namespace {
 
-// theta -> lower-triangular factors: P0 = L0 L0^T (trace-normalised, plus a small ridge), P_l = L_l L_l^T.
+// theta -> lower-triangular factors: P0 = L0 L0^T (trace-normalised, plus a ridge), P_l = L_l L_l^T.
+constexpr double kClfP0Floor = 0.05;  // P0 eigenvalues >= 0.05 / (1 + 0.05 d) of its trace: condition <= 21
 struct Layout {
   Index d;
   int terms;
@@ -81,7 +83,13 @@ MatrixXd lower_from(const double* t, Index d) {
 Wsaqf decode(const VectorXd& th, const Layout& lay, double scale) {
   const Index d = lay.d;
   const MatrixXd L0 = lower_from(th.data(), d);
-  MatrixXd P0 = L0 * L0.transpose() + 1e-3 * MatrixXd::Identity(d, d);
+  // P0's conditioning is bounded (kClfP0Floor): the objective scores V = x_k^2 as well as any V when the
+  // demonstrations move monotonically along x_k (its gradient never opposes them), but such a V is flat
+  // across the other directions: the correction then pushes only along x_k and, stepped in discrete time,
+  // chatters across V's valley instead of closing the remaining distance.
+  const MatrixXd LLt = L0 * L0.transpose();
+  const double tr = LLt.trace();
+  MatrixXd P0 = (tr > 0 ? MatrixXd(LLt / tr) : MatrixXd::Zero(d, d)) + kClfP0Floor * MatrixXd::Identity(d, d);
   P0 /= P0.trace();
   std::vector<MatrixXd> P;
   std::vector<VectorXd> mu;
@@ -119,9 +127,38 @@ ClfFit fit_clf(const Eigen::Ref<const MatrixXd>& X_G, const Eigen::Ref<const Mat
   std::vector<Index> used;
   const size_t every = (moving.size() + static_cast<size_t>(o.max_samples) - 1) / static_cast<size_t>(o.max_samples);
   for (size_t i = 0; i < moving.size(); i += std::max<size_t>(every, 1)) used.push_back(moving[i]);
-  const MatrixXd X = X_G(used, Eigen::all) / scale;
-  const MatrixXd U = Xdot(used, Eigen::all).rowwise().normalized();
+  // The fit runs on the directions the demonstrations span (kUnspannedShare). Along one they barely move,
+  // V = x_k^2 scores as well as any: its gradient is orthogonal to every demonstrated velocity, which the
+  // objective barely penalises, and such a V gives the correction no grip on the motion (the paper task's
+  // held height took 96% of P0 and the reproductions stalled). There V gets a plain quadratic instead.
+  const MatrixXd X_all = X_G(used, Eigen::all) / scale;
+  Eigen::JacobiSVD<MatrixXd> svd(X_all, Eigen::ComputeThinV);
+  const VectorXd& sv = svd.singularValues();
+  Index k = 0;
+  while (k < d && sv(k) > kUnspannedShare * sv(0)) ++k;
+  // d x k, orthonormal; all directions spanned: the data's own axes, as without the projection.
+  const MatrixXd B = k == d ? MatrixXd::Identity(d, d) : MatrixXd(svd.matrixV().leftCols(k));
+  const MatrixXd X = X_all * B;
+  MatrixXd U = Xdot(used, Eigen::all) * B;
+  for (Index i = 0; i < U.rows(); ++i) {
+    const double un = U.row(i).norm();
+    if (un > 0) U.row(i) /= un;
+  }
   const Index n = X.rows();
+  // The fitted k-dimensional function, as a d-dimensional one: P -> B P B^T, mu -> B mu, and P0 the mean of
+  // its eigenvalues on the directions left out.
+  auto embed = [&](const Wsaqf& Vk, double sc) {
+    if (k == d) return Wsaqf(Vk.P0(), Vk.P(), Vk.mu(), sc);
+    std::vector<MatrixXd> P;
+    std::vector<VectorXd> mu;
+    for (size_t l = 0; l < Vk.P().size(); ++l) {
+      P.push_back(B * Vk.P()[l] * B.transpose());
+      mu.push_back(B * Vk.mu()[l]);
+    }
+    const MatrixXd P0 = B * Vk.P0() * B.transpose() +
+                        (Vk.P0().trace() / static_cast<double>(k)) * (MatrixXd::Identity(d, d) - B * B.transpose());
+    return Wsaqf((P0 + P0.transpose()) / 2, std::move(P), std::move(mu), sc);
+  };
 
   auto psi_of = [&](const Wsaqf& V, Index i, VectorXd& g) {
     (void)V.value_gradient(X.row(i).transpose() * 1.0, g);  // scale 1 in the fit
@@ -132,10 +169,10 @@ ClfFit fit_clf(const Eigen::Ref<const MatrixXd>& X_G, const Eigen::Ref<const Mat
   bool have = false;
   std::mt19937_64 rng(o.seed);
   for (int L = o.min_terms; L <= o.max_terms; ++L) {
-    const Layout lay{d, L};
+    const Layout lay{k, L};
     auto objective = [&](const VectorXd& th) {
       const Wsaqf V = decode(th, lay, 1.0);
-      VectorXd g(d);
+      VectorXd g(k);
       double J = 0;
       for (Index i = 0; i < n; ++i) {
         const double p = psi_of(V, i, g);
@@ -147,23 +184,23 @@ ClfFit fit_clf(const Eigen::Ref<const MatrixXd>& X_G, const Eigen::Ref<const Mat
     VectorXd best_th;
     for (int r = 0; r < (L == 0 ? 1 : o.restarts); ++r) {  // L = 0 has no random part
       VectorXd th = VectorXd::Zero(lay.size());
-      Index k = 0;
-      for (Index i = 0; i < d; ++i)
-        for (Index j = 0; j <= i; ++j) th(k++) = i == j ? 1.0 : 0.0;  // P0 = I
+      Index t0 = 0;
+      for (Index i = 0; i < lay.d; ++i)
+        for (Index j = 0; j <= i; ++j) th(t0++) = i == j ? 1.0 : 0.0;  // P0 = I
       std::normal_distribution<double> nd(0.0, 0.5);
       std::uniform_int_distribution<Index> pick(0, n - 1);
       Index off = lay.tri();
       for (int l = 0; l < L; ++l) {
         for (Index t = 0; t < lay.tri(); ++t) th(off + t) = nd(rng);
         off += lay.tri();
-        th.segment(off, d) = X.row(pick(rng)).transpose();  // centres start on the data
-        off += d;
+        th.segment(off, k) = X.row(pick(rng)).transpose();  // centres start on the data
+        off += k;
       }
       const auto res = detail::nelder_mead(objective, th, 0.3, o.max_evaluations);
       if (res.value < best_J) best_J = res.value, best_th = res.x;
     }
     const Wsaqf V = decode(best_th, lay, 1.0);
-    VectorXd g(d);
+    VectorXd g(k);
     int violated = 0;
     for (Index i = 0; i < n; ++i)
       if (psi_of(V, i, g) > 0) ++violated;
@@ -172,13 +209,13 @@ ClfFit fit_clf(const Eigen::Ref<const MatrixXd>& X_G, const Eigen::Ref<const Mat
     if (!have || share < best.violated_share) {
       have = true;
       best.violated_share = share;
-      best.clf = decode(best_th, lay, scale);
+      best.clf = embed(decode(best_th, lay, 1.0), scale);
     }
     if (share == 0) break;  // more terms cannot do better, and ties go to the smaller L
   }
   best.samples = static_cast<int>(n);
-  // The share on every moving sample, not only the fitting subset.
-  if (used.size() < moving.size()) {
+  // The share on every moving sample, not only the fitting subset (and in all d dimensions).
+  if (used.size() < moving.size() || k < d) {
     VectorXd g(d);
     int violated = 0;
     for (Index i : moving)

@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -30,8 +31,14 @@ MatrixXd fit_linear_attractor(const Eigen::Ref<const MatrixXd>& X_G, const Eigen
                               " samples; got ", X_G.rows(), " and ", Xdot.rows()));
   if (!(margin > 0) || !std::isfinite(margin))
     throw InvalidArgument(cat("attractor: margin must be > 0, got ", margin));
-  // Xdot ~ X_G A^T in least squares.
-  const MatrixXd At = X_G.colPivHouseholderQr().solve(Xdot);
+  // Xdot ~ X_G A^T in least squares, on the directions the demonstrations span: a direction they barely move
+  // along (spread below kUnspannedShare of the largest; a height held nearly constant, say) determines no
+  // coupling, and a plain solve there turns noise into huge gains that the skew part then carries into the
+  // other rows (the paper task: x' 1 mm against y', z' 200 mm gave |A x| ~ 800 mm/s at the starts). There
+  // the minimum-norm solution leaves A at 0, and the clamp below makes it the pure contraction -margin.
+  Eigen::JacobiSVD<MatrixXd> svd(X_G, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  svd.setThreshold(kUnspannedShare);
+  const MatrixXd At = svd.solve(Xdot);
   const MatrixXd A = At.transpose();
   const MatrixXd sym = (A + A.transpose()) / 2, skew = (A - A.transpose()) / 2;
   Eigen::SelfAdjointEigenSolver<MatrixXd> eig(sym);

@@ -36,7 +36,7 @@ std::unique_ptr<MotionModel> learn_config(const ExperimentConfig& c, const Demon
 }
 
 DrawResult run_one(const Task& task, const TaskSpace& space, const ExperimentConfig& c, const Demonstrations& demos,
-                   int draw) {
+                   int draw, bool keep) {
   DrawResult r;
   r.draw = draw;
   std::unique_ptr<MotionModel> model;
@@ -47,6 +47,7 @@ DrawResult run_one(const Task& task, const TaskSpace& space, const ExperimentCon
       r.lodo_rms = rms(block_residuals(p.X, p.Y, p.block, c.model.lssvm));
     }
     r.trained = true;
+    r.goal = c.reproduction.goal.value_or(model->goal());
   } catch (const Error& e) {
     r.error = e.what();
     return r;
@@ -56,7 +57,7 @@ DrawResult run_one(const Task& task, const TaskSpace& space, const ExperimentCon
     Reproduction rep = c.reproduction.modulation.enabled ? reproduce_task(task, *model, s, c.reproduction)
                                                          : reproduce(*model, s, c.reproduction);
     r.starts.push_back(evaluate(rep, space));
-    if (draw == 0) r.reproductions.push_back(std::move(rep));
+    if (draw == 0 || keep) r.reproductions.push_back(std::move(rep));
   }
   r.aggregate = aggregate(r.starts);
   return r;
@@ -95,7 +96,7 @@ ExperimentResult run_experiment(const Task& task, const std::vector<ExperimentCo
     const Demonstrations demos =
         config.training_rate ? at_training_rate(result.recorded[static_cast<size_t>(k)], *config.training_rate)
                              : result.demos[static_cast<size_t>(k)];
-    result.configs[static_cast<size_t>(c)].draws[static_cast<size_t>(k)] = run_one(task, space, config, demos, k);
+    result.configs[static_cast<size_t>(c)].draws[static_cast<size_t>(k)] = run_one(task, space, config, demos, k, options.keep_every_draw);
     const int d = ++done;
     if (options.progress) {
       std::lock_guard<std::mutex> lock(progress_mutex);
@@ -221,8 +222,11 @@ json to_json(const ExperimentResult& r, const Task& task) {
                           {"boundary_margin", m.boundary_margin}});
       }
       const auto& a = d.aggregate;
+      json goal = json::array();
+      for (Eigen::Index i = 0; i < d.goal.size(); ++i) goal.push_back(d.goal(i));
       draws.push_back({{"draw", d.draw},
                        {"trained", d.trained},
+                       {"goal", goal},
                        {"error", d.error},
                        {"lodo_rms", d.lodo_rms},
                        {"con", a.convergence_rate},

@@ -81,6 +81,9 @@ std::vector<ExperimentConfig> paper_configs(const Task& task) {
       c.learn = task.learn;
       c.learn.sigma.reset();
       c.learn.C.reset();
+      // As on the user's path (train_from_recording): V decays at the demonstrations' own rate, so that the
+      // time to converge is bounded by a task's t_max (the library's 0.1 is the LASA protocol's).
+      if (!c.learn.convergence_rate_factor) c.learn.convergence_rate_factor = 1.0;
       c.reproduction = task.reproduction;
       c.reproduction.modulation = {};
       c.reproduction.obstacles.clear();

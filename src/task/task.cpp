@@ -353,6 +353,13 @@ ReproductionOptions avoiding(const Task& task, ReproductionOptions options) {
   options.modulation.margin = avoidance_margin(task);
   options.obstacles = task.obstacles;
   for (Obstacle& o : options.obstacles) o.velocity.setZero();  // held still at t = 0; reproduce_among moves them
+  // The workspace boundary guards the motion too (the reference slides along a wall instead of crossing it),
+  // unless the options bring their own box.
+  const bool bounded = (task.boundary.min.array() > -1e300).any() || (task.boundary.max.array() < 1e300).any();
+  if (bounded && !options.workspace_min && !options.workspace_max) {
+    options.workspace_min = task.boundary.min;
+    options.workspace_max = task.boundary.max;
+  }
   return options;
 }
 

@@ -29,7 +29,7 @@ TuneResult run_tune(const Task& task, const TuneOptions& options) {
       c.name = name.str();
       c.model = task.model;
       c.model.lssvm = {s, C};
-      c.reproduction = task.reproduction;
+      c.reproduction = options.avoid ? avoiding(task, task.reproduction) : task.reproduction;
       if (c.model.type == ModelType::PositionRecursion) c.reproduction.dt.reset();  // steps at its training period
       grid.push_back(c);
     }
@@ -39,7 +39,8 @@ TuneResult run_tune(const Task& task, const TuneOptions& options) {
   opt.progress = options.progress;
   const ExperimentResult r = run_experiment(task, grid, opt);
 
-  TuneResult out{task.name, task.model.type, options.draws, options.sigmas, options.Cs, {}, 0};
+  TuneResult out{task.name, task.model.type, options.draws, options.avoid || task.avoid_obstacles,
+                 options.sigmas, options.Cs, {}, 0};
   int best = -1;
   std::tuple<double, double, double> best_key{-1, -1, 0};
   for (size_t i = 0; i < r.configs.size(); ++i) {
@@ -77,15 +78,15 @@ nlohmann::json tune_json(const TuneResult& r) {
   nlohmann::json cells = nlohmann::json::array();
   for (const auto& c : r.cells) cells.push_back(cell_json(c));
   return {{"format", "lspbd-tune"}, {"version", 1},   {"task", r.task},   {"model_type", to_string(r.model_type)},
-          {"draws", r.draws},       {"sigmas", r.sigmas}, {"Cs", r.Cs}, {"cells", cells},
+          {"draws", r.draws},       {"avoid_obstacles", r.avoid}, {"sigmas", r.sigmas}, {"Cs", r.Cs}, {"cells", cells},
           {"best", cell_json(r.cells.at(r.best))}};
 }
 
 std::string tune_markdown(const TuneResult& r) {
   const auto& Cs = r.Cs;
   std::ostringstream md;
-  md << "# Tuning sigma and C on " << r.task << " (" << to_string(r.model_type) << ", " << r.draws
-     << " draw(s))\n\nSuccess rate (convergence rate) [leave-one-demonstration-out RMS]:\n\n| sigma \\ C |";
+  md << "# Tuning sigma and C on " << r.task << " (" << to_string(r.model_type) << ", " << r.draws << " draw(s)"
+     << (r.avoid ? ", avoiding the obstacles" : "") << ")\n\nSuccess rate (convergence rate) [leave-one-demonstration-out RMS]:\n\n| sigma \\ C |";
   for (double C : Cs) md << " " << C << " |";
   md << "\n|---|";
   for (size_t k = 0; k < Cs.size(); ++k) md << "---|";

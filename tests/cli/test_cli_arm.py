@@ -37,6 +37,45 @@ with tempfile.TemporaryDirectory() as tmp:
     check(np.all(j["limit_margin_deg"] > 0) and np.all(j["manipulability"] > 0), "inside the limits, not singular")
     check("reachable" in r.stdout and "manipulability" in r.stdout, "arm ik prints a summary")
 
+    # A sphere (r 30) crossing the path at 40 mm/s, on the arm: avoiding it, the tool (the model's 120 mm
+    # cylinder, the task's tool) never touches it and the run converges; recomputed from sim.csv's measured
+    # tool position against the ball where it is (centre + velocity * t, still before t = 0). Without
+    # avoidance the ball hits the tool (a real threat).
+    stable = os.path.join(tmp, "stable.json")
+    r = run("train", "--demos", os.path.join(examples, "paper_demos.csv"), "--training-rate", "2", "-o", stable)
+    check(r.returncode == 0, "train stable-ds1: %s" % r.stderr)
+    centre, velocity = np.array([0, -206.6, -383.4]), np.array([0, -24.0, 32.0])
+    for avoid in ("true", "false"):
+        ball = os.path.join(tmp, "ball_%s.yaml" % avoid)
+        with open(ball, "w") as f:
+            f.write("\n".join([
+                "frame: {position: [483, -446, 250], rpy: [0, -90, 146]}", "axes: [x, y, z]",
+                "tool: {diameter: 120}", "limits: {speed: 50, acceleration: 20}",
+                "boundary: {min: [-150, -700, -1100], max: [150, 150, 150]}",
+                "obstacles: [{name: ball, type: sphere, center: [0, -206.6, -383.4], radius: 30, "
+                "velocity: [0, -24, 32]}]",
+                "starts: {list: [[0, -600, -300]]}", "model: {type: stable-ds1}",
+                "demonstrations: {file: %s, training_rate: 2}" % os.path.join(examples, "paper_demos.csv"),
+                "reproduction: {dt: 0.05, t_max: 120, max_speed: 50, velocity_field: {radius: 40}, "
+                "avoid_obstacles: %s}" % avoid]) + "\n")
+        out_b = os.path.join(tmp, "ball_out_%s" % avoid)
+        r = run("simulate", "--task", ball, "--model", stable, "--out", out_b, "--start", "0,-600,-300",
+                "--figures", "off")
+        check(r.returncode == 0, "simulate with a crossing ball (avoid %s): %s" % (avoid, r.stderr))
+        s = table(os.path.join(out_b, "sim.csv"))
+        tool = np.column_stack([s["tool_x"], s["tool_y"], s["tool_z"]])
+        at = centre + np.outer(np.maximum(s["t"], 0), velocity)
+        clearance = np.min(np.linalg.norm(tool - at, axis=1) - 30 - 60)
+        with open(os.path.join(out_b, "metrics.json")) as f:
+            m = json.load(f)
+        if avoid == "true":
+            check(clearance >= 0, "avoiding, the tool stays clear of the crossing ball (%.1f mm)" % clearance)
+            check(m["status"] == "converged" and m["reached_goal"], "avoiding, the arm still converges")
+            check(m["peak_contact_force_n"] == 0, "avoiding, no contact (%s N)" % m["peak_contact_force_n"])
+        else:
+            check(clearance < 0 and m["peak_contact_force_n"] > 0,
+                  "unguarded, the ball hits the tool (%.1f mm, %s N)" % (clearance, m["peak_contact_force_n"]))
+
     # An unperturbed run.
     out = os.path.join(tmp, "free")
     r = run("simulate", "--task", task, "--model", model, "--out", out, "--figures", "auto")

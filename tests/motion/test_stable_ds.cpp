@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/QR>
 #include <nlohmann/json.hpp>
 #include <random>
 
@@ -65,6 +66,38 @@ TEST(LinearAttractor, IsTheLeastSquaresFitWhenStableAndClampedOtherwise) {
   const VectorXd eig = Eigen::SelfAdjointEigenSolver<MatrixXd>((c + c.transpose()) / 2).eigenvalues();
   EXPECT_LE(eig.maxCoeff(), -0.1 + 1e-12);
   EXPECT_TRUE(near((c - c.transpose()) / 2, (U - U.transpose()) / 2, 1e-9));  // the rotation is kept
+}
+
+// Planar demonstrations whose third axis is held within 1% of the spread (a height kept by hand) and drifts
+// with the progress along the path: a plain least-squares solve reads that drift as gains of 3-4 on the
+// height (noise / spread), which the skew part then spreads into every row. The fit must keep the plane's
+// own least-squares dynamics and give the height the bare contraction.
+TEST(LinearAttractor, GivesAnAxisTheDemosDoNotSpanThePureContraction) {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> z(0.0, 1.0);
+  const int n = 400;
+  MatrixXd X(n, 3), Xdot(n, 3);
+  Eigen::Matrix2d A2;
+  A2 << -0.5, -0.8, 0.8, -0.3;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector2d p(200 * z(rng), 150 * z(rng));
+    const Eigen::Vector2d bend(0.1 * p(0) * p(0) / 200, -0.1 * p(0) * p(1) / 200);  // not quite linear
+    X.row(i) << p.transpose(), 2 * std::tanh(p(0) / 200) + 0.3 * z(rng);
+    Xdot.row(i) << (A2 * p + bend).transpose(), 0.5 * z(rng);
+  }
+  const double margin = 0.1;
+  const MatrixXd A = fit_linear_attractor(X, Xdot, margin);
+  // The plane's least squares by the normal equations (a second method): the dropped direction tilts from
+  // the height axis by about its spread ratio (2e-3), so the plane's block agrees to about 1e-3.
+  const MatrixXd P = X.leftCols(2), Yp = Xdot.leftCols(2);
+  const MatrixXd plane = (P.transpose() * P).ldlt().solve(P.transpose() * Yp).transpose();
+  EXPECT_TRUE(near(A.topLeftCorner(2, 2), plane, 1e-3));
+  EXPECT_NEAR(A(2, 2), -margin, 1e-2);
+  EXPECT_LT(A.col(2).head(2).cwiseAbs().maxCoeff(), 1e-2);
+  EXPECT_LT(A.row(2).head(2).cwiseAbs().maxCoeff(), 1e-2);
+  // What the plain solve gives on the same data: gains above 1 on the height.
+  const MatrixXd plain = X.colPivHouseholderQr().solve(Xdot).transpose();
+  EXPECT_GT(plain.col(2).head(2).cwiseAbs().maxCoeff(), 1.0);
 }
 
 TEST(Wsaqf, IsPositiveAwayFromTheGoalAndItsGradientMatchesFiniteDifferences) {

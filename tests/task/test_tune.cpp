@@ -70,3 +70,23 @@ TEST(Tune, AnEmptyGridIsRejected) {
   o.Cs.clear();
   EXPECT_THROW((void)run_tune(t, o), InvalidArgument);
 }
+
+// With --avoid every reproduction is guarded against the obstacles and the workspace boundary, so a run that
+// converges also succeeds: success equals convergence in every cell; the unguarded paper DS does not have
+// that (its collisions and exits are what the paper's success rate counts).
+TEST(Tune, AvoidingTheObstaclesEveryConvergedRunSucceeds) {
+  const Task t = load_task(kTask);
+  TuneOptions o = small_grid(0);
+  o.avoid = true;
+  const TuneResult r = run_tune(t, o);
+  EXPECT_TRUE(r.avoid);
+  EXPECT_TRUE(tune_json(r).at("avoid_obstacles").get<bool>());
+  for (const TuneCell& c : r.cells) {
+    ASSERT_TRUE(c.trained);
+    EXPECT_DOUBLE_EQ(c.success, c.convergence) << "sigma " << c.sigma << ", C " << c.C;
+  }
+  const TuneResult plain = run_tune(t, small_grid(0));
+  bool some_unguarded_failure = false;
+  for (const TuneCell& c : plain.cells) some_unguarded_failure |= c.success < c.convergence;
+  EXPECT_TRUE(some_unguarded_failure);
+}

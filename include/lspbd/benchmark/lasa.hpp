@@ -30,7 +30,9 @@ struct LasaProtocol {
   int subsample = 2;                      //!< keep every n-th sample (0, n, 2n, ...)
   double dt = 0.01;                       //!< rollout step, s
   int max_steps = 3000;
-  double stop_speed = 0.1;  //!< units/s: a rollout stops after stop_steps steps slower than this
+  //! units/s: a rollout stops after stop_steps steps slower than this (a second-order one also with
+  //! |acceleration| x stop_steps x dt below it: not turning back)
+  double stop_speed = 0.1;
   int stop_steps = 4;
   int start_index = 19;      //!< DTWD rollouts start at the demo's 20th subsampled point
   int start_grid = 10;       //!< grid convergence: start_grid x start_grid starts (2-D; per axis otherwise)

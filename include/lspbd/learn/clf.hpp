@@ -10,6 +10,10 @@
 
 namespace lspbd {
 
+//! A direction whose singular value is below this share of the largest, over the demonstrations' positions
+//! in the goal frame, is one they do not span: the CLF fit (and the stable DS's attractor) say nothing there.
+inline constexpr double kUnspannedShare = 0.05;
+
 //! The largest number of asymmetric terms.
 inline constexpr int kMaxClfTerms = 8;
 
@@ -57,7 +61,9 @@ struct ClfFit {
 
 //! Learns a WSAQF from positions X_G (goal frame, N x d) and velocities Xdot (N x d) by minimising
 //! sum_i (1 + w)/2 sign(psi_i) psi_i^2 + (1 - w)/2 psi_i^2, psi_i = cos angle(grad V(x_i), xdot_i), with
-//! Nelder-Mead (P = L L^T keeps every matrix semidefinite; trace P0 = 1 fixes V's free scale).
+//! Nelder-Mead (P = L L^T keeps every matrix semidefinite; trace P0 = 1 fixes V's free scale), on the
+//! directions the samples span (kUnspannedShare); on the others V is the plain quadratic of P0's mean
+//! eigenvalue.
 [[nodiscard]] ClfFit fit_clf(const Eigen::Ref<const Eigen::MatrixXd>& X_G,
                              const Eigen::Ref<const Eigen::MatrixXd>& Xdot, const ClfFitOptions& options = {});
 

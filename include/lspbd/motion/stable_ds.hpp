@@ -14,8 +14,9 @@
 
 namespace lspbd {
 
-//! Least squares A for xdot = A x over the samples, then its symmetric part's eigenvalues clamped to
-//! <= -margin (the skew part kept): x^T A x <= -margin |x|^2, so |x| decays along f0 from anywhere.
+//! Least squares A for xdot = A x over the samples (on the directions they span: kUnspannedShare), then its
+//! symmetric part's eigenvalues clamped to <= -margin (the skew part kept): x^T A x <= -margin |x|^2, so
+//! |x| decays along f0 from anywhere.
 [[nodiscard]] Eigen::MatrixXd fit_linear_attractor(const Eigen::Ref<const Eigen::MatrixXd>& X_G,
                                                    const Eigen::Ref<const Eigen::MatrixXd>& Xdot, double margin);
 

@@ -64,7 +64,8 @@ struct Task {
 [[nodiscard]] double avoidance_margin(const Task& task) noexcept;
 
 //! `options` avoiding the task's obstacles: modulation on at avoidance_margin(), options.obstacles the
-//! obstacles at t = 0 held still (for reproduce() and the start and goal checks; reproduce_among moves them).
+//! obstacles at t = 0 held still (for reproduce() and the start and goal checks; reproduce_among moves them),
+//! and the task's boundary as the workspace box (the reference never leaves it) unless options set one.
 [[nodiscard]] ReproductionOptions avoiding(const Task& task, ReproductionOptions options);
 
 //! One reproduction of the task from `start` among its obstacles, moving ones moving (reproduce_among):

@@ -16,6 +16,7 @@ struct TuneOptions {
   std::vector<double> Cs{0.2, 1, 4, 16, 50, 200};
   int draws = 1;    //!< demonstration draws per grid point (1: the task's file)
   int threads = 0;  //!< 0 = every core
+  bool avoid = false;  //!< avoid the task's obstacles (as its reproduction.avoid_obstacles, which does too)
   std::function<void(int done, int total)> progress;  //!< called from worker threads, serialised
 };
 
@@ -32,6 +33,7 @@ struct TuneResult {
   std::string task;        //!< the task's name
   ModelType model_type{};  //!< the task's model type, whose sigma and C were searched
   int draws = 1;
+  bool avoid = false;  //!< the reproductions avoided the obstacles (DS modulation)
   std::vector<double> sigmas, Cs;
   std::vector<TuneCell> cells;  //!< sigma-major: cells[i * Cs.size() + k] is (sigmas[i], Cs[k])
   size_t best = 0;              //!< the cell with the best success, then convergence, then smallest lodo_rms
