@@ -157,6 +157,39 @@ TEST(ClfCorrection, DescendsAtRateRhoWhereItActsAndLeavesDescendingVelocitiesAlo
   EXPECT_GT(acted, 1000);
 }
 
+// The S demonstrations lifted into 3-D with a height held within 0.5% of the spread (drifting along the
+// path): the height is a direction they do not span. The fitted V must be the plane's fit there plus a plain
+// quadratic of P0's mean eigenvalue in the height (no asymmetric term touches it), and P0 stays conditioned.
+TEST(Clf, OnADirectionTheDemosDoNotSpanVIsAPlainQuadratic) {
+  const Demonstrations d2 = s_demos();
+  const TrainingPairs p2 = training_pairs(d2, ModelType::FirstOrderDs, VectorXd::Zero(2));
+  const double spread = p2.X.cwiseAbs().maxCoeff();
+  MatrixXd X(p2.X.rows(), 3), Y(p2.Y.rows(), 3);
+  for (Eigen::Index i = 0; i < X.rows(); ++i) {
+    const double h = 0.005 * spread * std::sin(3.0 * static_cast<double>(i) / static_cast<double>(X.rows()));
+    X.row(i) << p2.X.row(i), h;
+    Y.row(i) << p2.Y.row(i), 0.01 * p2.Y.row(i).norm();  // the height creeps up as the hand moves
+  }
+  ClfFitOptions o;
+  o.max_evaluations = 3000;
+  const ClfFit fit = fit_clf(X, Y, o);
+  const Wsaqf& V = fit.clf;
+  ASSERT_EQ(V.dim(), 3);
+  // The height axis is (to the tilt of the spanned plane, ~0.5%) an eigenvector of P0, with the mean of the
+  // other two eigenvalues.
+  const Eigen::Vector3d e3(0, 0, 1);
+  const Eigen::Vector3d P0e3 = V.P0() * e3;
+  const Eigen::SelfAdjointEigenSolver<MatrixXd> plane(V.P0().topLeftCorner(2, 2));
+  EXPECT_NEAR(P0e3(2), plane.eigenvalues().mean(), 1e-2 * V.P0().trace());
+  EXPECT_LT(P0e3.head(2).norm(), 1e-2 * V.P0().trace());
+  for (const MatrixXd& P : V.P()) EXPECT_LT((P * e3).norm(), 1e-2 * (1 + P.norm()));
+  // Conditioning: every eigenvalue of P0 at least 0.05 / (1 + 0.05 d) of the fitted block's trace.
+  const Eigen::SelfAdjointEigenSolver<MatrixXd> all(V.P0());
+  EXPECT_GT(all.eigenvalues().minCoeff(), 0.9 * 0.05 / (1 + 0.05 * 2) * V.P0().topLeftCorner(2, 2).trace());
+  // And it still does its job on the demonstrations.
+  EXPECT_LT(fit.violated_share, 0.1);
+}
+
 TEST(Clf, LearnedFunctionIsDescendedByMostDemonstrationSamples) {
   const Demonstrations d = s_demos();
   const TrainingPairs p = training_pairs(d, ModelType::FirstOrderDs, VectorXd::Zero(2));
