@@ -27,6 +27,7 @@ add_executable(lspbd_tests
   reproduce/test_safety.cpp
   io/test_atomic_write.cpp
   learn/test_model_selection.cpp
+  learn/test_clf_objective.cpp
   motion/test_gmr.cpp
   motion/test_stable_ds.cpp
   motion/test_stable_ds2.cpp

@@ -3,11 +3,13 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
+#include <LBFGS.h>
 #include <cassert>
 #include <cmath>
 #include <random>
 
 #include "core/detail/format.hpp"
+#include "learn/detail/clf_objective.hpp"
 #include "learn/detail/nelder_mead.hpp"
 #include "lspbd/core/error.hpp"
 #include "lspbd/core/limits.hpp"
@@ -63,46 +65,24 @@ double Wsaqf::value_gradient(const Eigen::Ref<const VectorXd>& x, Eigen::Ref<Vec
 
 namespace {
 
-// theta -> lower-triangular factors: P0 = L0 L0^T (trace-normalised, plus a ridge), P_l = L_l L_l^T.
-constexpr double kClfP0Floor = 0.05;  // P0 eigenvalues >= 0.05 / (1 + 0.05 d) of its trace: condition <= 21
-struct Layout {
-  Index d;
-  int terms;
-  [[nodiscard]] Index tri() const { return d * (d + 1) / 2; }
-  [[nodiscard]] Index size() const { return tri() * (1 + terms) + d * terms; }
-};
-
-MatrixXd lower_from(const double* t, Index d) {
-  MatrixXd L = MatrixXd::Zero(d, d);
-  Index k = 0;
-  for (Index i = 0; i < d; ++i)
-    for (Index j = 0; j <= i; ++j) L(i, j) = t[k++];
-  return L;
+// theta -> the WSAQF (clf_objective.hpp: P0 = L0 L0^T trace-normalised plus a ridge, P_l = L_l L_l^T). P0's
+// conditioning is bounded (kClfP0Floor): the objective scores V = x_k^2 as well as any V when the
+// demonstrations move monotonically along x_k (its gradient never opposes them), but such a V is flat across
+// the other directions: the correction then pushes only along x_k and, stepped in discrete time, chatters
+// across V's valley instead of closing the remaining distance.
+Wsaqf decode(const VectorXd& th, const detail::ClfLayout& lay, double scale) {
+  detail::ClfParams p = detail::clf_params(th, lay);
+  return Wsaqf(std::move(p.P0), std::move(p.P), std::move(p.mu), scale);
 }
 
-Wsaqf decode(const VectorXd& th, const Layout& lay, double scale) {
-  const Index d = lay.d;
-  const MatrixXd L0 = lower_from(th.data(), d);
-  // P0's conditioning is bounded (kClfP0Floor): the objective scores V = x_k^2 as well as any V when the
-  // demonstrations move monotonically along x_k (its gradient never opposes them), but such a V is flat
-  // across the other directions: the correction then pushes only along x_k and, stepped in discrete time,
-  // chatters across V's valley instead of closing the remaining distance.
-  const MatrixXd LLt = L0 * L0.transpose();
-  const double tr = LLt.trace();
-  MatrixXd P0 = (tr > 0 ? MatrixXd(LLt / tr) : MatrixXd::Zero(d, d)) + kClfP0Floor * MatrixXd::Identity(d, d);
-  P0 /= P0.trace();
-  std::vector<MatrixXd> P;
-  std::vector<VectorXd> mu;
-  Index off = lay.tri();
-  for (int l = 0; l < lay.terms; ++l) {
-    const MatrixXd Ll = lower_from(th.data() + off, d);
-    P.push_back(Ll * Ll.transpose());
-    off += lay.tri();
-    mu.push_back(th.segment(off, d));
-    off += d;
+// The best point any evaluation reached (a line search may end on a worse one, or throw).
+struct BestSeen {
+  double value = INFINITY;
+  VectorXd x;
+  void offer(double v, const VectorXd& at) {
+    if (v < value) value = v, x = at;
   }
-  return Wsaqf(std::move(P0), std::move(P), std::move(mu), scale);
-}
+};
 
 }  // namespace
 
@@ -169,17 +149,8 @@ ClfFit fit_clf(const Eigen::Ref<const MatrixXd>& X_G, const Eigen::Ref<const Mat
   bool have = false;
   std::mt19937_64 rng(o.seed);
   for (int L = o.min_terms; L <= o.max_terms; ++L) {
-    const Layout lay{k, L};
-    auto objective = [&](const VectorXd& th) {
-      const Wsaqf V = decode(th, lay, 1.0);
-      VectorXd g(k);
-      double J = 0;
-      for (Index i = 0; i < n; ++i) {
-        const double p = psi_of(V, i, g);
-        J += (p > 0 ? (1 + o.w) / 2 : -(1 + o.w) / 2) * p * p + (1 - o.w) / 2 * p * p;
-      }
-      return J / static_cast<double>(n);
-    };
+    const detail::ClfLayout lay{k, L};
+    auto objective = [&](const VectorXd& th) { return detail::clf_objective(th, lay, X, U, o.w, nullptr); };
     double best_J = INFINITY;
     VectorXd best_th;
     for (int r = 0; r < (L == 0 ? 1 : o.restarts); ++r) {  // L = 0 has no random part
@@ -196,8 +167,35 @@ ClfFit fit_clf(const Eigen::Ref<const MatrixXd>& X_G, const Eigen::Ref<const Mat
         th.segment(off, k) = X.row(pick(rng)).transpose();  // centres start on the data
         off += k;
       }
-      const auto res = detail::nelder_mead(objective, th, 0.3, o.max_evaluations);
-      if (res.value < best_J) best_J = res.value, best_th = res.x;
+      if (o.solver == ClfSolver::NelderMead) {
+        const auto res = detail::nelder_mead(objective, th, 0.3, o.max_evaluations);
+        if (res.value < best_J) best_J = res.value, best_th = res.x;
+        continue;
+      }
+      // L-BFGS on the analytic gradient; the objective's gradient jumps where a term switches on, so the
+      // line search may give up: the best point seen stands.
+      BestSeen seen;
+      int evaluations = 0;
+      auto f = [&](const VectorXd& x, VectorXd& grad) {
+        if (++evaluations > o.max_evaluations) {  // the budget as Nelder-Mead's: the search stops here
+          grad.setZero();
+          return seen.value;
+        }
+        const double v = detail::clf_objective(x, lay, X, U, o.w, &grad);
+        seen.offer(v, x);
+        return v;
+      };
+      LBFGSpp::LBFGSParam<double> param;
+      param.epsilon = 1e-8;
+      param.max_iterations = 500;
+      LBFGSpp::LBFGSSolver<double> solver(param);
+      VectorXd x = th;
+      double fx = 0;
+      try {
+        (void)solver.minimize(f, x, fx);
+      } catch (const std::exception&) {  // a failed line search: keep the best point seen
+      }
+      if (seen.value < best_J) best_J = seen.value, best_th = seen.x;
     }
     const Wsaqf V = decode(best_th, lay, 1.0);
     VectorXd g(k);

@@ -41,6 +41,15 @@ class Wsaqf {
   double scale_ = 1;
 };
 
+//! How the CLF fit minimises its objective.
+//! L-BFGS is 10-30x faster on the LASA shapes, with the same grid convergence, but not yet the default: it
+//! finds other minima (more terms on some shapes) and the test DTWD of stable-ds1 rose 8% over the 8 shapes
+//! here (Snake +31%) with it (docs/design.md).
+enum class ClfSolver {
+  NelderMead,  //!< derivative-free simplex
+  Lbfgs,       //!< quasi-Newton on the analytic gradient (LBFGSpp)
+};
+
 //! How the CLF is learned.
 struct ClfFitOptions {
   int min_terms = 0;  //!< L is chosen in [min_terms, max_terms]: fewest violated samples, then smallest L
@@ -50,6 +59,7 @@ struct ClfFitOptions {
   double w = 1e-4;             //!< weight of the reward for descent in Khansari-Zadeh's objective
   unsigned seed = 1;
   int max_samples = 600;  //!< the fit uses an evenly spaced subset of at most this many samples
+  ClfSolver solver = ClfSolver::NelderMead;
 };
 
 struct ClfFit {
@@ -61,7 +71,7 @@ struct ClfFit {
 
 //! Learns a WSAQF from positions X_G (goal frame, N x d) and velocities Xdot (N x d) by minimising
 //! sum_i (1 + w)/2 sign(psi_i) psi_i^2 + (1 - w)/2 psi_i^2, psi_i = cos angle(grad V(x_i), xdot_i), with
-//! Nelder-Mead (P = L L^T keeps every matrix semidefinite; trace P0 = 1 fixes V's free scale), on the
+//! L-BFGS or Nelder-Mead (P = L L^T keeps every matrix semidefinite; trace P0 = 1 fixes V's free scale), on the
 //! directions the samples span (kUnspannedShare); on the others V is the plain quadratic of P0's mean
 //! eigenvalue.
 [[nodiscard]] ClfFit fit_clf(const Eigen::Ref<const Eigen::MatrixXd>& X_G,

@@ -1,7 +1,7 @@
 #pragma once
 // Nelder-Mead simplex minimisation (adaptive coefficients of Gao & Han 2012 for higher dimensions).
-// Written here because the one objective that needs it (the CLF fit, a few dozen parameters, a
-// non-smooth sign term) needs no gradient and no other optimiser library is in Debian's C++ set we use.
+// Written here for the CLF fit's derivative-free option (ClfSolver::NelderMead, a few dozen parameters, a
+// non-smooth sign term; the default); ClfSolver::Lbfgs uses LBFGSpp (liblbfgspp-dev) on the analytic gradient.
 #include <Eigen/Core>
 #include <algorithm>
 #include <numeric>

@@ -1,0 +1,124 @@
+#pragma once
+// The CLF fit's parametrisation and objective (Khansari-Zadeh & Billard 2014), with its analytic gradient
+// for the quasi-Newton solve (fit_clf). theta packs, for k dimensions and L terms: the lower triangle of L0,
+// then per term the lower triangle of L_l and mu_l. P0 = (L0 L0^T / |L0|_F^2 + floor I) / (1 + floor k),
+// P_l = L_l L_l^T.
+#include <Eigen/Core>
+#include <cmath>
+#include <vector>
+
+namespace lspbd::detail {
+
+//! P0's eigenvalues stay >= floor / (1 + floor k) of its trace (1): condition number <= (1 + floor) / floor.
+inline constexpr double kClfP0Floor = 0.05;
+
+struct ClfLayout {
+  Eigen::Index d;
+  int terms;
+  [[nodiscard]] Eigen::Index tri() const { return d * (d + 1) / 2; }
+  [[nodiscard]] Eigen::Index size() const { return tri() * (1 + terms) + d * terms; }
+};
+
+inline Eigen::MatrixXd clf_lower_from(const double* t, Eigen::Index d) {
+  Eigen::MatrixXd L = Eigen::MatrixXd::Zero(d, d);
+  Eigen::Index k = 0;
+  for (Eigen::Index i = 0; i < d; ++i)
+    for (Eigen::Index j = 0; j <= i; ++j) L(i, j) = t[k++];
+  return L;
+}
+
+inline void clf_add_lower(const Eigen::MatrixXd& G, double* t) {
+  Eigen::Index k = 0;
+  for (Eigen::Index i = 0; i < G.rows(); ++i)
+    for (Eigen::Index j = 0; j <= i; ++j) t[k++] += G(i, j);
+}
+
+//! The matrices of theta.
+struct ClfParams {
+  Eigen::MatrixXd L0, P0;
+  std::vector<Eigen::MatrixXd> L, P;
+  std::vector<Eigen::VectorXd> mu;
+  double t = 0;  //!< |L0|_F^2
+};
+
+inline ClfParams clf_params(const Eigen::VectorXd& th, const ClfLayout& lay) {
+  const Eigen::Index d = lay.d;
+  ClfParams p;
+  p.L0 = clf_lower_from(th.data(), d);
+  p.t = p.L0.squaredNorm();
+  const Eigen::MatrixXd S = p.t > 0 ? Eigen::MatrixXd(p.L0 * p.L0.transpose() / p.t) : Eigen::MatrixXd::Zero(d, d);
+  p.P0 = (S + kClfP0Floor * Eigen::MatrixXd::Identity(d, d)) / (1 + kClfP0Floor * static_cast<double>(d));
+  Eigen::Index off = lay.tri();
+  for (int l = 0; l < lay.terms; ++l) {
+    p.L.push_back(clf_lower_from(th.data() + off, d));
+    p.P.push_back(p.L.back() * p.L.back().transpose());
+    off += lay.tri();
+    p.mu.push_back(th.segment(off, d));
+    off += d;
+  }
+  return p;
+}
+
+//! Khansari-Zadeh's objective, mean over the samples of (1 + w)/2 sign(psi) psi^2 + (1 - w)/2 psi^2 (psi^2
+//! where V increases, -w psi^2 where it decreases), psi = cos angle(grad V(x_i), u_i); X: positions (scale 1),
+//! U: unit velocities. With grad, also its gradient in theta (V is C1 and so is the objective, except where a
+//! term switches on, where its gradient jumps).
+inline double clf_objective(const Eigen::VectorXd& th, const ClfLayout& lay, const Eigen::MatrixXd& X,
+                            const Eigen::MatrixXd& U, double w, Eigen::VectorXd* grad) {
+  using Eigen::MatrixXd;
+  using Eigen::VectorXd;
+  const Eigen::Index d = lay.d, n = X.rows();
+  const ClfParams p = clf_params(th, lay);
+  MatrixXd G0 = MatrixXd::Zero(d, d);  // dJ/dP0
+  std::vector<MatrixXd> GP(p.P.size(), MatrixXd::Zero(d, d));
+  std::vector<VectorXd> Gmu(p.P.size(), VectorXd::Zero(d));
+  std::vector<double> q(p.P.size());
+  std::vector<VectorXd> h(p.P.size());
+  double J = 0;
+  VectorXd g(d);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const VectorXd x = X.row(i).transpose(), u = U.row(i).transpose();
+    g = 2 * p.P0 * x;
+    for (size_t l = 0; l < p.P.size(); ++l) {
+      h[l] = p.P[l] * (2 * x - p.mu[l]);           // grad of q_l = x^T P_l (x - mu_l)
+      q[l] = x.dot(p.P[l] * (x - p.mu[l]));
+      if (q[l] > 0) g += 2 * q[l] * h[l];
+    }
+    const double gn = g.norm();
+    if (!(gn > 0)) continue;
+    const double psi = g.dot(u) / gn;
+    J += psi > 0 ? psi * psi : -w * psi * psi;
+    if (!grad) continue;
+    const double dphi = psi > 0 ? 2 * psi : -2 * w * psi;
+    const VectorXd r = (dphi / gn) * (u - psi * g / gn);  // dJ_i / d grad V
+    G0 += 2 * r * x.transpose();
+    for (size_t l = 0; l < p.P.size(); ++l) {
+      if (!(q[l] > 0)) continue;
+      const double rh = r.dot(h[l]);
+      GP[l] += 2 * rh * x * (x - p.mu[l]).transpose() + 2 * q[l] * r * (2 * x - p.mu[l]).transpose();
+      Gmu[l] -= 2 * rh * (p.P[l] * x) + 2 * q[l] * (p.P[l] * r);
+    }
+  }
+  const double inv = n > 0 ? 1.0 / static_cast<double>(n) : 0.0;
+  if (grad) {
+    grad->setZero(lay.size());
+    // P0 = (L0 L0^T / t + floor I) / c, t = |L0|_F^2.
+    if (p.t > 0) {
+      const double c = 1 + kClfP0Floor * static_cast<double>(d);
+      const MatrixXd Gs = (G0 + G0.transpose()) * inv / c;  // symmetric part, both triangles of dP0
+      const MatrixXd LLt = p.L0 * p.L0.transpose();
+      const MatrixXd GL0 = Gs * p.L0 / p.t - (Gs.cwiseProduct(LLt).sum() / (p.t * p.t)) * p.L0;
+      clf_add_lower(GL0, grad->data());
+    }
+    Eigen::Index off = lay.tri();
+    for (size_t l = 0; l < p.P.size(); ++l) {
+      clf_add_lower((GP[l] + GP[l].transpose()) * p.L[l] * inv, grad->data() + off);
+      off += lay.tri();
+      grad->segment(off, d) += Gmu[l] * inv;
+      off += d;
+    }
+  }
+  return J * inv;
+}
+
+}  // namespace lspbd::detail

@@ -1,0 +1,89 @@
+// The CLF fit's objective and its analytic gradient (src/learn/detail/clf_objective.hpp), against a central
+// difference of the objective at random parameters, data and term counts; and the L-BFGS fit against the
+// Nelder-Mead one it replaced, on the same data.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "learn/detail/clf_objective.hpp"
+#include "lspbd/learn/clf.hpp"
+
+using namespace lspbd;
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+namespace {
+// Samples along a path into the origin that first swings away from it (its radius grows, then shrinks), as
+// the LASA shapes do: a plain quadratic V is violated on the way out.
+void swing(int n, Eigen::Index d, std::mt19937& rng, MatrixXd& X, MatrixXd& U) {
+  std::normal_distribution<double> z(0.0, 1.0);
+  X.resize(n, d);
+  U.resize(n, d);
+  auto at = [](double s) {
+    const double r = (1 - s) * (1 + 1.5 * std::sin(3.141592653589793 * s));
+    return Eigen::Vector2d(r * std::cos(2 * s), r * std::sin(2 * s));
+  };
+  for (int i = 0; i < n; ++i) {
+    const double s = 0.95 * i / n, ds = 1e-6;
+    VectorXd x = VectorXd::Zero(d), v = VectorXd::Zero(d);
+    x.head(2) = at(s);
+    v.head(2) = (at(s + ds) - at(s - ds)) / (2 * ds);
+    for (Eigen::Index j = 2; j < d; ++j) x(j) = 0.3 * z(rng), v(j) = -0.1 * x(j);
+    X.row(i) = x.transpose();
+    U.row(i) = v.normalized().transpose();
+  }
+}
+}  // namespace
+
+TEST(ClfObjective, AnalyticGradientMatchesACentralDifference) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> z(0.0, 1.0);
+  int checked = 0;
+  for (int trial = 0; trial < 80; ++trial) {
+    const Eigen::Index d = 2 + trial % 2;
+    const detail::ClfLayout lay{d, trial % 4};
+    MatrixXd X, U;
+    swing(80, d, rng, X, U);
+    VectorXd th(lay.size());
+    for (Eigen::Index i = 0; i < th.size(); ++i) th(i) = z(rng);
+    VectorXd g;
+    const double w = 1e-4;
+    (void)detail::clf_objective(th, lay, X, U, w, &g);
+    ASSERT_EQ(g.size(), th.size());
+    // The objective is C1 except where a term switches on at a sample; a step of 1e-6 crosses such a point
+    // rarely, so the comparison is per component with a tolerance for the difference's error (h^2 terms and
+    // rounding, ~1e-8 here) and counts the components where a switch was crossed.
+    const double h = 1e-6;
+    int mismatched = 0;
+    for (Eigen::Index i = 0; i < th.size(); ++i) {
+      VectorXd tp = th, tm = th;
+      tp(i) += h;
+      tm(i) -= h;
+      const double fd = (detail::clf_objective(tp, lay, X, U, w, nullptr) -
+                         detail::clf_objective(tm, lay, X, U, w, nullptr)) / (2 * h);
+      mismatched += std::abs(fd - g(i)) > 1e-6 * (1 + std::abs(fd));
+      ++checked;
+    }
+    EXPECT_LE(mismatched, 1) << "trial " << trial << ": d " << d << ", terms " << lay.terms;
+  }
+  EXPECT_GT(checked, 1000);
+}
+
+TEST(ClfObjective, LbfgsFitsAtLeastAsWellAsNelderMead) {
+  std::mt19937 rng(3);
+  MatrixXd X, U;
+  swing(300, 2, rng, X, U);
+  ClfFitOptions o;
+  o.max_terms = 2;
+  o.solver = ClfSolver::NelderMead;
+  const ClfFit nm = fit_clf(X, U, o);
+  o.solver = ClfSolver::Lbfgs;
+  const ClfFit lb = fit_clf(X, U, o);
+  // The spiral turns away from the goal in places: a plain quadratic is violated there, the fitted V less.
+  int quad = 0;
+  for (Eigen::Index i = 0; i < X.rows(); ++i) quad += X.row(i).dot(U.row(i)) > 0;
+  EXPECT_GT(quad, 0);
+  EXPECT_LE(lb.violated_share, nm.violated_share + 1.0 / 300);
+  EXPECT_LT(lb.violated_share, static_cast<double>(quad) / 300);
+}
