@@ -94,6 +94,11 @@ set_tests_properties(cli_lasa PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 # The bad-input corpus through every reader; the error catalogue in sync with the code.
 add_test(NAME cli_bad_inputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_bad_inputs.sh $<TARGET_FILE:lspbd_cli>
   ${CMAKE_CURRENT_SOURCE_DIR}/data/bad ${PROJECT_SOURCE_DIR}/examples)
+# The hardening corpus (issue 18): hostile inputs and invocations, each with its exit code and message, and
+# nothing written on failure (tests/hardening/cases/, one file per class of failure).
+add_test(NAME hardening_corpus COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/hardening/run_corpus.py
+  $<TARGET_FILE:lspbd_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/python)
+set_tests_properties(hardening_corpus PROPERTIES TIMEOUT 900)
 add_test(NAME error_catalogue COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/error-catalogue --check
   ${PROJECT_SOURCE_DIR}/docs/errors.md)
 
