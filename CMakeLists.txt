@@ -42,6 +42,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_
 add_library(lspbd
   src/core/kernel.cpp
   src/core/geometry.cpp
+  src/core/parse.cpp
   src/core/statistics.cpp
   src/core/detail/json.cpp
   src/core/detail/lapack.cpp

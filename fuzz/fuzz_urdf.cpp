@@ -16,9 +16,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       Eigen::VectorXd q = Eigen::VectorXd::Zero(n);
       lspbd::robot::Jacobian J(6, n);
       for (int pass = 0; pass < 2; ++pass) {
-        // Values only have to be computed without a crash: a file may hold non-finite origins.
-        (void)arm.forward(q);
+        // The reader bounds every origin, axis and limit (kMaxUrdfMagnitude, kMaxUrdfJointLimit), so an arm
+        // it accepts has finite kinematics.
+        if (!arm.forward(q).matrix().allFinite()) __builtin_trap();
         arm.jacobian(q, J);
+        if (!J.allFinite()) __builtin_trap();
         q = 0.5 * (arm.limits().lower + arm.limits().upper);
       }
     } catch (const lspbd::Error&) {

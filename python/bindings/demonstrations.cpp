@@ -9,6 +9,10 @@ void bind_demonstrations(py::module_& m) {
   py::class_<Demonstration>(m, "Demonstration", "One demonstrated trajectory; rows are samples.")
       .def(py::init<>())
       .def(py::init([](Eigen::VectorXd t, Eigen::MatrixXd x, int id) {
+             if (x.rows() != t.size())
+               throw py::value_error("Demonstration: x has shape (" + std::to_string(x.rows()) + ", " +
+                                     std::to_string(x.cols()) + "), expected (" + std::to_string(t.size()) +
+                                     ", d): one row per sample time in t");
              Demonstration d;
              d.id = id;
              d.t = std::move(t);

@@ -159,8 +159,9 @@ void bind_reproduction(py::module_& m) {
           "step",
           [](MotionGenerator& g, const Eigen::VectorXd& measured) {
             if (measured.size() != g.model().dim())
-              throw py::value_error("step: measured_position has " + std::to_string(measured.size()) +
-                                    " entries, the model has " + std::to_string(g.model().dim()));
+              throw py::value_error("step: measured_position has shape (" + std::to_string(measured.size()) +
+                                    ",), expected (" + std::to_string(g.model().dim()) +
+                                    ",): one entry per dimension of the model");
             return g.step(measured);
           },
           py::arg("measured_position"))

@@ -26,7 +26,8 @@ using Eigen::Index;
 
 namespace {
 
-constexpr std::uintmax_t kMaxFileBytes = 1ull << 30;  // a limit, so a huge file is an error, not an OOM
+//! Limit: the largest file any reader reads, in bytes (1 GiB), so that a huge file is an error, not an OOM.
+constexpr std::uintmax_t kMaxFileBytes = 1ull << 30;
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);

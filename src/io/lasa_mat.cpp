@@ -30,6 +30,7 @@ Eigen::MatrixXd double_field(matvar_t* s, const char* field, const std::string& 
   const size_t r = f->dims[0], c = f->dims[1];
   // A LASA recording holds about 10^4 values a field: a header declaring more than 10^7 is not one, and is
   // refused before anything is copied (a few bytes of a file could otherwise ask for gigabytes).
+  //! Limit: the values one field of a LASA .mat file may declare (rows x columns).
   constexpr size_t kMaxValues = 10'000'000;
   if (c != 0 && r > kMaxValues / c)
     throw InputError(cat(where, ": field '", field, "' declares ", r, " x ", c, " values, more than the ", kMaxValues,

@@ -5,6 +5,8 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/LU>
+#include <cmath>
+#include <cstring>
 #include <functional>
 #include <kdl/chain.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
@@ -20,6 +22,7 @@
 #include "core/detail/files.hpp"
 #include "core/detail/format.hpp"
 #include "lspbd/core/error.hpp"
+#include "lspbd/core/parse.hpp"
 #include "lspbd/io/io.hpp"
 
 namespace lspbd::robot {
@@ -58,14 +61,126 @@ class Collect : public console_bridge::OutputHandler {
 };
 std::mutex console_mutex;  // console_bridge's handler is global
 
+// Nesting depth and element count of an XML text, found without recursion: TinyXML and urdfdom parse and
+// free recursively, so a file nested 200,000 deep would overflow the stack before any check could run.
+std::string xml_shape_problem(const std::string& xml) {
+  long depth = 0;
+  size_t i = 0;
+  const auto skip_to = [&](const char* end, size_t from) {
+    const size_t k = xml.find(end, from);
+    return k == std::string::npos ? xml.size() : k + std::strlen(end);
+  };
+  while ((i = xml.find('<', i)) != std::string::npos) {
+    if (xml.compare(i, 4, "<!--") == 0) {
+      i = skip_to("-->", i + 4);
+    } else if (xml.compare(i, 9, "<![CDATA[") == 0) {
+      i = skip_to("]]>", i + 9);
+    } else if (xml.compare(i, 2, "<?") == 0 || xml.compare(i, 2, "<!") == 0) {
+      i = skip_to(">", i + 2);
+    } else if (xml.compare(i, 2, "</") == 0) {
+      --depth;
+      i = skip_to(">", i + 2);
+    } else {
+      size_t j = i + 1;
+      for (char quote = 0; j < xml.size(); ++j) {  // the tag's '>', not one inside an attribute's value
+        const char c = xml[j];
+        if (quote) quote = c == quote ? 0 : quote;
+        else if (c == '"' || c == '\'') quote = c;
+        else if (c == '>') break;
+      }
+      if (j >= xml.size()) break;  // unterminated: the parser reports it
+      if (xml[j - 1] != '/' && ++depth > kMaxUrdfDepth)
+        return cat("its XML is nested more than ", kMaxUrdfDepth, " elements deep (the limit)");
+      i = j + 1;
+    }
+  }
+  return {};
+}
+
+// "<kind> '<name>'" of the joint or link an element belongs to, for messages.
+std::string owner(const TiXmlElement* e) {
+  for (const TiXmlNode* n = e; n; n = n->Parent()) {
+    const TiXmlElement* el = n->ToElement();
+    if (el && (el->ValueStr() == "joint" || el->ValueStr() == "link")) {
+      const char* name = el->Attribute("name");
+      return cat(el->ValueStr(), " '", name ? name : "?", "'");
+    }
+  }
+  return "the robot";
+}
+
+// The attribute `attr` of `e` as `count` strict finite numbers within +-bound (absent: ""). urdfdom reads
+// 1e308 or an axis 0 0 0 as given, and the kinematics then divide by zero or overflow.
+std::string numbers_problem(const TiXmlElement* e, const char* attr, int count, double bound, const char* unit,
+                            double* out = nullptr) {
+  const char* text = e->Attribute(attr);
+  if (!text) return {};
+  std::vector<std::string_view> fields;
+  const std::string_view all(text);
+  for (size_t k = 0; k < all.size();) {
+    const size_t b = all.find_first_not_of(" \t\r\n", k);
+    if (b == std::string_view::npos) break;
+    const size_t en = std::min(all.find_first_of(" \t\r\n", b), all.size());
+    fields.push_back(all.substr(b, en - b));
+    k = en;
+  }
+  const std::string what = cat(owner(e), ": ", e->ValueStr(), " ", attr, " ", quoted(all));
+  if (static_cast<int>(fields.size()) != count) return cat(what, " is not ", count, count > 1 ? " numbers" : " number");
+  for (int k = 0; k < count; ++k) {
+    const auto v = to_real(fields[static_cast<size_t>(k)]);
+    if (!v) return cat(what, " is not ", count > 1 ? "finite numbers" : "a finite number");
+    if (std::abs(*v) > bound) return cat(what, " has a value beyond +-", bound, " ", unit, " (the limit)");
+    if (out) out[k] = *v;
+  }
+  return {};
+}
+
+// Every number of the robot's elements, in range (before urdfdom reads them); recursion is bounded by
+// kMaxUrdfDepth, checked first.
+std::string values_problem(const TiXmlElement* e) {
+  const std::string& tag = e->ValueStr();
+  std::string p;
+  if (tag == "origin") {
+    if (p = numbers_problem(e, "xyz", 3, kMaxUrdfMagnitude, "m"); !p.empty()) return p;
+    if (p = numbers_problem(e, "rpy", 3, kMaxUrdfMagnitude, "rad"); !p.empty()) return p;
+  } else if (tag == "axis") {
+    double a[3] = {1, 0, 0};
+    if (p = numbers_problem(e, "xyz", 3, kMaxUrdfMagnitude, "", a); !p.empty()) return p;
+    const TiXmlElement* joint = e->Parent() ? e->Parent()->ToElement() : nullptr;
+    const char* type = joint ? joint->Attribute("type") : nullptr;
+    // A movable joint's axis is normalised: a zero one is no direction (KDL would divide by zero).
+    if (type && std::string(type) != "fixed" && std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]) < 1e-9)
+      return cat(owner(e), ": its axis is zero (xyz ", quoted(e->Attribute("xyz")), "); give the joint's direction");
+  } else if (tag == "limit") {
+    for (const char* attr : {"lower", "upper", "velocity", "effort"})
+      if (p = numbers_problem(e, attr, 1, kMaxUrdfJointLimit, "(rad, m, rad/s or N m)"); !p.empty()) return p;
+  } else if (tag == "mass") {
+    if (p = numbers_problem(e, "value", 1, kMaxUrdfInertial, "kg"); !p.empty()) return p;
+  } else if (tag == "inertia") {
+    for (const char* attr : {"ixx", "ixy", "ixz", "iyy", "iyz", "izz"})
+      if (p = numbers_problem(e, attr, 1, kMaxUrdfInertial, "kg m^2"); !p.empty()) return p;
+  }
+  for (const TiXmlElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement())
+    if (p = values_problem(c); !p.empty()) return p;
+  return {};
+}
+
 // urdfdom links parents and children by shared_ptr; a joint graph with a cycle (a link its own parent,
 // or A -> B -> A) makes a cycle of them that is never freed, whether the parse fails or not. So the joint
-// graph is checked first, with the XML library urdfdom itself reads with. Returns "" or the problem.
-std::string joint_graph_problem(const std::string& xml) {
+// graph is checked first, with the XML library urdfdom itself reads with, after the file's shape (depth,
+// joint count) and its numbers. Returns "" or the problem.
+std::string urdf_problem(const std::string& xml) {
+  if (std::string p = xml_shape_problem(xml); !p.empty()) return p;
   TiXmlDocument doc;
   doc.Parse(xml.c_str());
   const TiXmlElement* robot = doc.Error() ? nullptr : doc.FirstChildElement("robot");
   if (!robot) return {};  // urdfdom reports it, and builds no graph
+  int joints = 0, links = 0;
+  for (const TiXmlElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) ++joints;
+  for (const TiXmlElement* l = robot->FirstChildElement("link"); l; l = l->NextSiblingElement("link")) ++links;
+  if (joints > kMaxUrdfJoints || links > kMaxUrdfJoints + 1)
+    return cat("it has ", joints, " joints and ", links, " links, more than the limit of ", kMaxUrdfJoints, " joints");
+  if (std::string p = values_problem(robot); !p.empty()) return p;
   std::map<std::string, std::vector<std::string>> children;
   for (const TiXmlElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
     const TiXmlElement* p = j->FirstChildElement("parent");
@@ -77,7 +192,7 @@ std::string joint_graph_problem(const std::string& xml) {
     if (std::string(pl) == cl) return cat("joint '", name ? name : "?", "' has link '", pl, "' as its own parent");
     children[pl].push_back(cl);
   }
-  std::map<std::string, int> state;  // 1: on the current path, 2: done
+  std::map<std::string, int> state;  // 1: on the current path, 2: done (depth <= kMaxUrdfJoints)
   std::string cycle;
   std::function<bool(const std::string&)> visit = [&](const std::string& l) {
     state[l] = 1;
@@ -127,7 +242,7 @@ Arm Arm::from_urdf(const std::filesystem::path& urdf, const std::string& tip_lin
 
 Arm Arm::from_urdf_string(const std::string& xml, const std::string& tip_link, const std::string& base_link,
                           const std::string& where) {
-  if (const std::string problem = joint_graph_problem(xml); !problem.empty())
+  if (const std::string problem = urdf_problem(xml); !problem.empty())
     throw InputError(cat(where, ": not a valid URDF (", problem, ")"));
   urdf::ModelInterfaceSharedPtr model;
   Collect collect;
@@ -296,6 +411,7 @@ IkResult Arm::inverse(const Eigen::Isometry3d& target, const Eigen::Ref<const Ei
       qs += J.transpose() * A.ldlt().solve(e);
     }
     for (int j = 0; j < dof(); ++j) {
+      if (!(std::abs(qs(j)) < 1e4)) continue;  // a diverged solve: subtracting turns would never end
       while (qs(j) > limits_.upper(j) && qs(j) - 2 * M_PI >= limits_.lower(j)) qs(j) -= 2 * M_PI;
       while (qs(j) < limits_.lower(j) && qs(j) + 2 * M_PI <= limits_.upper(j)) qs(j) += 2 * M_PI;
     }

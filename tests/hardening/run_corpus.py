@@ -84,7 +84,10 @@ def run_case(c, cli, src, fix, pypath):
         env = dict(os.environ)
         if c["python"] is not None:
             env["PYTHONPATH"] = pypath
-            cmd = [sys.executable, "-c", c["python"]]
+            code = c["python"]
+            for k, v in subst.items():
+                code = code.replace("{%s}" % k, v)
+            cmd = [sys.executable, "-c", code]
         else:
             cmd = [cli] + [a.format(**subst) for a in c["args"]]
         try:

@@ -4,7 +4,7 @@
 
 namespace lspbd {
 
-//! Largest state a model may have (positions, or positions and velocities), so that a query can shift
+//! Limit: the largest state a model may have (positions, or positions and velocities), so that a query can shift
 //! it into the goal frame on the stack. 64 = a 32-D second-order DS.
 inline constexpr Eigen::Index kMaxStateDim = 64;
 

@@ -12,8 +12,18 @@
 
 namespace lspbd::robot {
 
-//! The most joints a chain may have (the real-time paths keep their matrices on the stack).
+//! Limit: the most movable joints a chain may have (the real-time paths keep their matrices on the stack).
 inline constexpr int kMaxJoints = 16;
+//! Limit: a URDF's XML nests elements at most this deep (checked without recursion, before it is parsed).
+inline constexpr int kMaxUrdfDepth = 64;
+//! Limit: a URDF holds at most this many joints (and links + 1), checked before urdfdom builds its tree.
+inline constexpr int kMaxUrdfJoints = 1000;
+//! Limit: every URDF origin's xyz (m) and rpy (rad), and every axis component, lie within +-this.
+inline constexpr double kMaxUrdfMagnitude = 1000;
+//! Limit: a URDF link's mass (kg) and inertia entries (kg m^2) lie within +-this.
+inline constexpr double kMaxUrdfInertial = 1e9;
+//! Limit: joint limits (<limit lower upper velocity effort>) lie within +-this (rad, m, rad/s, N m).
+inline constexpr double kMaxUrdfJointLimit = 1e4;
 using JointVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxJoints, 1>;
 using Jacobian = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxJoints>;  //!< rows v (3), then omega (3)
 
