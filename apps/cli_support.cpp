@@ -1,25 +1,21 @@
 // The commands' shared helpers (commands.hpp): number and name lists, column selection, the trajectory
 // table and --approx.
 #include <algorithm>
-#include <charconv>
 #include <cmath>
+#include <limits>
 
 #include "commands.hpp"
 #include "lspbd/core/error.hpp"
+#include "lspbd/core/parse.hpp"
 
 namespace lspbd::cli {
 
 std::vector<double> parse_numbers(const std::string& text, const std::string& option) {
   std::vector<double> out;
   for (const auto& field : split_names(text)) {
-    double v = 0;
-    const char* b = field.data();
-    const char* e = b + field.size();
-    if (b != e && *b == '+') ++b;
-    const auto r = std::from_chars(b, e, v);
-    if (field.empty() || r.ec != std::errc() || r.ptr != e || !std::isfinite(v))
-      throw InvalidArgument(option + ": '" + field + "' is not a finite number (expected a,b,c...)");
-    out.push_back(v);
+    const auto v = to_real(field);
+    if (!v) throw InvalidArgument(option + ": " + lspbd::quoted(field) + " is not a finite number (expected a,b,c...)");
+    out.push_back(*v);
   }
   return out;
 }
@@ -68,14 +64,39 @@ std::optional<NystromOptions> parse_approx(const std::string& text) {
   if (text.empty() || text == "exact") return std::nullopt;
   const std::string prefix = "nystrom:";
   if (text.rfind(prefix, 0) == 0) {
-    const std::string count = text.substr(prefix.size());
-    double m = 0;
-    const auto r = std::from_chars(count.data(), count.data() + count.size(), m);
-    if (r.ec == std::errc() && r.ptr == count.data() + count.size() && m >= 1 && m <= 1e7 &&
-        m == static_cast<double>(static_cast<long>(m)))
-      return NystromOptions{static_cast<Eigen::Index>(m), 1};
+    const auto m = to_integer(std::string_view(text).substr(prefix.size()));
+    if (m && *m >= 1 && *m <= kMaxLandmarks) return NystromOptions{static_cast<Eigen::Index>(*m), 1};
   }
-  throw InvalidArgument("--approx: '" + text + "' is not 'exact' or 'nystrom:M' with M a whole number >= 1");
+  throw InvalidArgument("--approx: " + lspbd::quoted(text) + " is not 'exact' or 'nystrom:M' with M a whole number from 1 to " +
+                        std::to_string(kMaxLandmarks));
+}
+
+namespace {
+
+// The strict parser in front of CLI11's conversion of one typed option: CLI11 alone reads 0x10, wraps
+// nothing but accepts nan and inf, and reports +-1 against a range of 1.8e308.
+CLI::Validator strict(const std::string& type) {
+  return CLI::Validator(
+      [type](std::string& text) -> std::string {
+        if (type == "FLOAT") return to_real(text) ? "" : lspbd::quoted(text) + " " + number_problem(text);
+        const long long lo = type == "UINT" ? 0 : std::numeric_limits<int>::min();
+        const long long hi = type == "UINT" ? std::numeric_limits<unsigned>::max() : std::numeric_limits<int>::max();
+        const auto v = to_integer(text);
+        if (v && *v >= lo && *v <= hi) return "";
+        return lspbd::quoted(text) + " is not a whole number from " + std::to_string(lo) + " to " + std::to_string(hi);
+      },
+      "");
+}
+
+}  // namespace
+
+void strict_numbers(CLI::App& app) {
+  for (CLI::Option* o : app.get_options()) {
+    const std::string full = o->get_type_name();
+    const std::string type = full.substr(0, full.find(':'));
+    if (type == "FLOAT" || type == "INT" || type == "UINT") o->transform(strict(type));
+  }
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) strict_numbers(*sub);
 }
 
 std::vector<std::string> split_names(const std::string& text) {

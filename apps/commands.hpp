@@ -44,6 +44,11 @@ std::string run_plot(const std::string& kind, const std::filesystem::path& out);
 void check_figures_mode(const std::string& mode);
 //! Draws the figures of OUT as --figures says, and tells where they are (or why not) on stdout.
 void make_figures(const std::string& mode, const std::string& kind, const std::filesystem::path& out);
+//! Puts the strict number parser (lspbd/core/parse.hpp) in front of every FLOAT, INT and UINT option of
+//! `app` and its subcommands: finite decimal numbers only, integers within their type (never wrapped).
+void strict_numbers(CLI::App& app);
+//! Limit: the landmarks a Nystrom fit may ask for (--approx nystrom:M).
+inline constexpr long long kMaxLandmarks = 10'000'000;
 //! Splits "x,y,z" into names.
 std::vector<std::string> split_names(const std::string& text);
 

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   lspbd::cli::add_arm_commands(app);
   lspbd::cli::add_simulate_command(app);
 #endif
+  lspbd::cli::strict_numbers(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -65,7 +65,7 @@ std::string number_problem(std::string_view text) {
 
 double parse_real(std::string_view text, const std::string& what, double lo, double hi) {
   const auto v = to_real(text);
-  if (!v) throw InvalidArgument(cat(what, ": ", quoted(text), " ", number_problem(text)));
+  if (!v) throw InvalidArgument(cat(what, ": ", lspbd::quoted(text), " ", number_problem(text)));
   if (!(*v >= lo && *v <= hi)) throw InvalidArgument(cat(what, ": ", *v, " is out of range (", lo, " to ", hi, ")"));
   return *v;
 }
@@ -73,7 +73,7 @@ double parse_real(std::string_view text, const std::string& what, double lo, dou
 long long parse_integer(std::string_view text, const std::string& what, long long lo, long long hi) {
   const auto v = to_integer(text);
   if (!v || *v < lo || *v > hi)
-    throw InvalidArgument(cat(what, ": ", quoted(text), " is not a whole number from ", lo, " to ", hi));
+    throw InvalidArgument(cat(what, ": ", lspbd::quoted(text), " is not a whole number from ", lo, " to ", hi));
   return *v;
 }
 

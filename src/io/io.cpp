@@ -18,6 +18,7 @@
 #include "core/detail/files.hpp"
 #include "core/detail/format.hpp"
 #include "lspbd/core/error.hpp"
+#include "lspbd/core/parse.hpp"
 
 namespace lspbd {
 namespace fs = std::filesystem;
@@ -107,16 +108,9 @@ NumericCsv parse_numeric_csv(std::string_view text, const std::string& file) {
       std::string_view f = fields[c];
       const std::string& name = csv.header[c];
       if (f.empty()) throw InputError(cat(file, " line ", line_no, ": column '", name, "' is empty"));
-      if (f.front() == '+') f.remove_prefix(1);
-      double v = 0;
-      const auto r = std::from_chars(f.data(), f.data() + f.size(), v);
-      if (r.ec == std::errc::result_out_of_range)
-        throw InputError(cat(file, " line ", line_no, ": column '", name, "' is out of range ('", fields[c], "')"));
-      if (r.ec != std::errc() || r.ptr != f.data() + f.size())
-        throw InputError(cat(file, " line ", line_no, ": column '", name, "' is not a number ('", fields[c], "')"));
-      if (!std::isfinite(v))
-        throw InputError(cat(file, " line ", line_no, ": column '", name, "' is not finite ('", fields[c], "')"));
-      data.push_back(v);
+      const auto v = to_real(f);
+      if (!v) throw InputError(cat(file, " line ", line_no, ": column '", name, "' ", number_problem(f), " (", lspbd::quoted(f), ")"));
+      data.push_back(*v);
     }
     csv.lines.push_back(line_no);
   }

@@ -23,9 +23,10 @@ json read_versioned_json(const std::filesystem::path& path, const std::string& f
     throw InputError(cat(file, ": not an lspbd model file (no \"format\" key)"));
   const auto f = j["format"].get<std::string>();
   if (f != format) throw InputError(cat(file, ": is a '", f, "' file, expected '", format, "'"));
-  if (!j.contains("version") || !j["version"].is_number_integer())
-    throw InputError(cat(file, ": key 'version' is missing or not an integer"));
-  const int v = j["version"].get<int>();
+  const auto version = j.contains("version") ? detail::as_int(j["version"]) : std::nullopt;
+  if (!version)
+    throw InputError(cat(file, ": key 'version' is missing or not an integer (this lspbd reads 1 to ", max_version, ")"));
+  const int v = *version;
   if (v < 1 || v > max_version)
     throw InputError(
         cat(file, ": version ", v, " of '", format, "' is not supported (this lspbd reads 1 to ", max_version, ")"));

@@ -124,7 +124,7 @@ std::string numbers_problem(const TiXmlElement* e, const char* attr, int count, 
     fields.push_back(all.substr(b, en - b));
     k = en;
   }
-  const std::string what = cat(owner(e), ": ", e->ValueStr(), " ", attr, " ", quoted(all));
+  const std::string what = cat(owner(e), ": ", e->ValueStr(), " ", attr, " ", lspbd::quoted(all));
   if (static_cast<int>(fields.size()) != count) return cat(what, " is not ", count, count > 1 ? " numbers" : " number");
   for (int k = 0; k < count; ++k) {
     const auto v = to_real(fields[static_cast<size_t>(k)]);
@@ -150,7 +150,7 @@ std::string values_problem(const TiXmlElement* e) {
     const char* type = joint ? joint->Attribute("type") : nullptr;
     // A movable joint's axis is normalised: a zero one is no direction (KDL would divide by zero).
     if (type && std::string(type) != "fixed" && std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]) < 1e-9)
-      return cat(owner(e), ": its axis is zero (xyz ", quoted(e->Attribute("xyz")), "); give the joint's direction");
+      return cat(owner(e), ": its axis is zero (xyz ", lspbd::quoted(e->Attribute("xyz")), "); give the joint's direction");
   } else if (tag == "limit") {
     for (const char* attr : {"lower", "upper", "velocity", "effort"})
       if (p = numbers_problem(e, attr, 1, kMaxUrdfJointLimit, "(rad, m, rad/s or N m)"); !p.empty()) return p;

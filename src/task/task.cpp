@@ -129,20 +129,12 @@ KinestheticGenerator read_generator(const Reader& rd, const YAML::Node& n) {
     if (!t.IsSequence()) rd.fail(t, p + ".tremble", "expected a list of amplitudes");
     g.tremble.clear();
     for (size_t i = 0; i < t.size(); ++i) {
-      double a = 0;
-      try {
-        a = t[i].as<double>();
-      } catch (const YAML::Exception&) {
-        rd.fail(t[i], cat(p, ".tremble[", i, "]"), "is not a number");
-      }
+      const double a = rd.to_number(t[i], cat(p, ".tremble[", i, "]"));
       if (!(a >= 0)) rd.fail(t[i], cat(p, ".tremble[", i, "]"), "must be >= 0");
       g.tremble.push_back(a);
     }
   }
-  const double seed = rd.number(n, p, "seed", 1.0);
-  if (seed < 0 || seed != std::floor(seed) || seed > 4e9)
-    rd.fail(n["seed"], p + ".seed", "must be a whole number >= 0");
-  g.seed = static_cast<unsigned>(seed);
+  g.seed = static_cast<unsigned>(rd.whole(n, p, "seed", 1.0, 0, 4294967295.0));
   return g;
 }
 
@@ -232,10 +224,7 @@ void read_model(const Reader& rd, const YAML::Node& root, Task& t) {
     t.model.lssvm = {*t.learn.sigma, *t.learn.C};
   }
   if (kind->learner == "lssvm") t.model.type = kind->type;
-  const double stride = rd.positive(m, "model", "stride", 1.0);
-  if (stride != std::floor(stride) || stride > 1e6)
-    rd.fail(m["stride"], "model.stride", "must be a whole number from 1 to 1e6");
-  t.model.stride = t.learn.stride = static_cast<int>(stride);
+  t.model.stride = t.learn.stride = static_cast<int>(rd.whole(m, "model", "stride", 1.0, 1, 1e6));
   t.model.goal = t.learn.goal = Eigen::VectorXd::Zero(3);  // the goal frame is at the target
 }
 
@@ -302,22 +291,27 @@ void check_clear(const Reader& rd, const YAML::Node& root, const Task& t) {
 
 void read_experiment(const Reader& rd, const YAML::Node& e, Task& t) {
   rd.keys(e, "experiment", {"draws", "start_window"});
-  const double k = rd.positive(e, "experiment", "draws", 10.0);
-  if (k != std::floor(k) || k > 1000) rd.fail(e["draws"], "experiment.draws", "must be a whole number from 1 to 1000");
-  t.draws = static_cast<int>(k);
+  t.draws = static_cast<int>(rd.whole(e, "experiment", "draws", 10.0, 1, 1000));
   t.start_window = rd.non_negative(e, "experiment", "start_window", t.start_window);
 }
 
 Task read_task(const std::filesystem::path& path, TaskLoad mode) {
   const std::string file = path.string();
   const std::string text = read_file(path);
-  YAML::Node root;
+  std::vector<YAML::Node> docs;
   try {
-    root = YAML::Load(text);
+    docs = YAML::LoadAll(text);
   } catch (const YAML::Exception& e) {
     throw InputError(cat(file, " line ", e.mark.line + 1, ": not valid YAML: ", e.msg));
   }
+  // A second document would be ignored silently: the reader refuses it, and keys given twice (yaml-cpp
+  // keeps the last without a word).
+  if (docs.size() > 1)
+    throw InputError(cat(file, " line ", docs[1].Mark().line + 1,
+                         ": a second YAML document ('---'); a task file is one document"));
+  const YAML::Node root = docs.empty() ? YAML::Node() : docs[0];
   const Reader rd(file);
+  rd.no_duplicate_keys(root, "");
   if (!root.IsMap()) throw InputError(cat(file, ": a task file is a mapping of keys (name, obstacles, ...)"));
   rd.keys(root, "",
           {"name", "frame", "axes", "tool", "limits", "boundary", "obstacles", "starts", "demonstrations", "model",

@@ -1,6 +1,9 @@
 #include "core/detail/json.hpp"
 
 #include <cmath>
+#include <cstdint>
+#include <limits>
+#include <optional>
 
 #include "core/detail/format.hpp"
 #include "lspbd/core/error.hpp"
@@ -37,10 +40,22 @@ double get_number(const json& j, const char* key, const std::string& where) {
   return d;
 }
 
+std::optional<int> as_int(const json& v) {
+  // get<int>() of 4294967297 wraps to 1: the value is taken as 64 bits and checked first.
+  if (v.is_number_unsigned()) {
+    const auto u = v.get<std::uint64_t>();
+    if (u <= static_cast<std::uint64_t>(std::numeric_limits<int>::max())) return static_cast<int>(u);
+  } else if (v.is_number_integer()) {
+    const auto i = v.get<std::int64_t>();
+    if (i >= std::numeric_limits<int>::min() && i <= std::numeric_limits<int>::max()) return static_cast<int>(i);
+  }
+  return std::nullopt;
+}
+
 int get_int(const json& j, const char* key, const std::string& where) {
-  const json& v = get_key(j, key, where);
-  if (!v.is_number_integer()) throw InputError(cat(where, ": key '", key, "' is not an integer"));
-  return v.get<int>();
+  const auto v = as_int(get_key(j, key, where));
+  if (!v) throw InputError(cat(where, ": key '", key, "' is not an integer (of at most 10 digits)"));
+  return *v;
 }
 
 std::string get_string(const json& j, const char* key, const std::string& where) {

@@ -4,12 +4,14 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <map>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "core/detail/format.hpp"
 #include "lspbd/core/error.hpp"
+#include "lspbd/core/parse.hpp"
 
 namespace lspbd::detail {
 using Eigen::Vector3d;
@@ -35,6 +37,25 @@ class Reader {
         for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
         fail(kv.first, join(path, k), "unknown key (expected one of: " + list + ")");
       }
+    }
+  }
+
+  //! Refuses a key given twice in any mapping of `n`, naming both lines (yaml-cpp keeps the last silently).
+  void no_duplicate_keys(const YAML::Node& n, const std::string& path, int depth = 0) const {
+    if (depth > 100) fail(n, path, "nested more than 100 levels deep");  // yaml-cpp's own parse nests less
+    if (n.IsMap()) {
+      std::map<std::string, int> line;  // key -> 1-based line of its first appearance
+      for (const auto& kv : n) {
+        if (!kv.first.IsScalar()) continue;  // keys() refuses it with its own message
+        const std::string k = kv.first.Scalar();
+        const int at = kv.first.Mark().line + 1;
+        if (const auto [it, fresh] = line.emplace(k, at); !fresh)
+          fail(kv.first, join(path, k), cat("appears twice in one mapping (lines ", it->second, " and ", at,
+                                             "); give it once"));
+        no_duplicate_keys(kv.second, join(path, k), depth + 1);
+      }
+    } else if (n.IsSequence()) {
+      for (size_t i = 0; i < n.size(); ++i) no_duplicate_keys(n[i], cat(path, "[", i, "]"), depth + 1);
     }
   }
 
@@ -68,6 +89,23 @@ class Reader {
     if (!n.IsScalar()) fail(n, join(path, key), "expected a string");
     return n.as<std::string>();
   }
+  //! A scalar node as a number, by the strict parser (lspbd/core/parse.hpp): yaml-cpp alone reads 0x10
+  //! and .inf.
+  double to_number(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar()) fail(n, key, "expected a number");
+    const std::string& s = n.Scalar();
+    const auto v = to_real(s);
+    if (!v) fail(n, key, lspbd::quoted(s) + " " + number_problem(s));
+    return *v;
+  }
+  //! A whole number from lo to hi (written as a number: 10 or 1e3).
+  long long whole(const YAML::Node& map, const std::string& path, const char* key, double fallback, double lo,
+                  double hi) const {
+    const double v = number(map, path, key, fallback);
+    if (!(v >= lo && v <= hi) || v != std::floor(v))
+      fail(map[key] ? map[key] : map, join(path, key), cat("must be a whole number from ", lo, " to ", hi, ", got ", v));
+    return static_cast<long long>(v);
+  }
   Vector3d vec3(const YAML::Node& n, const std::string& key) const {
     if (!n) fail(n, key, "is missing");
     if (!n.IsSequence() || n.size() != 3) fail(n, key, "expected a list of 3 numbers");
@@ -75,17 +113,6 @@ class Reader {
   }
 
  private:
-  double to_number(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar()) fail(n, key, "expected a number");
-    double v = 0;
-    try {
-      v = n.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(n, key, "'" + n.as<std::string>() + "' is not a number");
-    }
-    if (!std::isfinite(v)) fail(n, key, "is not finite");
-    return v;
-  }
   std::string file_;
 };
 
