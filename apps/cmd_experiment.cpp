@@ -19,6 +19,7 @@ struct Args {
 };
 
 void run(const Args& a) {
+  OutputStage::check_folder(a.out);
   const Task task = load_task(a.task);
   std::vector<ExperimentConfig> configs = paper_configs(task);
   if (!a.configs.empty()) {
@@ -38,16 +39,17 @@ void run(const Args& a) {
   const ExperimentResult r = run_experiment(task, configs, opt);
 
   const std::filesystem::path out(a.out);
-  std::filesystem::create_directories(out / "trajectories");
+  OutputStage stage;  // the folder's files all at once, or none (and no folder) on an error
   for (const auto& c : r.configs)
-    write_matrix_csv(out / "trajectories" / (c.config.name + ".csv"),
-                     trajectory_table(c.draws[0].reproductions, r.demos[0].names));
-  write_demonstrations_csv(out / "training_demos.csv", r.demos[0]);
+    stage.file(out / "trajectories" / (c.config.name + ".csv"),
+               format_matrix_csv(trajectory_table(c.draws[0].reproductions, r.demos[0].names)));
+  stage.file(out / "training_demos.csv", format_demonstrations_csv(r.demos[0]));
   nlohmann::json j = to_json(r, task);
   j["demonstrations_file"] = std::filesystem::absolute(task.demos.file).string();
-  write_file_atomic(out / "results.json", j.dump(1) + "\n");
+  stage.file(out / "results.json", j.dump(1) + "\n");
   const std::string md = summary_markdown(r, task);
-  write_file_atomic(out / "summary.md", md);
+  stage.file(out / "summary.md", md);
+  stage.commit();
   std::cout << md << "\nresults: " << (out / "results.json").string() << ", " << (out / "summary.md").string()
             << ", trajectories in " << (out / "trajectories").string() << "\n";
 }

@@ -44,6 +44,8 @@ ReproductionOptions options_from(const ReproduceArgs& a, ReproductionOptions opt
 
 void run_reproduce(const ReproduceArgs& a) {
   if (a.avoid && a.task.empty()) throw InvalidArgument("--avoid needs --task (the obstacles are the task's)");
+  OutputStage::check_file(a.out);  // before the work: a bad target costs nothing
+  if (!a.summary.empty()) OutputStage::check_file(a.summary, {a.out});
   const std::optional<Task> task = a.task.empty() ? std::nullopt : std::optional<Task>(load_task(a.task));
   const auto model =
       !a.model.empty() ? load_motion_model(a.model) : learn_task_model(*task, task_demonstrations(*task));
@@ -72,8 +74,10 @@ void run_reproduce(const ReproduceArgs& a) {
     summary.back().update({{"start_index", i}, {"start", std::vector<double>(s.data(), s.data() + s.size())}});
     if (task) clearance = std::min(clearance, runs[i].clearance - task->tool_diameter / 2);
   }
-  write_matrix_csv(a.out, trajectory_table(runs, model->names()));
-  if (!a.summary.empty()) write_file_atomic(a.summary, summary.dump(1) + "\n");
+  OutputStage stage;  // both files or neither
+  stage.file(a.out, format_matrix_csv(trajectory_table(runs, model->names())));
+  if (!a.summary.empty()) stage.file(a.summary, summary.dump(1) + "\n");
+  stage.commit();
   std::cerr << "reproduce: " << converged << " of " << runs.size() << " converged"
             << (std::isfinite(clearance) ? ", smallest clearance " + std::to_string(clearance) : "") << " -> " << a.out
             << "\n";

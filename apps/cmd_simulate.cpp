@@ -4,6 +4,7 @@
 
 #include "commands.hpp"
 #include "lspbd/core/error.hpp"
+#include "lspbd/io/io.hpp"
 #include "lspbd/sim/run.hpp"
 #include "lspbd/task/task.hpp"
 
@@ -33,6 +34,7 @@ sim::Intruder parse_intruder(const std::string& text) {
 
 void run_sim(const SimArgs& a) {
   check_figures_mode(a.figures);
+  OutputStage::check_folder(a.out);  // before the simulation: a bad target costs nothing
   const Task task = load_task(a.task);
   const auto model = load_motion_model(a.model);
   const robot::Arm arm = sim::load_arm(a.urdf);

@@ -146,7 +146,31 @@ std::string read_file(const fs::path& path) {
   return std::move(ss).str();
 }
 
-void write_file_atomic(const fs::path& path, std::string_view contents) {
+namespace {
+
+// One name for one file however it is written (t.csv, ./t.csv, a/../t.csv): weakly_canonical alone leaves a
+// relative path whose first part does not exist as it is.
+fs::path same_file_key(const fs::path& p) {
+  std::error_code ec;
+  const fs::path a = fs::absolute(p, ec);
+  return fs::weakly_canonical(ec ? p : a, ec);
+}
+
+// `path` may be replaced by a new regular file: absent, or a regular file (a symlink to one is followed).
+void check_replaceable(const fs::path& path) {
+  std::error_code ec;
+  const auto st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) return;
+  if (fs::is_directory(st)) throw InputError(cat(path.string(), ": is a folder; name a file to write"));
+  if (!fs::is_regular_file(st))
+    throw InputError(cat(path.string(),
+                         ": is not a regular file (a device, a pipe or a socket); lspbd writes an output by renaming "
+                         "a finished file into place, which would replace it: name a regular file"));
+}
+
+// Writes `contents` to a new temporary file beside `path`, flushed to disk; returns its name.
+std::string stage_file(const fs::path& path, std::string_view contents) {
+  check_replaceable(path);
   const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
   std::string tmpl = (dir / ("." + path.filename().string() + ".tmp-XXXXXX")).string();
   const int fd = ::mkstemp(tmpl.data());
@@ -175,11 +199,80 @@ void write_file_atomic(const fs::path& path, std::string_view contents) {
     ::unlink(tmpl.c_str());
     throw InputError(cat(path.string(), ": write failed (", std::strerror(err), ")"));
   }
+  return tmpl;
+}
+
+}  // namespace
+
+void write_file_atomic(const fs::path& path, std::string_view contents) {
+  const std::string tmpl = stage_file(path, contents);
   if (::rename(tmpl.c_str(), path.c_str()) != 0) {
     const int err = errno;
     ::unlink(tmpl.c_str());
     throw InputError(cat(path.string(), ": cannot replace the file (", std::strerror(err), ")"));
   }
+}
+
+OutputStage::~OutputStage() {
+  if (committed_) return;
+  for (const auto& [tmp, target] : staged_) ::unlink(tmp.c_str());
+  std::error_code ec;
+  for (auto it = made_.rbegin(); it != made_.rend(); ++it) fs::remove(*it, ec);  // only when empty
+}
+
+void OutputStage::check_folder(const fs::path& out) {
+  std::error_code ec;
+  const auto st = fs::status(out, ec);
+  if (!ec && fs::exists(st) && !fs::is_directory(st))
+    throw InputError(cat(out.string(), ": exists and is not a folder; name a folder (new or existing) for the outputs"));
+  for (fs::path p = out.parent_path(); !p.empty(); p = p.parent_path()) {
+    const auto s = fs::status(p, ec);
+    if (!ec && fs::exists(s)) {
+      if (!fs::is_directory(s)) throw InputError(cat(out.string(), ": '", p.string(), "' is not a folder"));
+      break;
+    }
+    if (p == p.parent_path()) break;
+  }
+}
+
+void OutputStage::check_file(const fs::path& path, const std::vector<fs::path>& others) {
+  check_replaceable(path);
+  const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    throw InputError(cat(path.string(), ": the folder '", dir.string(), "' does not exist"));
+  const fs::path me = same_file_key(path);
+  for (const auto& o : others)
+    if (!o.empty() && same_file_key(o) == me)
+      throw InvalidArgument(cat(path.string(), ": named for two outputs of this command (each needs its own file)"));
+}
+
+void OutputStage::file(const fs::path& path, std::string_view contents) {
+  std::error_code ec;
+  const fs::path me = same_file_key(path);
+  for (const auto& [tmp, target] : staged_)
+    if (same_file_key(target) == me)
+      throw InvalidArgument(cat(path.string(), ": named for two outputs of this command (each needs its own file)"));
+  if (path.has_parent_path()) {
+    std::vector<fs::path> missing;  // innermost first
+    for (fs::path p = path.parent_path(); !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
+      missing.push_back(p);
+      if (p == p.parent_path()) break;
+    }
+    for (auto it = missing.rbegin(); it != missing.rend(); ++it) {
+      if (!fs::create_directory(*it, ec) && ec)
+        throw InputError(cat(path.string(), ": cannot make the folder '", it->string(), "' (", ec.message(), ")"));
+      made_.push_back(*it);
+    }
+  }
+  staged_.emplace_back(stage_file(path, contents), path);
+}
+
+void OutputStage::commit() {
+  for (const auto& [tmp, target] : staged_)
+    if (::rename(tmp.c_str(), target.c_str()) != 0)
+      throw InputError(cat(target.string(), ": cannot replace the file (", std::strerror(errno), ")"));
+  committed_ = true;
 }
 
 NamedMatrix read_matrix_csv(const fs::path& path) {
@@ -286,6 +379,10 @@ Demonstrations read_demonstrations_csv(const fs::path& path, const DemoCsvOption
 }
 
 void write_demonstrations_csv(const fs::path& path, const Demonstrations& demos) {
+  write_file_atomic(path, format_demonstrations_csv(demos));
+}
+
+std::string format_demonstrations_csv(const Demonstrations& demos) {
   demos.validate();
   std::string out = "demo,t";
   const bool vel = demos.demos.front().xdot.size() != 0;
@@ -307,7 +404,7 @@ void write_demonstrations_csv(const fs::path& path, const Demonstrations& demos)
       out += '\n';
     }
   }
-  write_file_atomic(path, out);
+  return out;
 }
 
 Demonstrations read_demonstrations(const fs::path& path, const DemoCsvOptions& options) {

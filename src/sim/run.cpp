@@ -66,10 +66,12 @@ nlohmann::json run_json(const SimRun& run, const robot::Arm& arm, const Task& ta
 
 void write_run(const SimRun& run, const robot::Arm& arm, const Task& task, const std::filesystem::path& task_file,
                const std::filesystem::path& out) {
-  std::filesystem::create_directories(out);
-  write_matrix_csv(out / "sim.csv", run.result.log);
-  if (run.without_force_loop) write_matrix_csv(out / "sim_no_force_loop.csv", run.without_force_loop->log);
-  write_file_atomic(out / "metrics.json", run_json(run, arm, task, task_file).dump(1) + "\n");
+  OutputStage::check_folder(out);
+  OutputStage stage;  // all the run's files, or none (and no folder) on an error
+  stage.file(out / "sim.csv", format_matrix_csv(run.result.log));
+  if (run.without_force_loop) stage.file(out / "sim_no_force_loop.csv", format_matrix_csv(run.without_force_loop->log));
+  stage.file(out / "metrics.json", run_json(run, arm, task, task_file).dump(1) + "\n");
+  stage.commit();
 }
 
 std::string run_summary(const SimRun& run, const robot::Arm& arm, const std::filesystem::path& out) {

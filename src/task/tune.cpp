@@ -112,9 +112,11 @@ std::string tune_markdown(const TuneResult& r) {
 }
 
 void write_tune(const TuneResult& r, const std::filesystem::path& out) {
-  std::filesystem::create_directories(out);
-  write_file_atomic(out / "tune.json", tune_json(r).dump(1) + "\n");
-  write_file_atomic(out / "tune.md", tune_markdown(r));
+  OutputStage::check_folder(out);
+  OutputStage stage;  // both files, or none (and no folder) on an error
+  stage.file(out / "tune.json", tune_json(r).dump(1) + "\n");
+  stage.file(out / "tune.md", tune_markdown(r));
+  stage.commit();
 }
 
 }  // namespace lspbd

@@ -182,7 +182,7 @@ def test_generator_cycle_interface_moves_goal_and_reports_clearance(examples):
     cycle.goal = np.array([np.nan, 0.0, 0.0])
     gen.step(cycle, out)
     assert "goal" in out.input_error
-    with pytest.raises(ValueError, match="measured_position has 1000000 entries"):
+    with pytest.raises(ValueError, match=r"measured_position has shape \(1000000,\), expected \(3,\)"):
         gen.step(np.zeros(1000000))
 
 

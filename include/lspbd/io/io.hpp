@@ -36,6 +36,8 @@ struct DemoCsvOptions {
 //! Reads demonstrations by file extension: `.mat` (LASA) or anything else as CSV.
 [[nodiscard]] Demonstrations read_demonstrations(const std::filesystem::path& path, const DemoCsvOptions& options = {});
 
+//! Demonstrations as CSV text, in the format read_demonstrations_csv reads.
+[[nodiscard]] std::string format_demonstrations_csv(const Demonstrations& demos);
 //! Writes demonstrations as CSV in the format read_demonstrations_csv reads.
 void write_demonstrations_csv(const std::filesystem::path& path, const Demonstrations& demos);
 
@@ -51,6 +53,33 @@ void write_matrix_csv(const std::filesystem::path& path, const NamedMatrix& tabl
 //! Writes `contents` to a temporary file beside `path`, flushes it to disk, then renames it over `path`:
 //! an existing file is never left half-written. Throws InputError when the directory is not writable.
 void write_file_atomic(const std::filesystem::path& path, std::string_view contents);
+
+//! The outputs of one command, put in place together only when the command has succeeded: each file is
+//! written in full to a temporary beside its target (folders it needs are made), and commit() renames them
+//! all into place. Destroyed without commit() (an error on the way), it removes its temporaries and the
+//! folders it made, so a failed command leaves nothing behind. A target that exists and is not a regular
+//! file (a folder, a device such as /dev/null, a pipe) is refused, as is one target named twice.
+class OutputStage {
+ public:
+  OutputStage() = default;
+  OutputStage(const OutputStage&) = delete;
+  OutputStage& operator=(const OutputStage&) = delete;
+  ~OutputStage();
+  //! Checks that `out` is a folder or does not exist yet (InputError otherwise); call it before the work.
+  static void check_folder(const std::filesystem::path& out);
+  //! Checks that `path` can be a file output (absent or a regular file) and is not already named by
+  //! `others`; call it before the work, so that a bad target costs nothing.
+  static void check_file(const std::filesystem::path& path, const std::vector<std::filesystem::path>& others = {});
+  //! Stages `contents` for `path` (InputError when the folder cannot be written).
+  void file(const std::filesystem::path& path, std::string_view contents);
+  //! Renames every staged file into place.
+  void commit();
+
+ private:
+  std::vector<std::pair<std::string, std::filesystem::path>> staged_;  // temporary, target
+  std::vector<std::filesystem::path> made_;                           // folders made, outermost first
+  bool committed_ = false;
+};
 
 //! Whole contents of a file. Throws InputError when it is missing, a directory or unreadable.
 [[nodiscard]] std::string read_file(const std::filesystem::path& path);
