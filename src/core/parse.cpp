@@ -77,6 +77,37 @@ long long parse_integer(std::string_view text, const std::string& what, long lon
   return *v;
 }
 
+bool is_utf8(std::string_view text) noexcept {
+  size_t i = 0;
+  while (i < text.size()) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    int more = 0;
+    unsigned cp = 0;
+    if (c < 0x80) {
+      ++i;
+      continue;
+    } else if ((c & 0xe0) == 0xc0) {
+      more = 1, cp = c & 0x1f;
+    } else if ((c & 0xf0) == 0xe0) {
+      more = 2, cp = c & 0x0f;
+    } else if ((c & 0xf8) == 0xf0) {
+      more = 3, cp = c & 0x07;
+    } else {
+      return false;
+    }
+    if (i + static_cast<size_t>(more) >= text.size()) return false;  // cut short
+    for (int k = 1; k <= more; ++k) {
+      const auto d = static_cast<unsigned char>(text[i + static_cast<size_t>(k)]);
+      if ((d & 0xc0) != 0x80) return false;
+      cp = (cp << 6) | (d & 0x3f);
+    }
+    static constexpr unsigned kMin[] = {0, 0x80, 0x800, 0x10000};
+    if (cp < kMin[more] || cp > 0x10ffff || (cp >= 0xd800 && cp <= 0xdfff)) return false;
+    i += static_cast<size_t>(more) + 1;
+  }
+  return true;
+}
+
 std::string quoted(std::string_view text) {
   constexpr size_t kShown = 80;
   std::string out = "'";

@@ -78,6 +78,8 @@ NumericCsv parse_numeric_csv(std::string_view text, const std::string& file) {
   long line_no = 0;
   size_t pos = 0;
   bool have_header = false;
+  // A UTF-8 byte order mark (spreadsheets write one) is not part of the first column's name.
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") pos = 3;
   while (pos <= text.size()) {
     const size_t nl = text.find('\n', pos);
     const std::string_view line = text.substr(pos, nl == std::string_view::npos ? std::string_view::npos : nl - pos);
@@ -91,6 +93,12 @@ NumericCsv parse_numeric_csv(std::string_view text, const std::string& file) {
         std::string_view name = fields[c];
         if (name.size() >= 2 && name.front() == '"' && name.back() == '"') name = name.substr(1, name.size() - 2);
         if (name.empty()) throw InputError(cat(file, " line ", line_no, ": header column ", c + 1, " has no name"));
+        if (name.size() > kMaxNameBytes)
+          throw InputError(cat(file, " line ", line_no, ": header column ", c + 1, " has a name of ", name.size(),
+                               " bytes, more than the limit of ", kMaxNameBytes, " (", lspbd::quoted(name), ")"));
+        if (!is_utf8(name))
+          throw InputError(cat(file, " line ", line_no, ": header column ", c + 1, " is not valid UTF-8 text (",
+                               lspbd::quoted(name), "); save the file as UTF-8"));
         if (!is_plain_name(name))
           throw InputError(cat(file, " line ", line_no, ": header column ", c + 1,
                                " has a quote or a control character in its name"));

@@ -152,7 +152,9 @@ std::vector<std::string> read_space(const Reader& rd, const YAML::Node& root, Ta
   std::vector<std::string> axes{"x", "y", "z"};
   if (const auto a = root["axes"]) {
     if (!a.IsSequence() || a.size() != 3) rd.fail(a, "axes", "expected the 3 demonstration columns of x', y', z'");
-    axes = {a[0].as<std::string>(), a[1].as<std::string>(), a[2].as<std::string>()};
+    for (size_t i = 0; i < 3; ++i)
+      if (!a[i].IsScalar()) rd.fail(a[i], cat("axes[", i, "]"), "expected a column name");
+    axes = {rd.text(a[0], "axes[0]"), rd.text(a[1], "axes[1]"), rd.text(a[2], "axes[2]")};
   }
   const auto tool = root["tool"];
   if (!tool) rd.fail(root, "tool", "is missing (tool: {diameter: ...})");

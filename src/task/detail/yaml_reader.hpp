@@ -21,8 +21,11 @@ class Reader {
  public:
   explicit Reader(std::string file) : file_(std::move(file)) {}
 
-  [[noreturn]] void fail(const YAML::Node& at, const std::string& key, const std::string& why) const {
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& full_key, const std::string& why) const {
     const int line = at.IsDefined() ? at.Mark().line : -1;
+    // A message never echoes a huge key back whole.
+    const std::string key =
+        full_key.size() > 120 ? cat(full_key.substr(0, 80), "... (", full_key.size(), " characters)") : full_key;
     throw InputError(line >= 0 ? cat(file_, " line ", line + 1, ", key '", key, "': ", why)
                                : cat(file_, ", key '", key, "': ", why));
   }
@@ -87,7 +90,15 @@ class Reader {
     const YAML::Node n = map[key];
     if (!n) fail(map, join(path, key), "is missing");
     if (!n.IsScalar()) fail(n, join(path, key), "expected a string");
-    return n.as<std::string>();
+    return text(n, join(path, key));
+  }
+  //! A scalar as text: UTF-8 (it goes into JSON outputs) of at most kMaxNameBytes.
+  std::string text(const YAML::Node& n, const std::string& key) const {
+    const std::string& s = n.Scalar();
+    if (s.size() > kMaxNameBytes)
+      fail(n, key, cat("has ", s.size(), " bytes, more than the limit of ", kMaxNameBytes, " (", lspbd::quoted(s), ")"));
+    if (!is_utf8(s)) fail(n, key, cat("is not valid UTF-8 text (", lspbd::quoted(s), "); save the file as UTF-8"));
+    return s;
   }
   //! A scalar node as a number, by the strict parser (lspbd/core/parse.hpp): yaml-cpp alone reads 0x10
   //! and .inf.
