@@ -14,7 +14,7 @@ namespace {
 struct SimArgs {
   std::string task, model, start, push, intruder, out, urdf, mjcf, figures = "auto";
   bool no_force_loop = false;
-  double t_max = 0;
+  std::optional<double> t_max;
 };
 
 sim::Intruder parse_intruder(const std::string& text) {
@@ -40,7 +40,10 @@ void run_sim(const SimArgs& a) {
   const robot::Arm arm = sim::load_arm(a.urdf);
   sim::SimOptions o;
   if (!a.mjcf.empty()) o.mjcf = a.mjcf;
-  o.t_max = a.t_max;
+  if (a.t_max && !(*a.t_max > 0 && *a.t_max <= sim::kMaxSimSeconds))
+    throw InvalidArgument("--t-max: " + std::to_string(*a.t_max) + " s is not a duration from 0 to " +
+                          std::to_string(sim::kMaxSimSeconds) + " s (leave it out for the task's reproduction t_max)");
+  o.t_max = a.t_max.value_or(0.0);
   o.control.force_loop = !a.no_force_loop;
   if (!a.start.empty()) {
     const auto s = parse_numbers(a.start, "--start");
@@ -50,8 +53,11 @@ void run_sim(const SimArgs& a) {
   if (!a.push.empty() && !a.intruder.empty()) throw InvalidArgument("--push and --intruder: give one of them");
   if (!a.push.empty()) {
     const auto p = parse_numbers(a.push, "--push");
-    if (p.size() != 5 || !(p[1] > 0))
-      throw InvalidArgument("--push needs t0,duration,fx,fy,fz (s, s > 0, N in the base frame)");
+    if (p.size() != 5 || !(p[0] >= 0) || !(p[1] > 0))
+      throw InvalidArgument("--push needs t0,duration,fx,fy,fz (s >= 0, s > 0, N in the base frame)");
+    if (!(Eigen::Vector3d(p[2], p[3], p[4]).norm() <= sim::kMaxPushForce))
+      throw InvalidArgument("--push: a force of " + std::to_string(Eigen::Vector3d(p[2], p[3], p[4]).norm()) +
+                            " N is more than the limit of " + std::to_string(sim::kMaxPushForce) + " N");
     o.push = sim::Push{p[0], p[1], Eigen::Vector3d(p[2], p[3], p[4])};
   }
   if (!a.intruder.empty()) o.intruder = parse_intruder(a.intruder);

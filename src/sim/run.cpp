@@ -35,6 +35,7 @@ nlohmann::json metrics_json(const SimMetrics& m) {
           {"peak_contact_force_n", m.peak_contact_force},
           {"peak_wrist_force_n", m.peak_wrist_force},
           {"links_in_contact", m.links_in_contact},
+          {"mujoco_warnings", m.mujoco_warnings},
           {"joint_limit_margin_deg", kDeg * m.joint_limit_margin},
           {"joint_speed_margin", m.joint_speed_margin},
           {"speed_clamp_steps", m.speed_clamps},
@@ -90,6 +91,7 @@ std::string run_summary(const SimRun& run, const robot::Arm& arm, const std::fil
       if (m.limit_clamps_per_joint[j] > 0) os << arm.limits().names[j] << ": " << m.limit_clamps_per_joint[j] << " ms; ";
     os << "the planned path leaves what the arm reaches with the tool down: check it with lspbd arm ik)\n";
   }
+  for (const auto& w : m.mujoco_warnings) os << "warning: MuJoCo: " << w << "\n";
   return os.str();
 }
 

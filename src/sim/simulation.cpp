@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstring>
 #include <memory>
+#include <mutex>
+#include <vector>
 #include <set>
 #include <sstream>
 
@@ -86,6 +88,37 @@ struct DataDeleter {
 using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
 using DataPtr = std::unique_ptr<mjData, DataDeleter>;
 
+// MuJoCo reports through global handlers, and by default writes MUJOCO_LOG.TXT into the working directory
+// (and exits on an error). While a guard lives, warnings are collected for the run's metrics and an error
+// throws (MuJoCo's own Python bindings throw from the error handler too).
+std::mutex mujoco_mutex;
+std::vector<std::string>* mujoco_warnings = nullptr;
+void on_mujoco_warning(const char* msg) {
+  if (mujoco_warnings && mujoco_warnings->size() < 100) mujoco_warnings->emplace_back(msg);
+}
+void on_mujoco_error(const char* msg) { throw NumericalError(cat("MuJoCo: ", msg)); }
+
+class MujocoMessages {
+ public:
+  explicit MujocoMessages(std::vector<std::string>& into) : lock_(mujoco_mutex) {
+    mujoco_warnings = &into;
+    warning_ = mju_user_warning, error_ = mju_user_error;
+    mju_user_warning = on_mujoco_warning;
+    mju_user_error = on_mujoco_error;
+  }
+  ~MujocoMessages() {
+    mju_user_warning = warning_, mju_user_error = error_;
+    mujoco_warnings = nullptr;
+  }
+  MujocoMessages(const MujocoMessages&) = delete;
+  MujocoMessages& operator=(const MujocoMessages&) = delete;
+
+ private:
+  std::lock_guard<std::mutex> lock_;
+  void (*warning_)(const char*) = nullptr;
+  void (*error_)(const char*) = nullptr;
+};
+
 ModelPtr load_xml_text(const std::string& xml, const std::string& where) {
   auto vfs = std::make_unique<mjVFS>();
   mj_defaultVFS(vfs.get());
@@ -161,7 +194,27 @@ Eigen::Vector3d mjcf_site_position(const std::filesystem::path& mjcf, const Vect
   return {d->site_xpos[3 * s], d->site_xpos[3 * s + 1], d->site_xpos[3 * s + 2]};
 }
 
+static SimResult simulate_unchecked(const robot::Arm& arm, const MotionModel& model, const Task& task,
+                                    const SimOptions& o);
+
 SimResult simulate(const robot::Arm& arm, const MotionModel& model, const Task& task, const SimOptions& o) {
+  if (!(std::isfinite(o.t_max) && o.t_max >= 0 && o.t_max <= kMaxSimSeconds))
+    throw InvalidArgument(cat("simulation: t_max must be 0 (the task's) or a duration from 0 to ", kMaxSimSeconds,
+                              " s, got ", o.t_max));
+  if (o.push && !(o.push->force.allFinite() && o.push->force.norm() <= kMaxPushForce && std::isfinite(o.push->t0) &&
+                  o.push->t0 >= 0 && std::isfinite(o.push->duration) && o.push->duration > 0))
+    throw InvalidArgument(cat("simulation: the push must start at t0 >= 0, last > 0 s and be at most ", kMaxPushForce,
+                              " N, got t0 ", o.push->t0, " s, duration ", o.push->duration, " s, force ",
+                              o.push->force.norm(), " N"));
+  std::vector<std::string> warnings;
+  const MujocoMessages route(warnings);
+  SimResult result = simulate_unchecked(arm, model, task, o);
+  result.metrics.mujoco_warnings = std::move(warnings);
+  return result;
+}
+
+static SimResult simulate_unchecked(const robot::Arm& arm, const MotionModel& model, const Task& task,
+                                    const SimOptions& o) {
   const auto wall0 = std::chrono::steady_clock::now();
   const robot::TaskFrame frame = task_frame(task);
   const std::filesystem::path mjcf = o.mjcf.empty() ? default_models_dir() / "iiwa14.xml" : o.mjcf;

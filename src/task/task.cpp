@@ -245,6 +245,8 @@ ReproductionOptions read_reproduction(const Reader& rd, const YAML::Node& r, Tas
   o.max_speed = rd.non_negative(r, "reproduction", "max_speed", 0.0);
   if (r["dt"]) o.dt = rd.positive(r, "reproduction", "dt");
   if (r["t_max"]) o.t_max = rd.positive(r, "reproduction", "t_max");
+  if (o.dt && o.t_max && *o.dt > *o.t_max)
+    rd.fail(r["dt"], "reproduction.dt", cat("is longer than reproduction.t_max (", *o.dt, " > ", *o.t_max, " s)"));
   o.tol = rd.positive(r, "reproduction", "tol", o.tol);
   o.time_scale = rd.positive(r, "reproduction", "time_scale", 1.0);
   o.max_acceleration = rd.non_negative(r, "reproduction", "max_acceleration", 0.0);

@@ -32,13 +32,18 @@ struct Intruder {
   double hold = 1.0;   //!< s at `to`
 };
 
+//! Limit: the simulated seconds one run may take (--t-max; at 1 kHz, 3.6 million steps).
+inline constexpr double kMaxSimSeconds = 3600;
+//! Limit: the largest push a run may apply to the tool, N (the arm's actuators hold about 300 N m).
+inline constexpr double kMaxPushForce = 1e4;
+
 struct SimOptions {
   std::filesystem::path mjcf;            //!< the arm's MJCF (default: models/iiwa14.xml)
   std::optional<Eigen::Vector3d> start;  //!< task frame; default: the first demonstration's start
   std::optional<Push> push;
   std::optional<Intruder> intruder;
   robot::ControllerParams control{};
-  double t_max = 0;       //!< s; 0 = the reproduction's t_max
+  double t_max = 0;       //!< s; 0 = the reproduction's t_max; else in (0, kMaxSimSeconds]
   double settle = 0.3;    //!< s: the arm holds the start this long before the motion (sensor zeroing)
   int record_every = 10;  //!< one row of the log every n steps (10: 100 Hz)
   //! Joint PD gains (N m/rad, N m s/rad); empty = defaults for the iiwa14.
@@ -57,6 +62,8 @@ struct SimMetrics {
   double peak_contact_force = 0;              //!< N, summed normal force of arm-scene contacts
   double peak_wrist_force = 0;                //!< N, the (zeroed) sensor's magnitude
   std::vector<std::string> links_in_contact;  //!< "<arm geom> with <scene geom>" for every contact made
+  //! MuJoCo's warnings during the run (an unstable simulation, ...), routed here instead of its log file
+  std::vector<std::string> mujoco_warnings;
   double joint_limit_margin = 0;              //!< rad, smallest distance of any joint from its limits
   double joint_speed_margin = 0;              //!< smallest (1 - |qdot| / limit) over joints and time
   long speed_clamps = 0, limit_clamps = 0;    //!< control steps where the IK clamped
