@@ -42,7 +42,8 @@ void run(const Args& a) {
   OutputStage stage;  // the folder's files all at once, or none (and no folder) on an error
   for (const auto& c : r.configs)
     stage.file(out / "trajectories" / (c.config.name + ".csv"),
-               format_matrix_csv(trajectory_table(c.draws[0].reproductions, r.demos[0].names)));
+               format_matrix_csv(trajectory_table(c.draws[0].reproductions, r.demos[0].names),
+                                 (out / "trajectories" / (c.config.name + ".csv")).string()));
   stage.file(out / "training_demos.csv", format_demonstrations_csv(r.demos[0]));
   nlohmann::json j = to_json(r, task);
   j["demonstrations_file"] = std::filesystem::absolute(task.demos.file).string();

@@ -78,7 +78,7 @@ void run_reproduce(const ReproduceArgs& a) {
     if (task) clearance = std::min(clearance, runs[i].clearance - task->tool_diameter / 2);
   }
   OutputStage stage;  // both files or neither
-  stage.file(a.out, format_matrix_csv(trajectory_table(runs, model->names())));
+  stage.file(a.out, format_matrix_csv(trajectory_table(runs, model->names()), a.out));
   if (!a.summary.empty()) stage.file(a.summary, summary.dump(1) + "\n");
   stage.commit();
   std::cerr << "reproduce: " << converged << " of " << runs.size() << " converged"

@@ -288,12 +288,34 @@ NamedMatrix read_matrix_csv(const fs::path& path) {
   return NamedMatrix{std::move(csv.header), std::move(csv.values)};
 }
 
-std::string format_matrix_csv(const NamedMatrix& table) {
-  for (const auto& n : table.names)
-    if (!is_plain_name(n))
-      throw InvalidArgument(cat("column name '", n,
-                                "' cannot be written to CSV (empty, or a quote, comma, "
-                                "control character or edge space in it)"));
+namespace {
+
+// What the CSV reader refuses is refused before it is written: a name it would not read back the same, a
+// name twice, a value that is not finite.
+void check_writable(const std::vector<std::string>& names, const Eigen::Ref<const Eigen::MatrixXd>& values,
+                    const std::string& where) {
+  const std::string at = where.empty() ? "" : where + ": ";
+  std::set<std::string> seen;
+  for (const auto& n : names) {
+    if (!is_plain_name(n) || n.size() > kMaxNameBytes || !is_utf8(n))
+      throw InvalidArgument(cat(at, "column name ", lspbd::quoted(n),
+                                " cannot be written to CSV (empty, longer than ", kMaxNameBytes,
+                                " bytes, not UTF-8, or a quote, comma, control character or edge space in it)"));
+    if (!seen.insert(n).second)
+      throw InvalidArgument(cat(at, "column name ", lspbd::quoted(n), " appears twice: the CSV could not be read back"));
+  }
+  for (Index c = 0; c < values.cols(); ++c)
+    for (Index r = 0; r < values.rows(); ++r)
+      if (!std::isfinite(values(r, c)))
+        throw InvalidArgument(cat(at, "column ", lspbd::quoted(c < static_cast<Index>(names.size()) ? names[c] : "?"),
+                                  ", row ", r + 1, " is ", values(r, c),
+                                  ": a CSV holds finite numbers only (the readers refuse the rest)"));
+}
+
+}  // namespace
+
+std::string format_matrix_csv(const NamedMatrix& table, const std::string& where) {
+  check_writable(table.names, table.values, where);
   std::string out;
   for (size_t c = 0; c < table.names.size(); ++c) out += (c ? "," : "") + table.names[c];
   out += '\n';
@@ -310,7 +332,7 @@ std::string format_matrix_csv(const NamedMatrix& table) {
 void write_matrix_csv(const fs::path& path, const NamedMatrix& table) {
   if (static_cast<Index>(table.names.size()) != table.values.cols())
     throw InvalidArgument(cat(path.string(), ": ", table.names.size(), " names for ", table.values.cols(), " columns"));
-  write_file_atomic(path, format_matrix_csv(table));
+  write_file_atomic(path, format_matrix_csv(table, path.string()));
 }
 
 Demonstrations read_demonstrations_csv(const fs::path& path, const DemoCsvOptions& options) {
@@ -395,6 +417,15 @@ std::string format_demonstrations_csv(const Demonstrations& demos) {
   std::string out = "demo,t";
   const bool vel = demos.demos.front().xdot.size() != 0;
   const bool acc = demos.demos.front().xddot.size() != 0;
+  std::vector<std::string> header{"demo", "t"};
+  for (const char* prefix : {"", "d_", "dd_"})
+    if (prefix[0] == 0 || (prefix[1] == '_' ? vel : acc))
+      for (const auto& n : demos.names) header.push_back(prefix + n);
+  check_writable(header, Eigen::MatrixXd(0, static_cast<Index>(header.size())), "");
+  for (const auto& n : demos.names)
+    if (n == "demo" || n == "t" || n.rfind("d_", 0) == 0 || n.rfind("dd_", 0) == 0)
+      throw InvalidArgument(cat("position name ", lspbd::quoted(n),
+                                " cannot be written: the reader takes 'demo', 't', 'd_*' and 'dd_*' for other columns"));
   for (const auto& n : demos.names) out += "," + n;
   if (vel)
     for (const auto& n : demos.names) out += ",d_" + n;

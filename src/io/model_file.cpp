@@ -1,5 +1,6 @@
 #include "lspbd/io/model_file.hpp"
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "core/detail/format.hpp"
@@ -10,6 +11,27 @@
 namespace lspbd {
 using detail::cat;
 using nlohmann::json;
+
+namespace {
+std::string non_finite_key(const json& j, const std::string& at) {
+  if (j.is_number_float() && !std::isfinite(j.get<double>())) return at.empty() ? "(the top)" : at;
+  if (j.is_object()) {
+    for (auto it = j.begin(); it != j.end(); ++it)
+      if (auto k = non_finite_key(it.value(), at.empty() ? it.key() : at + "." + it.key()); !k.empty()) return k;
+  } else if (j.is_array()) {
+    for (size_t i = 0; i < j.size(); ++i)
+      if (auto k = non_finite_key(j[i], cat(at, "[", i, "]")); !k.empty()) return k;
+  }
+  return {};
+}
+}  // namespace
+
+void write_versioned_json(const std::filesystem::path& path, const json& j) {
+  if (const std::string key = non_finite_key(j, ""); !key.empty())
+    throw InvalidArgument(cat(path.string(), ": the model holds a value that is not finite at key '", key,
+                              "' (JSON has no such number: the file could not be read back)"));
+  write_file_atomic(path, j.dump() + "\n");
+}
 
 json read_versioned_json(const std::filesystem::path& path, const std::string& format, int max_version) {
   const std::string file = path.string();

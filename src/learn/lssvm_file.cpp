@@ -54,7 +54,7 @@ void save_lssvm(const std::filesystem::path& path, const LssvmFile& file) {
                {"input_names", file.input_names},
                {"output_names", file.output_names},
                {"lssvm", lssvm_to_json(file.model)}};
-  write_file_atomic(path, j.dump() + "\n");
+  write_versioned_json(path, j);
 }
 
 LssvmFile load_lssvm(const std::filesystem::path& path) {

@@ -69,8 +69,10 @@ void write_run(const SimRun& run, const robot::Arm& arm, const Task& task, const
                const std::filesystem::path& out) {
   OutputStage::check_folder(out);
   OutputStage stage;  // all the run's files, or none (and no folder) on an error
-  stage.file(out / "sim.csv", format_matrix_csv(run.result.log));
-  if (run.without_force_loop) stage.file(out / "sim_no_force_loop.csv", format_matrix_csv(run.without_force_loop->log));
+  stage.file(out / "sim.csv", format_matrix_csv(run.result.log, (out / "sim.csv").string()));
+  if (run.without_force_loop)
+    stage.file(out / "sim_no_force_loop.csv",
+               format_matrix_csv(run.without_force_loop->log, (out / "sim_no_force_loop.csv").string()));
   stage.file(out / "metrics.json", run_json(run, arm, task, task_file).dump(1) + "\n");
   stage.commit();
 }

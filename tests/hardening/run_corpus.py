@@ -84,7 +84,7 @@ def run_case(c, cli, src, fix, pypath):
         if c["setup"]:
             c["setup"](d)
         before = listing(d)
-        subst = dict(fix=fix, src=src, ex=os.path.join(src, "examples"), models=os.path.join(src, "models"))
+        subst = dict(fix=fix, cli=cli, src=src, ex=os.path.join(src, "examples"), models=os.path.join(src, "models"))
         env = dict(os.environ)
         if c["python"] is not None:
             env["PYTHONPATH"] = pypath

@@ -2,11 +2,15 @@
 #include <gtest/gtest.h>
 #include <matio.h>
 
+#include <cmath>
 #include <cstdlib>
+#include <limits>
+#include <nlohmann/json.hpp>
 #include <random>
 
 #include "lspbd/core/error.hpp"
 #include "lspbd/io/io.hpp"
+#include "lspbd/io/model_file.hpp"
 #include "support/lasa_like.hpp"
 #include "support/matrix_compare.hpp"
 #include "support/temp_dir.hpp"
@@ -139,6 +143,74 @@ TEST(MatrixCsv, RoundTripIsBitExact) {
   const NamedMatrix r = read_matrix_csv(dir.path() / "m.csv");
   EXPECT_EQ(r.names, m.names);
   EXPECT_TRUE(near(r.values, m.values, 0));
+}
+
+// Writers vs readers (issue 18, class 11): whatever a writer emits, its reader takes back exactly; what the
+// reader would refuse, the writer refuses first.
+TEST(MatrixCsv, ExtremeFiniteValuesRoundTripExactly) {
+  TempDir dir;
+  const double sub = std::numeric_limits<double>::denorm_min();
+  NamedMatrix m{{"a"}, Eigen::MatrixXd(7, 1)};
+  m.values << 1e308, -1.7976931348623157e308, sub, -sub, 2.2250738585072014e-308, -0.0, 0.1;
+  write_matrix_csv(dir.path() / "m.csv", m);
+  const NamedMatrix r = read_matrix_csv(dir.path() / "m.csv");
+  ASSERT_EQ(r.values.rows(), 7);
+  for (int i = 0; i < 7; ++i) {
+    EXPECT_EQ(r.values(i, 0), m.values(i, 0)) << "row " << i;
+    EXPECT_EQ(std::signbit(r.values(i, 0)), std::signbit(m.values(i, 0))) << "row " << i;
+  }
+}
+
+TEST(MatrixCsv, WriterRefusesWhatTheReaderRefuses) {
+  TempDir dir;
+  const auto fails = [&](const NamedMatrix& m) {
+    try {
+      write_matrix_csv(dir.path() / "w.csv", m);
+    } catch (const InvalidArgument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(fails({{"a", "a"}, Eigen::MatrixXd::Zero(2, 2)}).find("'a' appears twice"), std::string::npos);
+  Eigen::MatrixXd inf = Eigen::MatrixXd::Zero(2, 1);
+  inf(1, 0) = INFINITY;
+  EXPECT_NE(fails({{"a"}, inf}).find("column 'a', row 2 is inf"), std::string::npos);
+  inf(1, 0) = NAN;
+  EXPECT_NE(fails({{"a"}, inf}).find("row 2 is nan"), std::string::npos);
+  EXPECT_NE(fails({{"x\xe9"}, Eigen::MatrixXd::Zero(1, 1)}).find("cannot be written"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "w.csv"));
+}
+
+TEST(DemoCsv, WriterRefusesNamesTheReaderTakesForOtherColumns) {
+  TempDir dir;
+  Demonstrations d;
+  d.names = {"x", "d_x"};
+  Demonstration one;
+  one.t = Eigen::VectorXd::LinSpaced(4, 0, 0.3);
+  one.x = Eigen::MatrixXd::Zero(4, 2);
+  d.demos.push_back(one);
+  EXPECT_THROW(write_demonstrations_csv(dir.path() / "d.csv", d), InvalidArgument);
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "d.csv"));
+  d.names = {"x", "y"};
+  write_demonstrations_csv(dir.path() / "d.csv", d);
+  const Demonstrations r = read_demonstrations_csv(dir.path() / "d.csv");
+  EXPECT_EQ(r.names, d.names);
+  EXPECT_TRUE(near(r.demos.at(0).x, one.x, 0));
+}
+
+TEST(ModelFile, WriterRefusesNonFiniteValues) {
+  TempDir dir;
+  nlohmann::json j{{"format", "f"}, {"version", 1}, {"model", {{"w", {1.0, INFINITY}}}}};
+  try {
+    write_versioned_json(dir.path() / "m.json", j);
+    ADD_FAILURE() << "no error";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("key 'model.w[1]'"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "m.json"));
+  j["model"]["w"][1] = 2.0;
+  write_versioned_json(dir.path() / "m.json", j);
+  EXPECT_EQ(read_versioned_json(dir.path() / "m.json", "f", 1), j);
 }
 
 TEST(AtomicWrite, ReplacesWholeFileAndLeavesNoTemporary) {

@@ -48,7 +48,8 @@ void write_demonstrations_csv(const std::filesystem::path& path, const Demonstra
 void write_matrix_csv(const std::filesystem::path& path, const NamedMatrix& table);
 
 //! Formats a matrix as CSV text (header + rows), numbers in their shortest round-trip form.
-[[nodiscard]] std::string format_matrix_csv(const NamedMatrix& table);
+//! Throws InvalidArgument, prefixed with `where` (the file it is for), for what the reader would refuse.
+[[nodiscard]] std::string format_matrix_csv(const NamedMatrix& table, const std::string& where = "");
 
 //! Writes `contents` to a temporary file beside `path`, flushes it to disk, then renames it over `path`:
 //! an existing file is never left half-written. Throws InputError when the directory is not writable.

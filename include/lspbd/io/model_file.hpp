@@ -8,6 +8,10 @@
 namespace lspbd {
 
 //! Parses a JSON file and checks its "format" and "version" (version <= max_version).
+//! Writes a model file atomically after checking that the reader will take it back: a non-finite number
+//! (which JSON cannot hold: it would be written as null) is refused naming its key.
+void write_versioned_json(const std::filesystem::path& path, const nlohmann::json& j);
+
 [[nodiscard]] nlohmann::json read_versioned_json(const std::filesystem::path& path, const std::string& format,
                                                  int max_version);
 
