@@ -2,7 +2,9 @@
 // conversion of them is stored anywhere by lspbd).
 #include <matio.h>
 
+#include <cstdint>
 #include <memory>
+#include <string>
 
 #include "core/detail/files.hpp"
 #include "core/detail/format.hpp"
@@ -13,6 +15,41 @@ namespace lspbd {
 namespace {
 using detail::cat;
 using Eigen::Index;
+
+// A MAT v5 file is a 128-byte header and then elements, each an 8-byte tag (type, byte count) and its data.
+// libmatio reads an element cut short by the end of the file without a word, leaving the missing values
+// uninitialised, so every top-level element's declared size is checked against the file's real size first.
+// Returns "" or the problem.
+std::string truncation_problem(const std::string& bytes) {
+  if (bytes.size() < 128) return {};  // no v5 header: libmatio refuses it as not a .mat file
+  const bool little = bytes[126] == 'I' && bytes[127] == 'M';
+  const bool big = bytes[126] == 'M' && bytes[127] == 'I';
+  if (!little && !big) return {};  // not v5 (v7.3 is HDF5): libmatio judges it
+  const auto u32 = [&](size_t at) {
+    std::uint32_t v = 0;
+    for (int k = 0; k < 4; ++k) {
+      const auto b = static_cast<unsigned char>(bytes[at + static_cast<size_t>(little ? 3 - k : k)]);
+      v = (v << 8) | b;
+    }
+    return v;
+  };
+  constexpr std::uint32_t kCompressed = 15;
+  for (size_t at = 128; at < bytes.size();) {
+    if (bytes.size() - at < 8) return cat("it ends inside an element's tag at byte ", at);
+    const std::uint32_t type = u32(at);
+    if (type >> 16) {  // the small element format: the data sit in the tag
+      at += 8;
+      continue;
+    }
+    const std::uint64_t n = u32(at + 4);
+    if (n > bytes.size() - at - 8)
+      return cat("the element at byte ", at, " declares ", n, " bytes, but the file holds only ", bytes.size() - at - 8,
+                 " after its tag (a truncated file?)");
+    at += 8 + n;
+    if (type != kCompressed) at += (8 - n % 8) % 8;  // uncompressed elements are padded to 8 bytes
+  }
+  return {};
+}
 
 struct MatCloser {
   void operator()(mat_t* m) const noexcept { Mat_Close(m); }
@@ -46,6 +83,8 @@ Eigen::MatrixXd double_field(matvar_t* s, const char* field, const std::string& 
 Demonstrations read_lasa_mat(const std::filesystem::path& path) {
   const std::string file = path.string();
   if (detail::check_input_file(path) == 0) throw InputError(cat(file, ": the file is empty (not a .mat file)"));
+  if (const std::string problem = truncation_problem(read_file(path)); !problem.empty())
+    throw InputError(cat(file, ": not a complete .mat file: ", problem));
   std::unique_ptr<mat_t, MatCloser> mat(Mat_Open(file.c_str(), MAT_ACC_RDONLY));
   if (!mat) throw InputError(cat(file, ": not a MATLAB .mat file that libmatio can read"));
   std::unique_ptr<matvar_t, VarFreer> demos(Mat_VarRead(mat.get(), "demos"));

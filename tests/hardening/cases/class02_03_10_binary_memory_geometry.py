@@ -26,6 +26,9 @@ TRAIN = ["train", "--demos", "in.mat", "--model-type", "ds1", "--sigma", "1", "-
 CASES = [
     case("mat_whole_trains", 2, TRAIN, exit=0, files={"in.mat": seed("like.mat")}, present=["m.json"]),
     case("mat_truncated_half", 2, TRAIN, message="in.mat", files={"in.mat": seed("like.mat", 1500)}),
+    case("mat_truncated_tail", 2, TRAIN, message="in.mat: not a complete .mat file: the element at byte 128 declares 2896 bytes",
+         files={"in.mat": seed("like.mat", 3000)}),
+    case("mat_truncated_last_byte", 2, TRAIN, message="but the file holds only 2895", files={"in.mat": seed("like.mat", 3031)}),
     case("mat_huge_declared_field", 3, TRAIN, message="in.mat", files={"in.mat": seed("regress-oom-3730e5b62d53")}),
     case("task_goal_inside_obstacle", 10, ["experiment", "--task", "t.yaml", "--out", "out"],
          message="the goal (the task frame's origin) is inside obstacle 'cuboid'",
