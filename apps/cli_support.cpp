@@ -67,7 +67,8 @@ std::optional<NystromOptions> parse_approx(const std::string& text) {
     const auto m = to_integer(std::string_view(text).substr(prefix.size()));
     if (m && *m >= 1 && *m <= kMaxLandmarks) return NystromOptions{static_cast<Eigen::Index>(*m), 1};
   }
-  throw InvalidArgument("--approx: " + lspbd::quoted(text) + " is not 'exact' or 'nystrom:M' with M a whole number from 1 to " +
+  throw InvalidArgument("--approx: " + lspbd::quoted(text) +
+                        " is not 'exact' or 'nystrom:M' with M a whole number from 1 to " +
                         std::to_string(kMaxLandmarks));
 }
 

@@ -1,7 +1,7 @@
 #include "lspbd/core/parse.hpp"
 
-#include <charconv>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <limits>
 
@@ -17,8 +17,10 @@ bool starts_number(std::string_view s) { return !s.empty() && ((s[0] >= '0' && s
 
 std::optional<double> to_real(std::string_view text) noexcept {
   std::string_view s = text;
-  if (!s.empty() && s[0] == '+') s.remove_prefix(1);
-  else if (!s.empty() && s[0] == '-') s.remove_prefix(1);
+  if (!s.empty() && s[0] == '+')
+    s.remove_prefix(1);
+  else if (!s.empty() && s[0] == '-')
+    s.remove_prefix(1);
   // from_chars takes "inf", "nan" and a '-' of its own: only digits or a point may follow the one sign.
   if (!starts_number(s)) return std::nullopt;
   double v = 0;

@@ -117,7 +117,9 @@ NumericCsv parse_numeric_csv(std::string_view text, const std::string& file) {
       const std::string& name = csv.header[c];
       if (f.empty()) throw InputError(cat(file, " line ", line_no, ": column '", name, "' is empty"));
       const auto v = to_real(f);
-      if (!v) throw InputError(cat(file, " line ", line_no, ": column '", name, "' ", number_problem(f), " (", lspbd::quoted(f), ")"));
+      if (!v)
+        throw InputError(
+            cat(file, " line ", line_no, ": column '", name, "' ", number_problem(f), " (", lspbd::quoted(f), ")"));
       data.push_back(*v);
     }
     csv.lines.push_back(line_no);
@@ -232,7 +234,8 @@ void OutputStage::check_folder(const fs::path& out) {
   std::error_code ec;
   const auto st = fs::status(out, ec);
   if (!ec && fs::exists(st) && !fs::is_directory(st))
-    throw InputError(cat(out.string(), ": exists and is not a folder; name a folder (new or existing) for the outputs"));
+    throw InputError(
+        cat(out.string(), ": exists and is not a folder; name a folder (new or existing) for the outputs"));
   for (fs::path p = out.parent_path(); !p.empty(); p = p.parent_path()) {
     const auto s = fs::status(p, ec);
     if (!ec && fs::exists(s)) {
@@ -298,11 +301,12 @@ void check_writable(const std::vector<std::string>& names, const Eigen::Ref<cons
   std::set<std::string> seen;
   for (const auto& n : names) {
     if (!is_plain_name(n) || n.size() > kMaxNameBytes || !is_utf8(n))
-      throw InvalidArgument(cat(at, "column name ", lspbd::quoted(n),
-                                " cannot be written to CSV (empty, longer than ", kMaxNameBytes,
+      throw InvalidArgument(cat(at, "column name ", lspbd::quoted(n), " cannot be written to CSV (empty, longer than ",
+                                kMaxNameBytes,
                                 " bytes, not UTF-8, or a quote, comma, control character or edge space in it)"));
     if (!seen.insert(n).second)
-      throw InvalidArgument(cat(at, "column name ", lspbd::quoted(n), " appears twice: the CSV could not be read back"));
+      throw InvalidArgument(
+          cat(at, "column name ", lspbd::quoted(n), " appears twice: the CSV could not be read back"));
   }
   for (Index c = 0; c < values.cols(); ++c)
     for (Index r = 0; r < values.rows(); ++r)
@@ -424,8 +428,9 @@ std::string format_demonstrations_csv(const Demonstrations& demos) {
   check_writable(header, Eigen::MatrixXd(0, static_cast<Index>(header.size())), "");
   for (const auto& n : demos.names)
     if (n == "demo" || n == "t" || n.rfind("d_", 0) == 0 || n.rfind("dd_", 0) == 0)
-      throw InvalidArgument(cat("position name ", lspbd::quoted(n),
-                                " cannot be written: the reader takes 'demo', 't', 'd_*' and 'dd_*' for other columns"));
+      throw InvalidArgument(
+          cat("position name ", lspbd::quoted(n),
+              " cannot be written: the reader takes 'demo', 't', 'd_*' and 'dd_*' for other columns"));
   for (const auto& n : demos.names) out += "," + n;
   if (vel)
     for (const auto& n : demos.names) out += ",d_" + n;

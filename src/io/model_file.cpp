@@ -47,7 +47,8 @@ json read_versioned_json(const std::filesystem::path& path, const std::string& f
   if (f != format) throw InputError(cat(file, ": is a '", f, "' file, expected '", format, "'"));
   const auto version = j.contains("version") ? detail::as_int(j["version"]) : std::nullopt;
   if (!version)
-    throw InputError(cat(file, ": key 'version' is missing or not an integer (this lspbd reads 1 to ", max_version, ")"));
+    throw InputError(
+        cat(file, ": key 'version' is missing or not an integer (this lspbd reads 1 to ", max_version, ")"));
   const int v = *version;
   if (v < 1 || v > max_version)
     throw InputError(

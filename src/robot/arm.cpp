@@ -84,9 +84,12 @@ std::string xml_shape_problem(const std::string& xml) {
       size_t j = i + 1;
       for (char quote = 0; j < xml.size(); ++j) {  // the tag's '>', not one inside an attribute's value
         const char c = xml[j];
-        if (quote) quote = c == quote ? 0 : quote;
-        else if (c == '"' || c == '\'') quote = c;
-        else if (c == '>') break;
+        if (quote)
+          quote = c == quote ? 0 : quote;
+        else if (c == '"' || c == '\'')
+          quote = c;
+        else if (c == '>')
+          break;
       }
       if (j >= xml.size()) break;  // unterminated: the parser reports it
       if (xml[j - 1] != '/' && ++depth > kMaxUrdfDepth)
@@ -150,7 +153,8 @@ std::string values_problem(const TiXmlElement* e) {
     const char* type = joint ? joint->Attribute("type") : nullptr;
     // A movable joint's axis is normalised: a zero one is no direction (KDL would divide by zero).
     if (type && std::string(type) != "fixed" && std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]) < 1e-9)
-      return cat(owner(e), ": its axis is zero (xyz ", lspbd::quoted(e->Attribute("xyz")), "); give the joint's direction");
+      return cat(owner(e), ": its axis is zero (xyz ", lspbd::quoted(e->Attribute("xyz")),
+                 "); give the joint's direction");
   } else if (tag == "limit") {
     for (const char* attr : {"lower", "upper", "velocity", "effort"})
       if (p = numbers_problem(e, attr, 1, kMaxUrdfJointLimit, "(rad, m, rad/s or N m)"); !p.empty()) return p;

@@ -78,7 +78,7 @@ class OutputStage {
 
  private:
   std::vector<std::pair<std::string, std::filesystem::path>> staged_;  // temporary, target
-  std::vector<std::filesystem::path> made_;                           // folders made, outermost first
+  std::vector<std::filesystem::path> made_;                            // folders made, outermost first
   bool committed_ = false;
 };
 

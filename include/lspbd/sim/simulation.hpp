@@ -64,11 +64,11 @@ struct SimMetrics {
   std::vector<std::string> links_in_contact;  //!< "<arm geom> with <scene geom>" for every contact made
   //! MuJoCo's warnings during the run (an unstable simulation, ...), routed here instead of its log file
   std::vector<std::string> mujoco_warnings;
-  double joint_limit_margin = 0;              //!< rad, smallest distance of any joint from its limits
-  double joint_speed_margin = 0;              //!< smallest (1 - |qdot| / limit) over joints and time
-  long speed_clamps = 0, limit_clamps = 0;    //!< control steps where the IK clamped
-  std::vector<long> limit_clamps_per_joint;   //!< control steps each joint's reference was held at its limit
-  double duration = 0;                        //!< simulated s
+  double joint_limit_margin = 0;             //!< rad, smallest distance of any joint from its limits
+  double joint_speed_margin = 0;             //!< smallest (1 - |qdot| / limit) over joints and time
+  long speed_clamps = 0, limit_clamps = 0;   //!< control steps where the IK clamped
+  std::vector<long> limit_clamps_per_joint;  //!< control steps each joint's reference was held at its limit
+  double duration = 0;                       //!< simulated s
   double wall_seconds = 0;
   int steps = 0;
 };

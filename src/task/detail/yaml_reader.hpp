@@ -53,8 +53,8 @@ class Reader {
         const std::string k = kv.first.Scalar();
         const int at = kv.first.Mark().line + 1;
         if (const auto [it, fresh] = line.emplace(k, at); !fresh)
-          fail(kv.first, join(path, k), cat("appears twice in one mapping (lines ", it->second, " and ", at,
-                                             "); give it once"));
+          fail(kv.first, join(path, k),
+               cat("appears twice in one mapping (lines ", it->second, " and ", at, "); give it once"));
         no_duplicate_keys(kv.second, join(path, k), depth + 1);
       }
     } else if (n.IsSequence()) {
@@ -96,7 +96,8 @@ class Reader {
   std::string text(const YAML::Node& n, const std::string& key) const {
     const std::string& s = n.Scalar();
     if (s.size() > kMaxNameBytes)
-      fail(n, key, cat("has ", s.size(), " bytes, more than the limit of ", kMaxNameBytes, " (", lspbd::quoted(s), ")"));
+      fail(n, key,
+           cat("has ", s.size(), " bytes, more than the limit of ", kMaxNameBytes, " (", lspbd::quoted(s), ")"));
     if (!is_utf8(s)) fail(n, key, cat("is not valid UTF-8 text (", lspbd::quoted(s), "); save the file as UTF-8"));
     return s;
   }
@@ -114,7 +115,8 @@ class Reader {
                   double hi) const {
     const double v = number(map, path, key, fallback);
     if (!(v >= lo && v <= hi) || v != std::floor(v))
-      fail(map[key] ? map[key] : map, join(path, key), cat("must be a whole number from ", lo, " to ", hi, ", got ", v));
+      fail(map[key] ? map[key] : map, join(path, key),
+           cat("must be a whole number from ", lo, " to ", hi, ", got ", v));
     return static_cast<long long>(v);
   }
   Vector3d vec3(const YAML::Node& n, const std::string& key) const {
