@@ -19,6 +19,7 @@ struct Args {
 };
 
 void run(const Args& a) {
+  OutputStage::check_folder(a.out);  // before the benchmark: a bad target costs nothing
   if (a.protocol != "seds") throw InvalidArgument("--protocol: '" + a.protocol + "' is not known (expected seds)");
   check_figures_mode(a.figures);
   const std::filesystem::path dir(a.data);

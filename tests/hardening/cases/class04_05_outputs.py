@@ -41,6 +41,8 @@ CASES = [
          robot=True),
     case("simulate_out_under_file", 5, SIM + ["--out", "f/run"], message="'f' is not a folder", files={"f": "x"},
          robot=True),
+    case("lasa_out_is_file", 5, ["lasa", "--data", "nosuch", "--out", "f"], message="f: exists and is not a folder",
+         files={"f": "x"}),
     case("tune_out_is_file", 5, ["tune", "--task", "{fix}/paper_task.yaml", "--sigmas", "300", "--Cs", "16", "--out", "f"],
          message="f: exists and is not a folder", files={"f": "x"}),
 ]
