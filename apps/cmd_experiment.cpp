@@ -20,6 +20,7 @@ struct Args {
 };
 
 void run(const Args& a) {
+  OutputStage::check_folder(a.out);
   const Task task = load_task(a.task);
   std::vector<ExperimentConfig> configs = paper_configs(task);
   if (!a.configs.empty()) {
@@ -40,18 +41,20 @@ void run(const Args& a) {
   const ExperimentResult r = run_experiment(task, configs, opt);
 
   const std::filesystem::path out(a.out);
-  std::filesystem::create_directories(out / "trajectories");
+  OutputStage stage;  // the folder's files all at once, or none (and no folder) on an error
   for (const auto& c : r.configs)
     for (size_t k = 0; k < c.draws.size(); ++k)  // draw 0 as <config>.csv; the others with --trajectories all
-      if (k == 0 || opt.keep_every_draw)
-        write_matrix_csv(out / "trajectories" / (c.config.name + (k ? ".draw" + std::to_string(k) : "") + ".csv"),
-                         trajectory_table(c.draws[k].reproductions, r.demos[0].names));
-  write_demonstrations_csv(out / "training_demos.csv", r.demos[0]);
+      if (k == 0 || opt.keep_every_draw) {
+        const auto path = out / "trajectories" / (c.config.name + (k ? ".draw" + std::to_string(k) : "") + ".csv");
+        stage.file(path, format_matrix_csv(trajectory_table(c.draws[k].reproductions, r.demos[0].names), path.string()));
+      }
+  stage.file(out / "training_demos.csv", format_demonstrations_csv(r.demos[0]));
   nlohmann::json j = to_json(r, task);
   j["demonstrations_file"] = std::filesystem::absolute(task.demos.file).string();
-  write_file_atomic(out / "results.json", j.dump(1) + "\n");
+  stage.file(out / "results.json", j.dump(1) + "\n");
   const std::string md = summary_markdown(r, task);
-  write_file_atomic(out / "summary.md", md);
+  stage.file(out / "summary.md", md);
+  stage.commit();
   std::cout << md << "\nresults: " << (out / "results.json").string() << ", " << (out / "summary.md").string()
             << ", trajectories in " << (out / "trajectories").string() << "\n";
 }

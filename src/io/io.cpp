@@ -18,6 +18,7 @@
 #include "core/detail/files.hpp"
 #include "core/detail/format.hpp"
 #include "lspbd/core/error.hpp"
+#include "lspbd/core/parse.hpp"
 
 namespace lspbd {
 namespace fs = std::filesystem;
@@ -26,7 +27,8 @@ using Eigen::Index;
 
 namespace {
 
-constexpr std::uintmax_t kMaxFileBytes = 1ull << 30;  // a limit, so a huge file is an error, not an OOM
+//! Limit: the largest file any reader reads, in bytes (1 GiB), so that a huge file is an error, not an OOM.
+constexpr std::uintmax_t kMaxFileBytes = 1ull << 30;
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
@@ -76,6 +78,8 @@ NumericCsv parse_numeric_csv(std::string_view text, const std::string& file) {
   long line_no = 0;
   size_t pos = 0;
   bool have_header = false;
+  // A UTF-8 byte order mark (spreadsheets write one) is not part of the first column's name.
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") pos = 3;
   while (pos <= text.size()) {
     const size_t nl = text.find('\n', pos);
     const std::string_view line = text.substr(pos, nl == std::string_view::npos ? std::string_view::npos : nl - pos);
@@ -89,6 +93,12 @@ NumericCsv parse_numeric_csv(std::string_view text, const std::string& file) {
         std::string_view name = fields[c];
         if (name.size() >= 2 && name.front() == '"' && name.back() == '"') name = name.substr(1, name.size() - 2);
         if (name.empty()) throw InputError(cat(file, " line ", line_no, ": header column ", c + 1, " has no name"));
+        if (name.size() > kMaxNameBytes)
+          throw InputError(cat(file, " line ", line_no, ": header column ", c + 1, " has a name of ", name.size(),
+                               " bytes, more than the limit of ", kMaxNameBytes, " (", lspbd::quoted(name), ")"));
+        if (!is_utf8(name))
+          throw InputError(cat(file, " line ", line_no, ": header column ", c + 1, " is not valid UTF-8 text (",
+                               lspbd::quoted(name), "); save the file as UTF-8"));
         if (!is_plain_name(name))
           throw InputError(cat(file, " line ", line_no, ": header column ", c + 1,
                                " has a quote or a control character in its name"));
@@ -106,16 +116,11 @@ NumericCsv parse_numeric_csv(std::string_view text, const std::string& file) {
       std::string_view f = fields[c];
       const std::string& name = csv.header[c];
       if (f.empty()) throw InputError(cat(file, " line ", line_no, ": column '", name, "' is empty"));
-      if (f.front() == '+') f.remove_prefix(1);
-      double v = 0;
-      const auto r = std::from_chars(f.data(), f.data() + f.size(), v);
-      if (r.ec == std::errc::result_out_of_range)
-        throw InputError(cat(file, " line ", line_no, ": column '", name, "' is out of range ('", fields[c], "')"));
-      if (r.ec != std::errc() || r.ptr != f.data() + f.size())
-        throw InputError(cat(file, " line ", line_no, ": column '", name, "' is not a number ('", fields[c], "')"));
-      if (!std::isfinite(v))
-        throw InputError(cat(file, " line ", line_no, ": column '", name, "' is not finite ('", fields[c], "')"));
-      data.push_back(v);
+      const auto v = to_real(f);
+      if (!v)
+        throw InputError(
+            cat(file, " line ", line_no, ": column '", name, "' ", number_problem(f), " (", lspbd::quoted(f), ")"));
+      data.push_back(*v);
     }
     csv.lines.push_back(line_no);
   }
@@ -151,7 +156,31 @@ std::string read_file(const fs::path& path) {
   return std::move(ss).str();
 }
 
-void write_file_atomic(const fs::path& path, std::string_view contents) {
+namespace {
+
+// One name for one file however it is written (t.csv, ./t.csv, a/../t.csv): weakly_canonical alone leaves a
+// relative path whose first part does not exist as it is.
+fs::path same_file_key(const fs::path& p) {
+  std::error_code ec;
+  const fs::path a = fs::absolute(p, ec);
+  return fs::weakly_canonical(ec ? p : a, ec);
+}
+
+// `path` may be replaced by a new regular file: absent, or a regular file (a symlink to one is followed).
+void check_replaceable(const fs::path& path) {
+  std::error_code ec;
+  const auto st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) return;
+  if (fs::is_directory(st)) throw InputError(cat(path.string(), ": is a folder; name a file to write"));
+  if (!fs::is_regular_file(st))
+    throw InputError(cat(path.string(),
+                         ": is not a regular file (a device, a pipe or a socket); lspbd writes an output by renaming "
+                         "a finished file into place, which would replace it: name a regular file"));
+}
+
+// Writes `contents` to a new temporary file beside `path`, flushed to disk; returns its name.
+std::string stage_file(const fs::path& path, std::string_view contents) {
+  check_replaceable(path);
   const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
   std::string tmpl = (dir / ("." + path.filename().string() + ".tmp-XXXXXX")).string();
   const int fd = ::mkstemp(tmpl.data());
@@ -180,6 +209,13 @@ void write_file_atomic(const fs::path& path, std::string_view contents) {
     ::unlink(tmpl.c_str());
     throw InputError(cat(path.string(), ": write failed (", std::strerror(err), ")"));
   }
+  return tmpl;
+}
+
+}  // namespace
+
+void write_file_atomic(const fs::path& path, std::string_view contents) {
+  const std::string tmpl = stage_file(path, contents);
   if (::rename(tmpl.c_str(), path.c_str()) != 0) {
     const int err = errno;
     ::unlink(tmpl.c_str());
@@ -187,17 +223,103 @@ void write_file_atomic(const fs::path& path, std::string_view contents) {
   }
 }
 
+OutputStage::~OutputStage() {
+  if (committed_) return;
+  for (const auto& [tmp, target] : staged_) ::unlink(tmp.c_str());
+  std::error_code ec;
+  for (auto it = made_.rbegin(); it != made_.rend(); ++it) fs::remove(*it, ec);  // only when empty
+}
+
+void OutputStage::check_folder(const fs::path& out) {
+  std::error_code ec;
+  const auto st = fs::status(out, ec);
+  if (!ec && fs::exists(st) && !fs::is_directory(st))
+    throw InputError(
+        cat(out.string(), ": exists and is not a folder; name a folder (new or existing) for the outputs"));
+  for (fs::path p = out.parent_path(); !p.empty(); p = p.parent_path()) {
+    const auto s = fs::status(p, ec);
+    if (!ec && fs::exists(s)) {
+      if (!fs::is_directory(s)) throw InputError(cat(out.string(), ": '", p.string(), "' is not a folder"));
+      break;
+    }
+    if (p == p.parent_path()) break;
+  }
+}
+
+void OutputStage::check_file(const fs::path& path, const std::vector<fs::path>& others) {
+  check_replaceable(path);
+  const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    throw InputError(cat(path.string(), ": the folder '", dir.string(), "' does not exist"));
+  const fs::path me = same_file_key(path);
+  for (const auto& o : others)
+    if (!o.empty() && same_file_key(o) == me)
+      throw InvalidArgument(cat(path.string(), ": named for two outputs of this command (each needs its own file)"));
+}
+
+void OutputStage::file(const fs::path& path, std::string_view contents) {
+  std::error_code ec;
+  const fs::path me = same_file_key(path);
+  for (const auto& [tmp, target] : staged_)
+    if (same_file_key(target) == me)
+      throw InvalidArgument(cat(path.string(), ": named for two outputs of this command (each needs its own file)"));
+  if (path.has_parent_path()) {
+    std::vector<fs::path> missing;  // innermost first
+    for (fs::path p = path.parent_path(); !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
+      missing.push_back(p);
+      if (p == p.parent_path()) break;
+    }
+    for (auto it = missing.rbegin(); it != missing.rend(); ++it) {
+      if (!fs::create_directory(*it, ec) && ec)
+        throw InputError(cat(path.string(), ": cannot make the folder '", it->string(), "' (", ec.message(), ")"));
+      made_.push_back(*it);
+    }
+  }
+  staged_.emplace_back(stage_file(path, contents), path);
+}
+
+void OutputStage::commit() {
+  for (const auto& [tmp, target] : staged_)
+    if (::rename(tmp.c_str(), target.c_str()) != 0)
+      throw InputError(cat(target.string(), ": cannot replace the file (", std::strerror(errno), ")"));
+  committed_ = true;
+}
+
 NamedMatrix read_matrix_csv(const fs::path& path) {
   auto csv = detail::parse_numeric_csv(read_file(path), path.string());
   return NamedMatrix{std::move(csv.header), std::move(csv.values)};
 }
 
-std::string format_matrix_csv(const NamedMatrix& table) {
-  for (const auto& n : table.names)
-    if (!is_plain_name(n))
-      throw InvalidArgument(cat("column name '", n,
-                                "' cannot be written to CSV (empty, or a quote, comma, "
-                                "control character or edge space in it)"));
+namespace {
+
+// What the CSV reader refuses is refused before it is written: a name it would not read back the same, a
+// name twice, a value that is not finite.
+void check_writable(const std::vector<std::string>& names, const Eigen::Ref<const Eigen::MatrixXd>& values,
+                    const std::string& where) {
+  const std::string at = where.empty() ? "" : where + ": ";
+  std::set<std::string> seen;
+  for (const auto& n : names) {
+    if (!is_plain_name(n) || n.size() > kMaxNameBytes || !is_utf8(n))
+      throw InvalidArgument(cat(at, "column name ", lspbd::quoted(n), " cannot be written to CSV (empty, longer than ",
+                                kMaxNameBytes,
+                                " bytes, not UTF-8, or a quote, comma, control character or edge space in it)"));
+    if (!seen.insert(n).second)
+      throw InvalidArgument(
+          cat(at, "column name ", lspbd::quoted(n), " appears twice: the CSV could not be read back"));
+  }
+  for (Index c = 0; c < values.cols(); ++c)
+    for (Index r = 0; r < values.rows(); ++r)
+      if (!std::isfinite(values(r, c)))
+        throw InvalidArgument(cat(at, "column ", lspbd::quoted(c < static_cast<Index>(names.size()) ? names[c] : "?"),
+                                  ", row ", r + 1, " is ", values(r, c),
+                                  ": a CSV holds finite numbers only (the readers refuse the rest)"));
+}
+
+}  // namespace
+
+std::string format_matrix_csv(const NamedMatrix& table, const std::string& where) {
+  check_writable(table.names, table.values, where);
   std::string out;
   for (size_t c = 0; c < table.names.size(); ++c) out += (c ? "," : "") + table.names[c];
   out += '\n';
@@ -214,7 +336,7 @@ std::string format_matrix_csv(const NamedMatrix& table) {
 void write_matrix_csv(const fs::path& path, const NamedMatrix& table) {
   if (static_cast<Index>(table.names.size()) != table.values.cols())
     throw InvalidArgument(cat(path.string(), ": ", table.names.size(), " names for ", table.values.cols(), " columns"));
-  write_file_atomic(path, format_matrix_csv(table));
+  write_file_atomic(path, format_matrix_csv(table, path.string()));
 }
 
 Demonstrations read_demonstrations_csv(const fs::path& path, const DemoCsvOptions& options) {
@@ -291,10 +413,24 @@ Demonstrations read_demonstrations_csv(const fs::path& path, const DemoCsvOption
 }
 
 void write_demonstrations_csv(const fs::path& path, const Demonstrations& demos) {
+  write_file_atomic(path, format_demonstrations_csv(demos));
+}
+
+std::string format_demonstrations_csv(const Demonstrations& demos) {
   demos.validate();
   std::string out = "demo,t";
   const bool vel = demos.demos.front().xdot.size() != 0;
   const bool acc = demos.demos.front().xddot.size() != 0;
+  std::vector<std::string> header{"demo", "t"};
+  for (const char* prefix : {"", "d_", "dd_"})
+    if (prefix[0] == 0 || (prefix[1] == '_' ? vel : acc))
+      for (const auto& n : demos.names) header.push_back(prefix + n);
+  check_writable(header, Eigen::MatrixXd(0, static_cast<Index>(header.size())), "");
+  for (const auto& n : demos.names)
+    if (n == "demo" || n == "t" || n.rfind("d_", 0) == 0 || n.rfind("dd_", 0) == 0)
+      throw InvalidArgument(
+          cat("position name ", lspbd::quoted(n),
+              " cannot be written: the reader takes 'demo', 't', 'd_*' and 'dd_*' for other columns"));
   for (const auto& n : demos.names) out += "," + n;
   if (vel)
     for (const auto& n : demos.names) out += ",d_" + n;
@@ -312,7 +448,7 @@ void write_demonstrations_csv(const fs::path& path, const Demonstrations& demos)
       out += '\n';
     }
   }
-  write_file_atomic(path, out);
+  return out;
 }
 
 Demonstrations read_demonstrations(const fs::path& path, const DemoCsvOptions& options) {

@@ -35,6 +35,7 @@ nlohmann::json metrics_json(const SimMetrics& m) {
           {"peak_contact_force_n", m.peak_contact_force},
           {"peak_wrist_force_n", m.peak_wrist_force},
           {"links_in_contact", m.links_in_contact},
+          {"mujoco_warnings", m.mujoco_warnings},
           {"joint_limit_margin_deg", kDeg * m.joint_limit_margin},
           {"joint_speed_margin", m.joint_speed_margin},
           {"speed_clamp_steps", m.speed_clamps},
@@ -66,10 +67,14 @@ nlohmann::json run_json(const SimRun& run, const robot::Arm& arm, const Task& ta
 
 void write_run(const SimRun& run, const robot::Arm& arm, const Task& task, const std::filesystem::path& task_file,
                const std::filesystem::path& out) {
-  std::filesystem::create_directories(out);
-  write_matrix_csv(out / "sim.csv", run.result.log);
-  if (run.without_force_loop) write_matrix_csv(out / "sim_no_force_loop.csv", run.without_force_loop->log);
-  write_file_atomic(out / "metrics.json", run_json(run, arm, task, task_file).dump(1) + "\n");
+  OutputStage::check_folder(out);
+  OutputStage stage;  // all the run's files, or none (and no folder) on an error
+  stage.file(out / "sim.csv", format_matrix_csv(run.result.log, (out / "sim.csv").string()));
+  if (run.without_force_loop)
+    stage.file(out / "sim_no_force_loop.csv",
+               format_matrix_csv(run.without_force_loop->log, (out / "sim_no_force_loop.csv").string()));
+  stage.file(out / "metrics.json", run_json(run, arm, task, task_file).dump(1) + "\n");
+  stage.commit();
 }
 
 std::string run_summary(const SimRun& run, const robot::Arm& arm, const std::filesystem::path& out) {
@@ -88,6 +93,7 @@ std::string run_summary(const SimRun& run, const robot::Arm& arm, const std::fil
       if (m.limit_clamps_per_joint[j] > 0) os << arm.limits().names[j] << ": " << m.limit_clamps_per_joint[j] << " ms; ";
     os << "the planned path leaves what the arm reaches with the tool down: check it with lspbd arm ik)\n";
   }
+  for (const auto& w : m.mujoco_warnings) os << "warning: MuJoCo: " << w << "\n";
   return os.str();
 }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <mutex>
 #include <set>
@@ -40,6 +41,9 @@ TEST(Parallel, RethrowsTheFirstExceptionAfterEveryThreadStops) {
       parallel_for(200, threads, [&](int i) {
         ++started;
         if (i == 5) throw std::runtime_error("job 5 failed");
+        // A job that takes time, so that stopping is observable: trivial jobs let the other workers run
+        // through all 200 before job 5's exception is even thrown (seen under load).
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
       });
       ADD_FAILURE() << "no exception with " << threads << " threads";
     } catch (const std::runtime_error& e) {

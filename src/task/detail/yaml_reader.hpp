@@ -4,12 +4,14 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <map>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "core/detail/format.hpp"
 #include "lspbd/core/error.hpp"
+#include "lspbd/core/parse.hpp"
 
 namespace lspbd::detail {
 using Eigen::Vector3d;
@@ -19,8 +21,11 @@ class Reader {
  public:
   explicit Reader(std::string file) : file_(std::move(file)) {}
 
-  [[noreturn]] void fail(const YAML::Node& at, const std::string& key, const std::string& why) const {
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& full_key, const std::string& why) const {
     const int line = at.IsDefined() ? at.Mark().line : -1;
+    // A message never echoes a huge key back whole.
+    const std::string key =
+        full_key.size() > 120 ? cat(full_key.substr(0, 80), "... (", full_key.size(), " characters)") : full_key;
     throw InputError(line >= 0 ? cat(file_, " line ", line + 1, ", key '", key, "': ", why)
                                : cat(file_, ", key '", key, "': ", why));
   }
@@ -35,6 +40,25 @@ class Reader {
         for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
         fail(kv.first, join(path, k), "unknown key (expected one of: " + list + ")");
       }
+    }
+  }
+
+  //! Refuses a key given twice in any mapping of `n`, naming both lines (yaml-cpp keeps the last silently).
+  void no_duplicate_keys(const YAML::Node& n, const std::string& path, int depth = 0) const {
+    if (depth > 100) fail(n, path, "nested more than 100 levels deep");  // yaml-cpp's own parse nests less
+    if (n.IsMap()) {
+      std::map<std::string, int> line;  // key -> 1-based line of its first appearance
+      for (const auto& kv : n) {
+        if (!kv.first.IsScalar()) continue;  // keys() refuses it with its own message
+        const std::string k = kv.first.Scalar();
+        const int at = kv.first.Mark().line + 1;
+        if (const auto [it, fresh] = line.emplace(k, at); !fresh)
+          fail(kv.first, join(path, k),
+               cat("appears twice in one mapping (lines ", it->second, " and ", at, "); give it once"));
+        no_duplicate_keys(kv.second, join(path, k), depth + 1);
+      }
+    } else if (n.IsSequence()) {
+      for (size_t i = 0; i < n.size(); ++i) no_duplicate_keys(n[i], cat(path, "[", i, "]"), depth + 1);
     }
   }
 
@@ -66,7 +90,34 @@ class Reader {
     const YAML::Node n = map[key];
     if (!n) fail(map, join(path, key), "is missing");
     if (!n.IsScalar()) fail(n, join(path, key), "expected a string");
-    return n.as<std::string>();
+    return text(n, join(path, key));
+  }
+  //! A scalar as text: UTF-8 (it goes into JSON outputs) of at most kMaxNameBytes.
+  std::string text(const YAML::Node& n, const std::string& key) const {
+    const std::string& s = n.Scalar();
+    if (s.size() > kMaxNameBytes)
+      fail(n, key,
+           cat("has ", s.size(), " bytes, more than the limit of ", kMaxNameBytes, " (", lspbd::quoted(s), ")"));
+    if (!is_utf8(s)) fail(n, key, cat("is not valid UTF-8 text (", lspbd::quoted(s), "); save the file as UTF-8"));
+    return s;
+  }
+  //! A scalar node as a number, by the strict parser (lspbd/core/parse.hpp): yaml-cpp alone reads 0x10
+  //! and .inf.
+  double to_number(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar()) fail(n, key, "expected a number");
+    const std::string& s = n.Scalar();
+    const auto v = to_real(s);
+    if (!v) fail(n, key, lspbd::quoted(s) + " " + number_problem(s));
+    return *v;
+  }
+  //! A whole number from lo to hi (written as a number: 10 or 1e3).
+  long long whole(const YAML::Node& map, const std::string& path, const char* key, double fallback, double lo,
+                  double hi) const {
+    const double v = number(map, path, key, fallback);
+    if (!(v >= lo && v <= hi) || v != std::floor(v))
+      fail(map[key] ? map[key] : map, join(path, key),
+           cat("must be a whole number from ", lo, " to ", hi, ", got ", v));
+    return static_cast<long long>(v);
   }
   Vector3d vec3(const YAML::Node& n, const std::string& key) const {
     if (!n) fail(n, key, "is missing");
@@ -75,17 +126,6 @@ class Reader {
   }
 
  private:
-  double to_number(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar()) fail(n, key, "expected a number");
-    double v = 0;
-    try {
-      v = n.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(n, key, "'" + n.as<std::string>() + "' is not a number");
-    }
-    if (!std::isfinite(v)) fail(n, key, "is not finite");
-    return v;
-  }
   std::string file_;
 };
 
