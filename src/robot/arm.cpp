@@ -147,14 +147,16 @@ std::string values_problem(const TiXmlElement* e) {
     if (p = numbers_problem(e, "xyz", 3, kMaxUrdfMagnitude, "m"); !p.empty()) return p;
     if (p = numbers_problem(e, "rpy", 3, kMaxUrdfMagnitude, "rad"); !p.empty()) return p;
   } else if (tag == "axis") {
-    double a[3] = {1, 0, 0};
+    // urdfdom leaves the axis at 0 0 0 when <axis> has no xyz (1 0 0 only when <axis> is absent).
+    double a[3] = {0, 0, 0};
     if (p = numbers_problem(e, "xyz", 3, kMaxUrdfMagnitude, "", a); !p.empty()) return p;
     const TiXmlElement* joint = e->Parent() ? e->Parent()->ToElement() : nullptr;
     const char* type = joint ? joint->Attribute("type") : nullptr;
     // A movable joint's axis is normalised: a zero one is no direction (KDL would divide by zero).
     if (type && std::string(type) != "fixed" && std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]) < 1e-9)
-      return cat(owner(e), ": its axis is zero (xyz ", lspbd::quoted(e->Attribute("xyz")),
-                 "); give the joint's direction");
+      return e->Attribute("xyz") ? cat(owner(e), ": its axis is zero (xyz ", lspbd::quoted(e->Attribute("xyz")),
+                                       "); give the joint's direction")
+                                 : cat(owner(e), ": its <axis> has no xyz; give the joint's direction");
   } else if (tag == "limit") {
     for (const char* attr : {"lower", "upper", "velocity", "effort"})
       if (p = numbers_problem(e, attr, 1, kMaxUrdfJointLimit, "(rad, m, rad/s or N m)"); !p.empty()) return p;
@@ -291,6 +293,8 @@ Arm Arm::from_urdf_string(const std::string& xml, const std::string& tip_link, c
         throw InputError(cat(where, ": joint '", j->name, "' is neither revolute, prismatic nor fixed"));
     }
     if (j->type != urdf::Joint::FIXED) {
+      // Checked before urdfdom too (values_problem); kept here so that no path gives KDL a zero axis.
+      if (!(axis.Norm() > 1e-9)) throw InputError(cat(where, ": joint '", j->name, "' has a zero axis"));
       const bool continuous = j->type == urdf::Joint::CONTINUOUS;
       if (!continuous && !j->limits) throw InputError(cat(where, ": joint '", j->name, "' has no <limit>"));
       const double lo = continuous ? -1e9 : j->limits->lower, hi = continuous ? 1e9 : j->limits->upper;

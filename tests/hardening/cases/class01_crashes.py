@@ -44,6 +44,8 @@ CASES = [
     case("urdf_bundled_works", 1, IK, exit=0, files={"a.urdf": iiwa}, robot=True, present=["j.csv"]),
     ik("urdf_axis_zero", axis("0 0 0"), "joint 'joint_a2': its axis is zero"),
     ik("urdf_axis_tiny", axis("1e-300 0 0"), "joint 'joint_a2': its axis is zero"),
+    ik("urdf_axis_without_xyz", lambda: iiwa().replace('<axis xyz="0 1 0"/>', '<axis/>', 1),
+       "joint 'joint_a2': its <axis> has no xyz"),
     ik("urdf_axis_huge", axis("1e308 1e308 0"), "joint 'joint_a2'"),
     ik("urdf_origin_1e308", first_joint_origin("1e308 0 0"), "joint 'joint_a1': origin xyz"),
     ik("urdf_origin_inf", first_joint_origin("inf 0 0"), "a.urdf"),
