@@ -1,9 +1,12 @@
 // One reproduction step (model query + integration + velocity field check) at N = 2000 training pairs,
-// per formalism, with p50/p99 from per-call timing.
+// per formalism and for the stable registry kinds, and their bare queries, with p50/p99 from per-call timing.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <chrono>
+#include <map>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include "bench_data.hpp"
@@ -15,6 +18,7 @@
 #include "lspbd/reproduce/reproduction.hpp"
 #include "lspbd/motion/stable_ds.hpp"
 #include "lspbd/motion/lssvm_model.hpp"
+#include "lspbd/motion/registry.hpp"
 
 namespace {
 using namespace lspbd;
@@ -112,6 +116,71 @@ void BM_QueryLearner(benchmark::State& state) {
   state.SetLabel(label);
 }
 BENCHMARK(BM_QueryLearner)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+
+// The registry kinds of issue 16's speed goal (the stable models within 2x of today's ds1 step), learnt once
+// per process through learn_model with sigma = 300, C = 16 fixed (no selection) on the ~2000-pair data.
+const char* const kKinds[] = {"ds1", "stable-ds1", "stable-ds2"};
+
+const MotionModel& kind_model(int index) {
+  static std::map<int, std::unique_ptr<MotionModel>> models;  // Google Benchmark reruns the body; train once
+  auto& m = models[index];
+  if (!m) {
+    LearnSettings s;
+    s.sigma = 300.0;
+    s.C = 16.0;
+    m = learn_model(kKinds[index], lspbd::bench::bench_demos(), s);
+  }
+  return *m;
+}
+
+// One MotionGenerator step of a registry kind at 1 kHz with a velocity field of radius 10, as BM_Step.
+void BM_KindStep(benchmark::State& state) {
+  const int index = static_cast<int>(state.range(0));
+  const MotionModel& model = kind_model(index);
+  const Demonstrations demos = lspbd::bench::bench_demos();
+  ReproductionOptions o;
+  o.dt = 0.001;
+  o.velocity_field.radius = 10.0;
+  MotionGenerator gen(model, o);
+  const Eigen::VectorXd start = demos.demos[0].x.row(0).transpose();
+  gen.reset(start);
+  lspbd::bench::CallTimes times;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const Status s = gen.step();
+    const auto t1 = std::chrono::steady_clock::now();
+    if (s != Status::Running) gen.reset(start);
+    times.add(t0, t1);
+  }
+  times.report(state);
+  state.SetLabel(kKinds[index]);
+}
+BENCHMARK(BM_KindStep)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
+
+// The bare query of the same kinds (evaluate towards the trained goal) at a demonstration sample; the
+// second-order kind's state is [x, xdot] with the demonstration's velocity there.
+void BM_KindQuery(benchmark::State& state) {
+  const int index = static_cast<int>(state.range(0));
+  const MotionModel& model = kind_model(index);
+  const Demonstrations demos = lspbd::bench::bench_demos();
+  const Demonstration& d = demos.demos[1];
+  const Eigen::Index n = model.dim();
+  Eigen::VectorXd s(model.state_dim()), out(model.output_dim());
+  s.head(n) = d.x.row(100).transpose();
+  if (model.state_dim() > n) s.tail(n) = (d.x.row(101) - d.x.row(99)).transpose() / (d.t(101) - d.t(99));
+  lspbd::bench::CallTimes times;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    model.evaluate(s, out);
+    const auto t1 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(out.data());
+    s(0) += 1e-9;  // a new query each time
+    times.add(t0, t1);
+  }
+  times.report(state);
+  state.SetLabel(kKinds[index]);
+}
+BENCHMARK(BM_KindQuery)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
 
 // The paper's sweep: one of its configurations (range(1): 0 = the position recursion, 1 = the second-order
 // DS; sigma = 300, C = 16, the task's training rate) reproduced and evaluated from the task's 50 starts, on
