@@ -60,6 +60,37 @@ double Wsaqf::value_gradient(const Eigen::Ref<const VectorXd>& x, Eigen::Ref<Vec
   return v;
 }
 
+double Wsaqf::value_gradient_hessian(const Eigen::Ref<const VectorXd>& x, const Eigen::Ref<const VectorXd>& w,
+                                     Eigen::Ref<VectorXd> grad, Eigen::Ref<VectorXd> hess_w) const noexcept {
+  using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxStateDim, 1>;  // on the stack
+  assert(x.size() == dim() && w.size() == dim() && grad.size() == dim() && hess_w.size() == dim());
+  const Index d = dim();
+  Vec xn(d), wn(d), Px(d), Pw(d), Pmu(d), gq(d), g(d), h(d);
+  xn = x / scale_;
+  wn = w / scale_;
+  Px.noalias() = P0_ * xn;
+  Pw.noalias() = P0_ * wn;
+  double v = xn.dot(Px);
+  g = 2 * Px;
+  h = 2 * Pw;  // the Hessian of x^T P0 x is 2 P0
+  for (size_t l = 0; l < P_.size(); ++l) {
+    Px.noalias() = P_[l] * xn;
+    Pmu.noalias() = P_[l] * mu_[l];
+    const double q = xn.dot(Px) - xn.dot(Pmu);
+    if (q > 0) {
+      v += q * q;
+      gq = 2 * Px - Pmu;  // grad q
+      g += (2 * q) * gq;
+      // Hessian of q^2: 2 grad q grad q^T + 2 q Hess q, with Hess q = 2 P_l.
+      Pw.noalias() = P_[l] * wn;
+      h += (2 * gq.dot(wn)) * gq + (4 * q) * Pw;
+    }
+  }
+  grad = g / scale_;    // chain rule: x_n = x / scale
+  hess_w = h / scale_;  // (Hessian_n / scale^2) w = Hessian_n (w / scale) / scale
+  return v;
+}
+
 namespace {
 
 // theta -> lower-triangular factors: P0 = L0 L0^T (trace-normalised, plus a small ridge), P_l = L_l L_l^T.
@@ -200,6 +231,29 @@ bool correct_velocity(const Wsaqf& clf, const ClfCorrection& c, const Eigen::Ref
   const double slope = g.dot(u);
   if (slope <= -rho) return false;          // already descends V fast enough
   u.noalias() -= ((slope + rho) / g2) * g;  // now grad V . u = -rho exactly
+  return true;
+}
+
+bool correct_velocity_with_derivative(const Wsaqf& clf, const ClfCorrection& c, const Eigen::Ref<const VectorXd>& x,
+                                      const Eigen::Ref<const VectorXd>& w, Eigen::Ref<VectorXd> u,
+                                      Eigen::Ref<VectorXd> du) noexcept {
+  // Analytic rather than a central difference of the correction: exact, no step to choose, and only O(d^2 L)
+  // on top of correct_velocity. Every line differentiates the line of correct_velocity it mirrors (d: along w).
+  using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxStateDim, 1>;
+  Vec g(x.size()), Hw(x.size());
+  const double V = clf.value_gradient_hessian(x, w, g, Hw);
+  const double g2 = g.squaredNorm();
+  if (!(g2 > 0)) return false;
+  const double gn = std::sqrt(g2), dgn = g.dot(Hw) / gn;
+  const double E = std::exp(-x.squaredNorm() / (c.r * c.r)), dE = E * (-2 * x.dot(w) / (c.r * c.r));
+  const double rho = c.gamma * V + c.v0 * gn * (1 - E);
+  const double drho = c.gamma * g.dot(w) + c.v0 * (dgn * (1 - E) - gn * dE);
+  const double slope = g.dot(u), dslope = Hw.dot(u) + g.dot(du);
+  if (slope <= -rho) return false;
+  const double lambda = (slope + rho) / g2;
+  const double dlambda = (dslope + drho) / g2 - lambda * (2 * g.dot(Hw)) / g2;
+  u.noalias() -= lambda * g;
+  du.noalias() -= dlambda * g + lambda * Hw;
   return true;
 }
 

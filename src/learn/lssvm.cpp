@@ -10,10 +10,11 @@
 #include "core/detail/format.hpp"
 #include "core/detail/kernel_column.hpp"
 #include "core/detail/kernel_row.hpp"
-#include "learn/detail/lssvm_checks.hpp"
+#include "core/detail/kernel_row_directional.hpp"
 #include "core/detail/lapack.hpp"
-#include "lspbd/core/parallel.hpp"
+#include "learn/detail/lssvm_checks.hpp"
 #include "lspbd/core/error.hpp"
+#include "lspbd/core/parallel.hpp"
 
 namespace lspbd {
 
@@ -206,6 +207,19 @@ void Lssvm::predict(const Eigen::Ref<const VectorXd>& x, Eigen::Ref<VectorXd> ou
   out = bias_;
   detail::kernel_row_dot(support_.data(), size(), input_dim(), x.data(), 1.0 / (params_.sigma * params_.sigma),
                          alpha_.data(), output_dim(), out.data());
+}
+
+void Lssvm::predict_with_directional_derivative(const Eigen::Ref<const VectorXd>& x,
+                                                const Eigen::Ref<const VectorXd>& v, Eigen::Ref<VectorXd> out,
+                                                Eigen::Ref<VectorXd> dout) const noexcept {
+  assert(x.size() == input_dim() && v.size() == input_dim() && out.size() == output_dim() &&
+         dout.size() == output_dim());
+  const double g = 1.0 / (params_.sigma * params_.sigma);
+  out = bias_;
+  dout.setZero();
+  detail::kernel_row_dot_directional(support_.data(), size(), input_dim(), x.data(), v.data(), g, alpha_.data(),
+                                     output_dim(), out.data(), dout.data());
+  dout *= 2 * g;  // the kernel row summed sum_i alpha_i k_i (x_i - x) . v; d k_i = 2 g k_i (x_i - x) . v
 }
 
 MatrixXd Lssvm::predict(const Eigen::Ref<const MatrixXd>& X) const {

@@ -27,6 +27,12 @@ void LssvmMotionModel::compute(const Eigen::Ref<const VectorXd>& s_G, Eigen::Ref
   regressor_.predict(s_G, out);  // eq. 4 / eq. 7 for every output at once
 }
 
+void LssvmMotionModel::compute_with_derivative(const Eigen::Ref<const VectorXd>& s_G,
+                                               const Eigen::Ref<const VectorXd>& direction, double /*fd_step*/,
+                                               Eigen::Ref<VectorXd> out, Eigen::Ref<VectorXd> dout) const noexcept {
+  regressor_.predict_with_directional_derivative(s_G, direction, out, dout);
+}
+
 json LssvmMotionModel::to_json() const {
   json j = MotionModel::to_json();
   j["learner"] = "lssvm";

@@ -78,6 +78,41 @@ void MotionModel::evaluate(const Eigen::Ref<const VectorXd>& state, const Eigen:
   if (type_ == ModelType::PositionRecursion) out += goal;  // the next position, back in absolute coordinates
 }
 
+void MotionModel::evaluate_with_derivative(const Eigen::Ref<const VectorXd>& state,
+                                           const Eigen::Ref<const VectorXd>& goal,
+                                           const Eigen::Ref<const VectorXd>& direction, double fd_step,
+                                           Eigen::Ref<VectorXd> out, Eigen::Ref<VectorXd> dout) const noexcept {
+  assert(state.size() == state_dim() && goal.size() == dim() && direction.size() == state_dim() &&
+         out.size() == output_dim() && dout.size() == output_dim());
+  alignas(64) double buffer[kMaxStateDim];
+  Eigen::Map<VectorXd> s_G(buffer, state_dim());
+  s_G = state;
+  s_G.head(dim()) -= goal;
+  compute_with_derivative(s_G, direction, fd_step, out, dout);
+  // The next position back in absolute coordinates; the goal shift is constant, so dout is unchanged.
+  if (type_ == ModelType::PositionRecursion) out += goal;
+}
+
+void MotionModel::compute_with_derivative(const Eigen::Ref<const VectorXd>& s_G,
+                                          const Eigen::Ref<const VectorXd>& direction, double fd_step,
+                                          Eigen::Ref<VectorXd> out, Eigen::Ref<VectorXd> dout) const noexcept {
+  compute(s_G, out);
+  const double length = direction.norm();
+  if (!(length > 0)) {
+    dout.setZero();
+    return;
+  }
+  alignas(64) double buffer[3 * kMaxStateDim];
+  Eigen::Map<VectorXd> s_h(buffer, state_dim()), fp(buffer + kMaxStateDim, output_dim()),
+      fm(buffer + 2 * kMaxStateDim, output_dim());
+  const double h = fd_step / length;
+  s_h = s_G + h * direction;
+  compute(s_h, fp);
+  s_h = s_G - h * direction;
+  compute(s_h, fm);
+  dout = (fp - fm) / (2 * h);
+}
+
 MatrixXd MotionModel::evaluate_rows(const Eigen::Ref<const MatrixXd>& X) const {
   if (X.cols() != state_dim())
     throw InvalidArgument(

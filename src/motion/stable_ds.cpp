@@ -67,6 +67,15 @@ void StableDsModel::compute(const Eigen::Ref<const VectorXd>& s_G, Eigen::Ref<Ve
   if (clf_) (void)correct_velocity(*clf_, correction_, s_G, out);
 }
 
+void StableDsModel::compute_with_derivative(const Eigen::Ref<const VectorXd>& s_G,
+                                            const Eigen::Ref<const VectorXd>& direction, double /*fd_step*/,
+                                            Eigen::Ref<VectorXd> out, Eigen::Ref<VectorXd> dout) const noexcept {
+  residual_.predict_with_directional_derivative(s_G, direction, out, dout);
+  out.noalias() += A_ * s_G;
+  dout.noalias() += A_ * direction;  // the prior is linear
+  if (clf_) (void)correct_velocity_with_derivative(*clf_, correction_, s_G, direction, out, dout);
+}
+
 json StableDsModel::to_json() const {
   json j = MotionModel::to_json();
   j["learner"] = "stable-lssvm";

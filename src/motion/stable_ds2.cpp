@@ -32,22 +32,15 @@ StableDs2Model::StableDs2Model(std::vector<std::string> names, VectorXd goal, De
 
 void StableDs2Model::compute(const Eigen::Ref<const VectorXd>& s_G, Eigen::Ref<VectorXd> out) const noexcept {
   const Index n = dim();
-  alignas(64) double buf[4 * kMaxStateDim / 2];
-  Eigen::Map<VectorXd> f(buf, n), fp(buf + n, n), fm(buf + 2 * n, n), xh(buf + 3 * n, n);
+  alignas(64) double buf[kMaxStateDim];
+  Eigen::Map<VectorXd> f(buf, n), jv(buf + n, n);
   const auto x = s_G.head(n);
   const auto v = s_G.tail(n);
-  f_->evaluate(x, zero_, f);
+  // f(x) and J_f(x) v together: analytic and in one pass for the stable-ds1 and ds1 kinds, a central
+  // difference over fd_step along v for any other first-order model (MotionModel::compute_with_derivative).
+  f_->evaluate_with_derivative(x, zero_, v, fd_step_, f, jv);
   out.head(n) = v;
-  out.tail(n) = -gain_ * (v - f);
-  const double speed = v.norm();
-  if (speed > 0) {  // J_f(x) v by a central difference along v, over fd_step on each side
-    const double h = fd_step_ / speed;
-    xh = x + h * v;
-    f_->evaluate(xh, zero_, fp);
-    xh = x - h * v;
-    f_->evaluate(xh, zero_, fm);
-    out.tail(n) += (fp - fm) / (2 * h);
-  }
+  out.tail(n) = -gain_ * (v - f) + jv;
 }
 
 json StableDs2Model::to_json() const {

@@ -3,12 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
+#include <limits>
 #include <random>
 
-#include "lspbd/core/parallel.hpp"
 #include "lspbd/core/error.hpp"
+#include "lspbd/core/parallel.hpp"
 #include "lspbd/learn/lssvm.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/case_count.hpp"
 #include "support/matrix_compare.hpp"
 
 using namespace lspbd;
@@ -458,4 +460,73 @@ TEST(Lssvm, FitThreadsCanBeLimitedAndRestored) {
   const Lssvm all = Lssvm::fit(X, Y, {0.8, 50.0});
   // The thread count changes how the factorisation's sums are split, not what they are.
   EXPECT_LT((one.alpha() - all.alpha()).cwiseAbs().maxCoeff(), 1e-9 * all.alpha().cwiseAbs().maxCoeff());
+}
+
+TEST(Lssvm, DirectionalDerivativeIsTheKernelsClosedFormAndACentralDifference) {
+  // Every kernel variant: input dimensions 2, 3, 4, 6 (compile-time) and 5 (run-time), output counts 1 to 9
+  // (register paths up to 6, then chunks), N not a multiple of four (the remainder loop), with and without
+  // bias, and the fixed-size model.
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const int cases = lspbd::test::case_count(40);
+  for (int t = 0; t < cases; ++t) {
+    const Eigen::Index d = std::vector<Eigen::Index>{2, 3, 4, 5, 6}[static_cast<size_t>(t % 5)];
+    const Eigen::Index m = 1 + t % 9, n = 37 + 10 * (t % 7);
+    const MatrixXd X = random_matrix(rng, n, d, 1.0), Y = random_matrix(rng, n, m, 1.0);
+    const LssvmParams p{0.8 + 0.1 * (t % 4), 50.0, t % 2 == 0};
+    const Lssvm model = t % 3 == 2 ? Lssvm::fit_nystrom(X, Y, p, {n / 2, 1}) : Lssvm::fit(X, Y, p);
+    const double g = 1.0 / (p.sigma * p.sigma);
+    for (int q = 0; q < 10; ++q) {
+      VectorXd x(d), v(d);
+      for (Eigen::Index r = 0; r < d; ++r) x(r) = 1.5 * u(rng), v(r) = u(rng);
+      VectorXd out(m), dout(m), ref(m);
+      model.predict_with_directional_derivative(x, v, out, dout);
+      model.predict(x, ref);
+      EXPECT_TRUE(near(out, ref, 1e-13, 1e-12)) << "value, case " << t;
+      // The closed form term by term: d/dh k_i(x + h v) = -2 g k_i (x - x_i) . v; and the scale of the sum,
+      // sum |alpha_i k_i| (|x - x_i| |v| 2 g), that bounds its round-off.
+      VectorXd exact = VectorXd::Zero(m), scale = VectorXd::Zero(m);
+      const MatrixXd& S = model.support();
+      for (Eigen::Index i = 0; i < model.size(); ++i) {
+        const VectorXd diff = x - S.row(i).transpose();
+        const double k = std::exp(-g * diff.squaredNorm());
+        exact += model.alpha().row(i).transpose() * (-2 * g * k * diff.dot(v));
+        scale += model.alpha().row(i).transpose().cwiseAbs() * (2 * g * k * diff.norm() * v.norm());
+      }
+      for (Eigen::Index c = 0; c < m; ++c)
+        EXPECT_NEAR(dout(c), exact(c), 1e-13 * scale(c)) << "case " << t << ", output " << c;
+      // A central difference of predict over a step h |v| = 1e-4 sigma. Its truncation error is h^2 / 6 times
+      // f's third derivative along v, at most 3.9 g^1.5 |v|^3 sum |alpha_i| (max |d^3/dz^3 exp(-z^2)| = 3.9),
+      // so 1e-8 / 6 * 3.9 sqrt(g) |v| sum |alpha_i|; its round-off about 4 eps (sum |alpha_i| + |b|) / 2h. The
+      // tolerance is their sum, times two.
+      const double h = 1e-4 * p.sigma / v.norm();
+      VectorXd fp(m), fm(m);
+      model.predict(VectorXd(x + h * v), fp);
+      model.predict(VectorXd(x - h * v), fm);
+      const VectorXd cd = (fp - fm) / (2 * h);
+      const VectorXd alpha_sum = model.alpha().cwiseAbs().colwise().sum().transpose();
+      const double eps = std::numeric_limits<double>::epsilon();
+      for (Eigen::Index c = 0; c < m; ++c) {
+        const double truncation = 1e-8 / 6 * 3.9 * std::sqrt(g) * v.norm() * alpha_sum(c);
+        const double round_off = 4 * eps * (alpha_sum(c) + std::abs(model.bias()(c))) / (2 * h);
+        EXPECT_NEAR(dout(c), cd(c), 2 * (truncation + round_off)) << "case " << t << ", output " << c;
+      }
+    }
+  }
+  // Along a zero direction the derivative is exactly zero; and the query allocates nothing.
+  std::mt19937 r2(32);
+  const MatrixXd X = random_matrix(r2, 1000, 6, 1.0), Y = random_matrix(r2, 1000, 6, 1.0);
+  const Lssvm m = Lssvm::fit(X, Y, {1.0, 10.0});
+  VectorXd x = VectorXd::Random(6), v = VectorXd::Zero(6), out(6), dout(6);
+  m.predict_with_directional_derivative(x, v, out, dout);
+  EXPECT_EQ(dout, VectorXd::Zero(6));
+  if (lspbd::test::alloc_counting_available()) {
+    v.setRandom();
+    lspbd::test::AllocCounter counter;
+    for (int i = 0; i < 100; ++i) m.predict_with_directional_derivative(x, v, out, dout);
+    EXPECT_EQ(counter.count(), 0u);
+  }
+  using RealTime = void (Lssvm::*)(const Eigen::Ref<const VectorXd>&, const Eigen::Ref<const VectorXd>&,
+                                   Eigen::Ref<VectorXd>, Eigen::Ref<VectorXd>) const noexcept;
+  [[maybe_unused]] const RealTime rt = &Lssvm::predict_with_directional_derivative;
 }

@@ -4,13 +4,16 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <random>
 
-#include "lspbd/learn/clf.hpp"
 #include "lspbd/core/error.hpp"
+#include "lspbd/learn/clf.hpp"
 #include "lspbd/motion/stable_ds.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/case_count.hpp"
 #include "support/matrix_compare.hpp"
 
 using namespace lspbd;
@@ -122,6 +125,135 @@ TEST(ClfCorrection, DescendsAtRateRhoWhereItActsAndLeavesDescendingVelocitiesAlo
     }
   }
   EXPECT_GT(acted, 1000);
+}
+
+namespace {
+
+// A 3-D WSAQF with two asymmetric terms (random factors, seeded), length unit 10.
+Wsaqf random_wsaqf(std::mt19937& rng) {
+  std::normal_distribution<double> z(0.0, 1.0);
+  auto random_psd = [&](double ridge) {
+    MatrixXd L(3, 3);
+    for (Eigen::Index i = 0; i < L.size(); ++i) L.data()[i] = z(rng);
+    MatrixXd P = L * L.transpose();
+    P.diagonal().array() += ridge;
+    return MatrixXd((P + P.transpose()) / 2);
+  };
+  std::vector<MatrixXd> P = {random_psd(0.0), random_psd(0.0)};
+  auto random_vector = [&] { return VectorXd(VectorXd::NullaryExpr(3, [&] { return z(rng); })); };
+  std::vector<VectorXd> mu = {random_vector(), random_vector()};
+  return Wsaqf(random_psd(0.5), std::move(P), std::move(mu), 10.0);
+}
+
+// True when no term of V switches on or off along x + s w, |s| <= h: q_l(s) = xn(s)^T P_l (xn(s) - mu_l) with
+// xn(s) = (x + s w) / scale is the quadratic q0 + q1 s + q2 s^2; its sign is checked at both ends and at the
+// vertex (independently of the library's code).
+bool no_term_switches(const Wsaqf& V, const VectorXd& x, const VectorXd& w, double h) {
+  const VectorXd xn = x / V.scale(), wn = w / V.scale();
+  for (int l = 0; l < V.terms(); ++l) {
+    const MatrixXd& P = V.P()[static_cast<size_t>(l)];
+    const VectorXd& mu = V.mu()[static_cast<size_t>(l)];
+    const double q0 = xn.dot(P * (xn - mu)), q1 = wn.dot(P * (xn - mu)) + xn.dot(P * wn), q2 = wn.dot(P * wn);
+    auto q = [&](double s) { return q0 + q1 * s + q2 * s * s; };
+    const bool positive = q(-h) > 0;
+    if ((q(h) > 0) != positive) return false;
+    const double vertex = q2 != 0 ? -q1 / (2 * q2) : 0;
+    if (std::abs(vertex) < h && (q(vertex) > 0) != positive) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+TEST(Wsaqf, HessianTimesADirectionIsTheGradientsDirectionalDerivative) {
+  // Where no term switches, V is a quartic polynomial and its gradient a cubic along any line, so the
+  // Richardson combination (4 D(h) - D(2h)) / 3 of central differences D is exact for it: the comparison
+  // is to round-off only, about eps |grad V| / h (the tolerance: 100 times that).
+  std::mt19937 rng(41);
+  std::uniform_real_distribution<double> u(-40, 40);
+  const double eps = std::numeric_limits<double>::epsilon();
+  int compared = 0;
+  const int cases = test::case_count(2000);
+  for (int t = 0; t < cases; ++t) {
+    const Wsaqf V = random_wsaqf(rng);
+    VectorXd x(3), w(3), g(3), Hw(3), g0(3), gp(3), gm(3);
+    x << u(rng), u(rng), u(rng);
+    w << u(rng), u(rng), u(rng);
+    const double h = 1e-3 * V.scale() / w.norm();
+    const double v = V.value_gradient_hessian(x, w, g, Hw);
+    EXPECT_EQ(v, V.value_gradient(x, g0));
+    EXPECT_TRUE(near(g, g0, 0, 1e-15));
+    if (!no_term_switches(V, x, w, 2 * h)) continue;
+    ++compared;
+    auto D = [&](double s) {
+      (void)V.value_gradient(x + s * w, gp);
+      (void)V.value_gradient(x - s * w, gm);
+      return VectorXd((gp - gm) / (2 * s));
+    };
+    const VectorXd richardson = (4 * D(h) - D(2 * h)) / 3;
+    double scale = g.cwiseAbs().maxCoeff();
+    for (double s : {-2 * h, -h, h, 2 * h})
+      scale = std::max(scale, ((void)V.value_gradient(x + s * w, gp), gp.cwiseAbs().maxCoeff()));
+    EXPECT_TRUE(near(Hw, richardson, 100 * eps * scale / h)) << "case " << t;
+  }
+  EXPECT_GT(compared, cases * 99 / 100);  // a switch within 2 h of a random point is rare
+}
+
+TEST(ClfCorrection, ItsDirectionalDerivativeMatchesACentralDifferenceOfTheCorrection) {
+  // u(x) = B x + b (du = B w along w); g(x) = the corrected u(x). Compared where neither the correction nor a
+  // term of V switches within the differences' reach: against the Richardson value R = (4 D(h) - D(2h)) / 3,
+  // with the tolerance |D(h) - D(2h)| (three times the estimated O(h^2) error of D(h); R's is O(h^4)) plus
+  // round-off eps |g| / h, times ten. The median tolerance is checked to be small, so the test has teeth.
+  std::mt19937 rng(43);
+  std::uniform_real_distribution<double> u(-40, 40);
+  std::normal_distribution<double> z(0.0, 1.0);
+  const double eps = std::numeric_limits<double>::epsilon();
+  const int cases = test::case_count(2000);
+  int compared = 0, acted = 0;
+  std::vector<double> relative_tolerances;
+  for (int t = 0; t < cases; ++t) {
+    const Wsaqf V = random_wsaqf(rng);
+    const ClfCorrection c{0.3, 2.0, 5.0};
+    MatrixXd B(3, 3);
+    for (Eigen::Index i = 0; i < B.size(); ++i) B.data()[i] = z(rng);
+    const VectorXd b = 5 * VectorXd::NullaryExpr(3, [&] { return z(rng); });
+    VectorXd x(3), w(3);
+    x << u(rng), u(rng), u(rng);
+    w << u(rng), u(rng), u(rng);
+    auto corrected = [&](const VectorXd& p, bool* changed = nullptr) {
+      VectorXd up = B * p + b;
+      const bool ch = correct_velocity(V, c, p, up);
+      if (changed) *changed = ch;
+      return up;
+    };
+    VectorXd gu = B * x + b, dgu = B * w;
+    const bool changed = correct_velocity_with_derivative(V, c, x, w, gu, dgu);
+    bool ref_changed = false;
+    const VectorXd ref = corrected(x, &ref_changed);
+    EXPECT_EQ(changed, ref_changed);
+    EXPECT_TRUE(near(gu, ref, 1e-12 * (1 + ref.norm()))) << "case " << t;
+    if (!changed) EXPECT_TRUE(near(dgu, B * w, 0));  // u untouched: its derivative too
+    const double h = 1e-5 * V.scale() / w.norm();
+    bool same_branch = no_term_switches(V, x, w, 2 * h);
+    for (double s : {-2 * h, -h, h, 2 * h}) {
+      bool ch = false;
+      (void)corrected(x + s * w, &ch);
+      same_branch = same_branch && ch == changed;
+    }
+    if (!same_branch) continue;
+    ++compared;
+    acted += changed;
+    auto D = [&](double s) { return VectorXd((corrected(x + s * w) - corrected(x - s * w)) / (2 * s)); };
+    const VectorXd Dh = D(h), D2h = D(2 * h), richardson = (4 * Dh - D2h) / 3;
+    const double tol = 10 * ((Dh - D2h).cwiseAbs().maxCoeff() + eps * (1 + ref.cwiseAbs().maxCoeff()) / h);
+    EXPECT_TRUE(near(dgu, richardson, tol)) << "case " << t << (changed ? " (corrected)" : "");
+    relative_tolerances.push_back(tol / (1e-300 + richardson.cwiseAbs().maxCoeff()));
+  }
+  EXPECT_GT(compared, cases * 99 / 100);
+  EXPECT_GT(acted, compared / 5);  // the correction's own derivative is exercised, not only B w
+  std::nth_element(relative_tolerances.begin(), relative_tolerances.begin() + relative_tolerances.size() / 2,
+                   relative_tolerances.end());
+  EXPECT_LT(relative_tolerances[relative_tolerances.size() / 2], 1e-6);
 }
 
 TEST(Clf, LearnedFunctionIsDescendedByMostDemonstrationSamples) {

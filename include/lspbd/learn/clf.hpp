@@ -29,6 +29,11 @@ class Wsaqf {
 
   //! V(x) and its gradient at x (goal frame). Allocates nothing, throws nothing.
   double value_gradient(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> grad) const noexcept;
+  //! The same, and the Hessian times w into hess_w: grad V's directional derivative along w. V is twice
+  //! differentiable except where a term switches on (x^T P_l (x - mu_l) = 0, a set of measure zero); there the
+  //! Hessian is the side of the terms active at x (q_l > 0). Allocates nothing, throws nothing.
+  double value_gradient_hessian(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& w,
+                                Eigen::Ref<Eigen::VectorXd> grad, Eigen::Ref<Eigen::VectorXd> hess_w) const noexcept;
 
  private:
   Eigen::MatrixXd P0_;
@@ -72,5 +77,15 @@ struct ClfCorrection {
 //! Corrects u in place at x (goal frame); returns true when it changed u. No allocation, no throw.
 bool correct_velocity(const Wsaqf& clf, const ClfCorrection& c, const Eigen::Ref<const Eigen::VectorXd>& x,
                       Eigen::Ref<Eigen::VectorXd> u) noexcept;
+
+//! correct_velocity with the directional derivative along w: on entry du is u's, d/dh u(x + h w) at h = 0, and on
+//! exit the corrected u's. Analytic (the chain rule through grad V, V's Hessian and rho), so exact where the
+//! correction is smooth; where it switches on or off (grad V . u = -rho, or a term of V switching, sets of measure
+//! zero) it is the derivative of the branch that x is on. Returns what correct_velocity returns. No allocation,
+//! no throw.
+bool correct_velocity_with_derivative(const Wsaqf& clf, const ClfCorrection& c,
+                                      const Eigen::Ref<const Eigen::VectorXd>& x,
+                                      const Eigen::Ref<const Eigen::VectorXd>& w, Eigen::Ref<Eigen::VectorXd> u,
+                                      Eigen::Ref<Eigen::VectorXd> du) noexcept;
 
 }  // namespace lspbd

@@ -65,6 +65,14 @@ class Lssvm {
   //! throws nothing: the real-time path. Sizes are the caller's responsibility (asserted in debug).
   void predict(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> out) const noexcept;
 
+  //! f(x) into out and its directional derivative along v, d/dh f(x + h v) at h = 0 = J_f(x) v, into dout
+  //! (size output_dim()), in one pass over the samples: the Gaussian kernel's derivative is
+  //! -2 / sigma^2 k_i (x - x_i) . v, so value and derivative share the exp. Exact up to round-off; for the
+  //! fixed-size model too (its support set is the landmarks). No allocation, no throw, as predict.
+  void predict_with_directional_derivative(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                           const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Ref<Eigen::VectorXd> out,
+                                           Eigen::Ref<Eigen::VectorXd> dout) const noexcept;
+
   //! f at every row of X (M x d); returns M x m. Throws InvalidArgument on a size mismatch.
   [[nodiscard]] Eigen::MatrixXd predict(const Eigen::Ref<const Eigen::MatrixXd>& X) const;
 

@@ -20,6 +20,11 @@ class LssvmMotionModel final : public MotionModel {
 
  protected:
   void compute(const Eigen::Ref<const Eigen::VectorXd>& s_G, Eigen::Ref<Eigen::VectorXd> out) const noexcept override;
+  //! Analytic: the LS-SVM's value and directional derivative in one pass (fd_step unused).
+  void compute_with_derivative(const Eigen::Ref<const Eigen::VectorXd>& s_G,
+                               const Eigen::Ref<const Eigen::VectorXd>& direction, double fd_step,
+                               Eigen::Ref<Eigen::VectorXd> out,
+                               Eigen::Ref<Eigen::VectorXd> dout) const noexcept override;
 
  private:
   Lssvm regressor_;

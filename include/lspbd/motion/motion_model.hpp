@@ -80,6 +80,15 @@ class MotionModel {
   void evaluate(const Eigen::Ref<const Eigen::VectorXd>& state, Eigen::Ref<Eigen::VectorXd> out) const noexcept {
     evaluate(state, goal_, out);
   }
+  //! f at `state` towards `goal` into `out`, as evaluate, and f's directional derivative along `direction`
+  //! (size state_dim()), d/dh f(state + h direction) at h = 0 = J_f direction, into `dout` (size output_dim()).
+  //! Analytic where the model has it (the LS-SVM kinds and stable-ds1/prior-ds1: one pass, the kernel's exp
+  //! shared); otherwise a central difference whose step along `direction` is `fd_step` long (state units), three
+  //! evaluations. Allocates nothing, throws nothing; sizes are the caller's (asserted in debug).
+  void evaluate_with_derivative(const Eigen::Ref<const Eigen::VectorXd>& state,
+                                const Eigen::Ref<const Eigen::VectorXd>& goal,
+                                const Eigen::Ref<const Eigen::VectorXd>& direction, double fd_step,
+                                Eigen::Ref<Eigen::VectorXd> out, Eigen::Ref<Eigen::VectorXd> dout) const noexcept;
   //! f at every row of X (absolute coordinates), towards the trained goal. Throws on a size mismatch.
   [[nodiscard]] Eigen::MatrixXd evaluate_rows(const Eigen::Ref<const Eigen::MatrixXd>& X) const;
 
@@ -91,6 +100,13 @@ class MotionModel {
   //! f in the goal frame: s_G is the state with the goal subtracted from its positions.
   virtual void compute(const Eigen::Ref<const Eigen::VectorXd>& s_G,
                        Eigen::Ref<Eigen::VectorXd> out) const noexcept = 0;
+  //! f and its directional derivative along `direction` in the goal frame. The default is the central
+  //! difference (f(s + h d) - f(s - h d)) / 2h with h |d| = fd_step (zero for d = 0), so that any model works
+  //! where a derivative is needed; models with an analytic derivative override it.
+  virtual void compute_with_derivative(const Eigen::Ref<const Eigen::VectorXd>& s_G,
+                                       const Eigen::Ref<const Eigen::VectorXd>& direction, double fd_step,
+                                       Eigen::Ref<Eigen::VectorXd> out,
+                                       Eigen::Ref<Eigen::VectorXd> dout) const noexcept;
 
  private:
   ModelType type_;

@@ -36,6 +36,12 @@ class StableDsModel final : public MotionModel {
 
  protected:
   void compute(const Eigen::Ref<const Eigen::VectorXd>& s_G, Eigen::Ref<Eigen::VectorXd> out) const noexcept override;
+  //! Analytic (fd_step unused): A d + the residual's derivative in the LS-SVM's one pass, then the CLF
+  //! correction's derivative by the chain rule (correct_velocity_with_derivative).
+  void compute_with_derivative(const Eigen::Ref<const Eigen::VectorXd>& s_G,
+                               const Eigen::Ref<const Eigen::VectorXd>& direction, double fd_step,
+                               Eigen::Ref<Eigen::VectorXd> out,
+                               Eigen::Ref<Eigen::VectorXd> dout) const noexcept override;
 
  private:
   Eigen::MatrixXd A_;

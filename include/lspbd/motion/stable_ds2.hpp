@@ -4,7 +4,8 @@
 //     xddot = -K (xdot - f(x)) + J_f(x) xdot,
 // so that e = xdot - f(x) obeys edot = -K e: the velocity joins f's flow at the rate K, and the motion then
 // converges as f does (the proof is in docs/design.md, "The stable second-order DS"). K comes from the
-// demonstrations; J_f xdot is f's directional derivative along xdot, by a central difference.
+// demonstrations; J_f xdot is f's directional derivative along xdot, computed with f in one pass
+// (MotionModel::evaluate_with_derivative: analytic for stable-ds1, a central difference for other kinds).
 #include <Eigen/Core>
 #include <memory>
 
@@ -15,7 +16,8 @@ namespace lspbd {
 class StableDs2Model final : public MotionModel {
  public:
   //! `velocity_model`: a first-order DS of the same names and goal; gain K > 0 (1/s); fd_step > 0: the
-  //! length of the difference step along xdot (units). Throws InvalidArgument on mismatches.
+  //! length of the difference step along xdot (units) for a velocity model without an analytic derivative.
+  //! Throws InvalidArgument on mismatches.
   StableDs2Model(std::vector<std::string> names, Eigen::VectorXd goal, DemoSummary summary,
                  std::unique_ptr<MotionModel> velocity_model, double gain, double fd_step);
   [[nodiscard]] const MotionModel& velocity_model() const noexcept { return *f_; }
