@@ -86,8 +86,16 @@ void bind_lasa(py::module_& m) {
       "select_by_block_cv",
       [](const Eigen::Ref<const Eigen::MatrixXd>& X, const Eigen::Ref<const Eigen::MatrixXd>& Y,
          const std::vector<int>& block, std::vector<double> sigmas, std::vector<double> Cs, bool bias, int threads,
-         const std::string& method) {
+         const std::string& method, const std::string& search, int screen_samples) {
         GridSearchOptions o;
+        if (search == "refine") {
+          o.search = GridStrategy::Refine;
+        } else if (search == "grid") {
+          o.search = GridStrategy::Grid;
+        } else {
+          throw lspbd::InvalidArgument("select_by_block_cv: search must be refine or grid, got '" + search + "'");
+        }
+        o.screen_samples = screen_samples;
         if (method == "auto") {
           o.method = GridCv::Auto;
         } else if (method == "per-point") {
@@ -114,13 +122,17 @@ void bind_lasa(py::module_& m) {
         d["best_score"] = r.best_score;
         d["on_edge"] = r.on_edge;
         d["points"] = pts;
+        d["screen_stride"] = r.screen_stride;
         return d;
       },
       py::arg("X"), py::arg("Y"), py::arg("block"), py::kw_only(), py::arg("sigmas"), py::arg("Cs"),
-      py::arg("bias") = true, py::arg("threads") = 0, py::arg("method") = "auto",
+      py::arg("bias") = true, py::arg("threads") = 0, py::arg("method") = "auto", py::arg("search") = "refine",
+      py::arg("screen_samples") = GridSearchOptions{}.screen_samples,
       "sigma and C by leave-one-block-out error over a grid that grows past an edge; {best, best_score, on_edge, "
-      "points: [(sigma, C, score)]}. method: 'per-point' (refits or the closed form at every point), 'shared-eigen' "
-      "(one eigendecomposition of K per sigma serves every C) or 'auto' (the cheaper by a cost model).");
+      "points: [(sigma, C, score)] (the exactly scored ones), screen_stride}. method: 'per-point' (refits or the "
+      "closed form at every point), 'shared-eigen' (one eigendecomposition of K per sigma serves every C) or 'auto' "
+      "(the cheaper by a cost model). search: 'refine' (the grid on every k-th sample of each block, k the least "
+      "leaving at most screen_samples, then exact descents from its minima) or 'grid' (every point exactly).");
 
   m.def("velocity_rmse", &velocity_rmse, py::arg("pred"), py::arg("ref"),
         "Mean over rows of sqrt(mean over columns of (pred - ref)^2).");

@@ -70,3 +70,19 @@ def test_grid_search_methods_agree_and_bad_method_is_refused():
     np.testing.assert_allclose([s for *_, s in a["points"]], [s for *_, s in b["points"]], rtol=1e-8)
     with pytest.raises(ValueError, match="per-point or shared-eigen"):
         lspbd.select_by_block_cv(X, Y, block, method="eigen", **grid)
+
+
+def test_refined_search_finds_the_grid_choice_from_fewer_exact_points():
+    rng = np.random.default_rng(5)
+    t = np.tile(np.linspace(-3, 3, 150), 4)
+    X = (t + 0.1 * np.repeat(np.arange(4), 150))[:, None]
+    Y = np.sin(X) + 0.05 * rng.normal(size=X.shape)
+    block = [i // 150 for i in range(600)]
+    grid = dict(sigmas=[0.1, 0.3, 1.0, 3.0, 10.0], Cs=[0.1, 1.0, 10.0, 100.0, 1000.0], screen_samples=100)
+    a = lspbd.select_by_block_cv(X, Y, block, search="grid", **grid)
+    b = lspbd.select_by_block_cv(X, Y, block, **grid)
+    assert (a["best"].sigma, a["best"].C) == (b["best"].sigma, b["best"].C)
+    assert a["screen_stride"] == 1 and b["screen_stride"] == 6
+    assert len(b["points"]) < len(a["points"])
+    with pytest.raises(ValueError, match="refine or grid"):
+        lspbd.select_by_block_cv(X, Y, block, search="golden", **grid)

@@ -1,7 +1,9 @@
 #pragma once
 // Choosing sigma and C from the training data alone: leave-one-demonstration-out cross-validation
 // (closed form or refits, see block_residuals) over a geometric grid that grows past its edge when the
-// best point lies on it, so the choice is never an artefact of where the grid stopped.
+// best point lies on it, so the choice is never an artefact of where the grid stopped. The default search
+// (GridStrategy::Refine) scores the whole grid on a subsample of each demonstration, then exactly only
+// around the subsample's best (docs/design.md, "Model selection: screen, then exact").
 #include <Eigen/Core>
 #include <string>
 #include <vector>
@@ -26,6 +28,16 @@ namespace lspbd {
 //! leave-one-out (many small blocks) takes it, a few demonstrations with under ~15 C values do not.
 enum class GridCv { Auto, PerPoint, SharedEigen };
 
+//! Which grid points are scored on the full data. Grid: every point of the (extended) grid. Refine: the
+//! whole grid is first scored on a screen, every k-th sample of each block (C scaled by the sample ratio,
+//! as the data term of eq. 3 sums over samples); then, from each local minimum of the screen within
+//! screen_margin of its best, the full data scores the point and its 8 grid neighbours and moves to the
+//! best of them until the point is the best of its own 3 x 3 neighbourhood: an exact local minimum of the
+//! same (extended) grid. The lowest of these is chosen, found with 9 to 20 exact points instead of 40 to
+//! 70. Refine is Grid when the screen would not have at most half the samples (few samples, or blocks of
+//! one sample: leave-one-out), or when nothing near its minima could be fitted.
+enum class GridStrategy { Grid, Refine };
+
 //! The grid and the rule.
 struct GridSearchOptions {
   std::vector<double> sigmas;  //!< candidate kernel widths, increasing
@@ -36,6 +48,12 @@ struct GridSearchOptions {
   int max_extensions = 3;
   int threads = 0;  //!< worker threads; 0 = every core
   GridCv method = GridCv::Auto;
+  GridStrategy search = GridStrategy::Refine;  //!< the whole grid exactly, or a screen then exactly near its best
+  //! Refine: the screen keeps every k-th sample of each block, k the smallest that leaves at most this many.
+  int screen_samples = 400;
+  //! Refine: the screen's local minima scoring within this share above its best are each checked exactly
+  //! (the screen ranks near-equal minima of different sigma and C wrongly now and then).
+  double screen_margin = 0.05;
 };
 
 //! One grid point's leave-one-demonstration-out error (RMS over samples and outputs).
@@ -50,11 +68,16 @@ struct GridSearchResult {
   double best_score = 0;
   std::vector<GridPoint> points;  //!< every evaluated point
   bool on_edge = false;           //!< the best point still lies on the (extended) grid's edge
+  int screen_stride = 1;          //!< Refine: the screen's k; 1 when no screen ran (Grid, or too few samples)
+  //! Refine: the screen's points, at the full grid's C (their scores are on the subsample, not comparable
+  //! to `points`); empty under Grid.
+  std::vector<GridPoint> screen;
 };
 
-//! Evaluates every (sigma, C) of the grid by leave-one-block-out residuals (block[i] = demo of sample i)
-//! and returns the lowest. Deterministic whatever the thread count. Throws InvalidArgument on an empty
-//! grid or bad data, NumericalError when no grid point could be fitted.
+//! Scores (sigma, C) grid points by leave-one-block-out residuals (block[i] = demo of sample i), every
+//! point (GridStrategy::Grid) or the screen's neighbourhood (Refine), and returns the lowest exact score.
+//! Deterministic whatever the thread count. Throws InvalidArgument on an empty grid or bad data,
+//! NumericalError when no grid point could be fitted.
 [[nodiscard]] GridSearchResult select_by_block_cv(const Eigen::Ref<const Eigen::MatrixXd>& X,
                                                   const Eigen::Ref<const Eigen::MatrixXd>& Y,
                                                   const std::vector<int>& block, const GridSearchOptions& options);
