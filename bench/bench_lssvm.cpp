@@ -180,6 +180,7 @@ void BM_GridCv(benchmark::State& state) {
   o.sigmas = lspbd::geometric_grid(100.0, 1000.0, 5);
   o.Cs = lspbd::geometric_grid(1.0, 1e4, 9);
   o.max_extensions = 0;
+  o.search = lspbd::GridStrategy::Grid;  // every point: the throughput of scoring them
   o.method = state.range(2) ? lspbd::GridCv::SharedEigen : lspbd::GridCv::PerPoint;
   size_t points = 0;
   for (auto _ : state) {

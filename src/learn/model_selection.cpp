@@ -281,8 +281,9 @@ std::optional<Found> refine(Scorer& exact, const Eigen::Ref<const Eigen::MatrixX
   for (Eigen::Index i : keep) kept[block[static_cast<size_t>(i)]] += 1;
   size_t largest = 0;
   for (const auto& [label, count] : kept) largest = std::max(largest, count);
-  // Worth it only if it halves the samples; possible only if leaving any block out leaves two to fit.
-  if (2 * keep.size() > static_cast<size_t>(n) || keep.size() < largest + 2) return std::nullopt;
+  // Worth it only if it drops a third of the samples at least (blocks of one sample, leave-one-out, keep
+  // them all); possible only if leaving any block out leaves two to fit.
+  if (3 * keep.size() > 2 * static_cast<size_t>(n) || keep.size() < largest + 2) return std::nullopt;
   const Eigen::MatrixXd Xs = X(keep, Eigen::all), Ys = Y(keep, Eigen::all);
   std::vector<int> bs;
   for (Eigen::Index i : keep) bs.push_back(block[static_cast<size_t>(i)]);

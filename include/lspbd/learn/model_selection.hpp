@@ -34,8 +34,8 @@ enum class GridCv { Auto, PerPoint, SharedEigen };
 //! screen_margin of its best, the full data scores the point and its 8 grid neighbours and moves to the
 //! best of them until the point is the best of its own 3 x 3 neighbourhood: an exact local minimum of the
 //! same (extended) grid. The lowest of these is chosen, found with 9 to 20 exact points instead of 40 to
-//! 70. Refine is Grid when the screen would not have at most half the samples (few samples, or blocks of
-//! one sample: leave-one-out), or when nothing near its minima could be fitted.
+//! 70. Refine is Grid when there are at most screen_samples samples, when the screen would keep more than
+//! two thirds of them (blocks of one sample: leave-one-out), or when nothing near its minima could be fitted.
 enum class GridStrategy { Grid, Refine };
 
 //! The grid and the rule.
