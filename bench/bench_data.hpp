@@ -3,6 +3,7 @@
 // inputs [x, xdot] (6-D), outputs [xdot, xddot] (6). Deterministic for a given N.
 #include <Eigen/Core>
 #include <cmath>
+#include <random>
 
 #include "lspbd/io/demonstrations.hpp"
 
@@ -42,6 +43,40 @@ inline Demonstrations bench_demos() {
     for (int i = 0; i < 502; ++i) {
       const double s = 1.0 - demo.t(i) / 5.01, a = 300.0 + 40.0 * c;
       demo.x.row(i) << a * s * std::cos(2.0 * s + 0.7 * c), a * s * std::sin(2.0 * s + 0.7 * c), 200.0 * s * s;
+    }
+    d.demos.push_back(demo);
+  }
+  return d;
+}
+
+// Five noisy 3-D minimum-jerk reaches to one goal, each curved by its own via point, as
+// tests/cli/make_reaches.py makes them (starts 200-350 mm away), `samples` samples each at 100 Hz (the
+// reach fills the demo) with 0.02 mm of sensor noise: 5 (samples - 1) first-order training pairs.
+// Deterministic.
+inline Demonstrations noisy_reaches(int samples) {
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  const Eigen::Vector3d goal(400.0, -100.0, 250.0), lo(-350, -150, -100), hi(-200, 150, 150);
+  Demonstrations d;
+  d.names = {"x", "y", "z"};
+  for (int k = 0; k < 5; ++k) {
+    Eigen::Vector3d start, end, via;
+    for (int j = 0; j < 3; ++j) {
+      start(j) = goal(j) + lo(j) + (hi(j) - lo(j)) * u(rng);
+      end(j) = goal(j) + gauss(rng);
+    }
+    for (int j = 0; j < 3; ++j) via(j) = (start(j) + end(j)) / 2 + 40.0 * gauss(rng);
+    Demonstration demo;
+    demo.id = k + 1;
+    demo.t = Eigen::VectorXd::LinSpaced(samples, 0.0, 0.01 * (samples - 1));
+    demo.x.resize(samples, 3);
+    for (int i = 0; i < samples; ++i) {
+      const double s = static_cast<double>(i) / (samples - 1);
+      const double p = s * s * s * (10 - 15 * s + 6 * s * s), bump = 16 * p * p * (1 - p) * (1 - p);
+      for (int j = 0; j < 3; ++j)
+        demo.x(i, j) =
+            start(j) + p * (end(j) - start(j)) + bump * (via(j) - (start(j) + end(j)) / 2) + 0.02 * gauss(rng);
     }
     d.demos.push_back(demo);
   }

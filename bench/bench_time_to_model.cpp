@@ -1,0 +1,91 @@
+// Time to a model (issue 19): sigma and C by leave-one-demonstration-out over the default grid plus the
+// fit, as `lspbd train` runs a kind with automatic settings, for ds1, stable-ds1 and stable-ds2 at 1,000,
+// 2,000 and 7,000 training pairs of noisy 3-D reaches (bench_data.hpp). Then the selection alone on the
+// ds1 pairs, the full grid (GridStrategy::Grid) against the refined search (Refine, the default).
+#include <benchmark/benchmark.h>
+
+#include <string>
+
+#include "bench_data.hpp"
+#include "lspbd/learn/model_selection.hpp"
+#include "lspbd/motion/registry.hpp"
+
+namespace {
+
+const char* const kKinds[] = {"ds1", "stable-ds1", "stable-ds2"};
+
+// 5 demos of pairs / 5 + 1 samples: `pairs` first-order training pairs.
+lspbd::Demonstrations reaches(benchmark::State& state) {
+  return lspbd::bench::noisy_reaches(static_cast<int>(state.range(1)) / 5 + 1);
+}
+
+double chosen(const lspbd::LearnReport& r, const std::string& key) {
+  for (const auto& [k, v] : r.chosen)
+    if (k == key) return v;
+  return 0;
+}
+
+void BM_TimeToModel(benchmark::State& state) {
+  const lspbd::Demonstrations demos = reaches(state);
+  lspbd::LearnSettings s;  // as lspbd train sets them without --sigma/--C (src/task/training.cpp)
+  s.sigma_factors = lspbd::default_sigma_factors();
+  s.Cs = lspbd::default_Cs();
+  s.convergence_rate_factor = 1.0;
+  lspbd::LearnReport report;
+  for (auto _ : state) {
+    auto model = lspbd::learn_model(kKinds[state.range(0)], demos, s, &report);
+    benchmark::DoNotOptimize(model.get());
+  }
+  state.SetLabel(kKinds[state.range(0)]);
+  state.counters["sigma"] = chosen(report, "sigma");
+  state.counters["C"] = chosen(report, "C");
+  state.counters["lodo_rms"] = chosen(report, "lodo_rms");
+}
+BENCHMARK(BM_TimeToModel)
+    ->ArgNames({"kind", "pairs"})
+    ->ArgsProduct({{0, 1, 2}, {1000, 2000}})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true)
+    ->UseRealTime();
+BENCHMARK(BM_TimeToModel)
+    ->ArgNames({"kind", "pairs"})
+    ->ArgsProduct({{0, 1, 2}, {7000}})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->UseRealTime();
+
+// The search alone on the ds1 pairs (with bias), range(0): 0 = Grid, 1 = Refine.
+void BM_Selection(benchmark::State& state) {
+  const lspbd::Demonstrations demos = reaches(state);
+  const Eigen::VectorXd goal = demos.mean_final_position();
+  const lspbd::TrainingPairs p = lspbd::training_pairs(demos, lspbd::ModelType::FirstOrderDs, goal, 1);
+  lspbd::GridSearchOptions o;
+  const double extent = lspbd::summarise_demos(demos, goal, 1).extent;
+  for (double f : lspbd::default_sigma_factors()) o.sigmas.push_back(f * extent);
+  o.Cs = lspbd::default_Cs();
+  o.search = state.range(0) ? lspbd::GridStrategy::Refine : lspbd::GridStrategy::Grid;
+  lspbd::GridSearchResult r;
+  for (auto _ : state) {
+    r = lspbd::select_by_block_cv(p.X, p.Y, p.block, o);
+    benchmark::DoNotOptimize(r.best_score);
+  }
+  state.SetLabel(state.range(0) ? "refine" : "grid");
+  state.counters["exact_points"] = static_cast<double>(r.points.size());
+  state.counters["sigma"] = r.best.sigma;
+  state.counters["C"] = r.best.C;
+  state.counters["lodo_rms"] = r.best_score;
+}
+BENCHMARK(BM_Selection)
+    ->ArgNames({"refine", "pairs"})
+    ->ArgsProduct({{0, 1}, {1000, 2000}})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true)
+    ->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();
