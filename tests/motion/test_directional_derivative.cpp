@@ -149,7 +149,12 @@ TEST(EvaluateWithDerivative, IsTheValueAndTheDirectionalDerivativeForEveryKind) 
       };
       const VectorXd Dh = (f(h) - f(-h)) / (2 * h), D2h = (f(2 * h) - f(-2 * h)) / (4 * h);
       const VectorXd R = (4 * Dh - D2h) / 3;
-      const double tol = 10 * ((Dh - D2h).cwiseAbs().maxCoeff() + eps * (1 + ref.cwiseAbs().maxCoeff()) / h);
+      // f's own round-off, measured: second differences at steps of 1e-3 h, where the curvature adds 1e-6 of
+      // a difference at h and what remains is the noise of f's sums (far above eps |f| where they cancel).
+      double noise = 0;
+      for (double a : {1e-3 * h, 2e-3 * h, 3e-3 * h}) noise = std::max(noise, (f(a) - 2 * ref + f(-a)).cwiseAbs().maxCoeff());
+      const double tol =
+          10 * ((Dh - D2h).cwiseAbs().maxCoeff() + (eps * (1 + ref.cwiseAbs().maxCoeff()) + noise) / h);
       EXPECT_TRUE(near(dout, R, tol)) << "case " << t;
       relative.push_back(tol / (1e-300 + R.cwiseAbs().maxCoeff()));
     }
@@ -168,10 +173,12 @@ TEST(EvaluateWithDerivative, StableDs2AgreesWithItsFormerCentralDifference) {
   // round-off dominates (fd_step is 1e-6 of the extent): its error is at most f's round-off times |v| / fd_step.
   // f's round-off, per output: the residual sums N kernel terms in four lanes, at most about (N / 4 + 8) eps
   // times the sum of the terms' magnitudes (|alpha_i| k_i), and the prior and the CLF correction add a few eps
-  // times theirs (|A x|, |u|, |f|, rho / |grad V|); F sums all of them and (N / 4 + 8) eps F is used. The
-  // truncation error, fd_step^2 / 6 times f's third derivative, is below 1e-10 of it. That bound, times two, is
-  // the tolerance. Left out: points where f switches branch within fd_step (the former difference was no
-  // derivative there).
+  // times theirs (|A x|, |u|, |f|, rho / |grad V|); F sums all of them and (N / 4 + 8) eps F is used. Its
+  // truncation error, fd_step^2 / 6 times f's third derivative, is mostly below 1e-10 of that, but not near the
+  // goal, where |grad V| is small and the correction's third derivative large (a case 6 mm from the goal was off
+  // by 1.9e-3, 100 times more at 10 fd_step: O(h^2)): it is estimated by Richardson, (D(2h) - D(h)) / 3 from the
+  // same f, and added. The round-off bound plus that estimate, times two, is the tolerance. Left out: points
+  // where f switches branch within 2 fd_step (the former difference was no derivative there).
   const MotionModel* model = &learned("stable-ds2");
   const auto& ds2 = dynamic_cast<const StableDs2Model&>(*model);
   const auto& f = dynamic_cast<const StableDsModel&>(ds2.velocity_model());
@@ -190,7 +197,9 @@ TEST(EvaluateWithDerivative, StableDs2AgreesWithItsFormerCentralDifference) {
     const VectorXd x = s.head(n), v = s.tail(n), x_G = x - f.goal();
     const double speed = v.norm(), h = ds2.fd_step() / speed;
     const int at = branch(f, x_G);
-    if (branch(f, x_G + h * v) != at || branch(f, x_G - h * v) != at) continue;
+    if (branch(f, x_G + h * v) != at || branch(f, x_G - h * v) != at || branch(f, x_G + 2 * h * v) != at ||
+        branch(f, x_G - 2 * h * v) != at)
+      continue;
     ++compared;
     corrected += corrects(f, at);
     VectorXd out(2 * n), fx(n), fp(n), fm(n), former(2 * n);
@@ -199,6 +208,10 @@ TEST(EvaluateWithDerivative, StableDs2AgreesWithItsFormerCentralDifference) {
     f.evaluate(VectorXd(x + h * v), fp);
     f.evaluate(VectorXd(x - h * v), fm);
     former << v, -ds2.gain() * (v - fx) + (fp - fm) / (2 * h);
+    VectorXd fp2(n), fm2(n);
+    f.evaluate(VectorXd(x + 2 * h * v), fp2);
+    f.evaluate(VectorXd(x - 2 * h * v), fm2);
+    const VectorXd truncation = ((fp2 - fm2) / (4 * h) - (fp - fm) / (2 * h)).cwiseAbs() / 3;
     VectorXd u(n), grad(n);
     f.uncorrected(x_G, u);
     const double V = f.clf()->value_gradient(x_G, grad);
@@ -208,7 +221,7 @@ TEST(EvaluateWithDerivative, StableDs2AgreesWithItsFormerCentralDifference) {
     for (Index i = 0; i < r.size(); ++i)
       F +=
           r.alpha().row(i).transpose().cwiseAbs() * std::exp(-g * (r.support().row(i).transpose() - x_G).squaredNorm());
-    const VectorXd bound = lanes * eps * F * speed / ds2.fd_step();
+    const VectorXd bound = lanes * eps * F * speed / ds2.fd_step() + truncation;
     EXPECT_TRUE(near(out.head(n), former.head(n), 0));
     for (Index k = 0; k < n; ++k) {
       EXPECT_NEAR(out(n + k), former(n + k), 2 * bound(k)) << "case " << t << ", output " << k;
