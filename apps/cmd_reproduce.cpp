@@ -58,10 +58,7 @@ void run_reproduce(const ReproduceArgs& a) {
   if (!task) base.velocity_field.radius = suggested_field_radius(*model);  // on unless --velocity-field 0
   ReproductionOptions opt = options_from(a, base);
   if (a.avoid) opt = avoiding(*task, opt);
-  const ResolvedOptions resolved = resolve(*model, opt);  // every option checked before any work
-  if (resolved.dt > resolved.t_max)
-    throw InvalidArgument("--dt " + std::to_string(resolved.dt) + " s is longer than --t-max " +
-                          std::to_string(resolved.t_max) + " s: not one step would fit");
+  (void)resolve(*model, opt);  // every option checked before any work (dt longer than t_max too)
 
   std::vector<Reproduction> runs;
   for (Eigen::Index i = 0; i < starts.rows(); ++i)

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <vector>
 #include <sstream>
 
 #include "core/detail/csv.hpp"
@@ -150,10 +151,19 @@ std::string read_file(const fs::path& path) {
     throw InputError(cat(path.string(), ": the file has ", size, " bytes, more than the limit of ", kMaxFileBytes));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(cat(path.string(), ": cannot be opened for reading (", std::strerror(errno), ")"));
-  std::ostringstream ss;
-  ss << in.rdbuf();
+  // Read in blocks up to the limit: a device or pipe has no size to check first (/dev/zero never ends).
+  std::string text;
+  text.reserve(static_cast<size_t>(size));
+  std::vector<char> block(1 << 16);
+  while (in) {
+    in.read(block.data(), static_cast<std::streamsize>(block.size()));
+    text.append(block.data(), static_cast<size_t>(in.gcount()));
+    if (text.size() > kMaxFileBytes)
+      throw InputError(cat(path.string(), ": more than ", kMaxFileBytes,
+                           " bytes read, the limit of a file (is it a device or an endless stream?)"));
+  }
   if (in.bad()) throw InputError(cat(path.string(), ": read error"));
-  return std::move(ss).str();
+  return text;
 }
 
 namespace {

@@ -5,7 +5,11 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <map>
+
+#include <unistd.h>
 
 #include "core/detail/format.hpp"
 #include "core/detail/kernel_column.hpp"
@@ -15,6 +19,7 @@
 #include "learn/detail/lssvm_checks.hpp"
 #include "lspbd/core/error.hpp"
 #include "lspbd/core/parallel.hpp"
+#include "lspbd/core/parse.hpp"
 
 namespace lspbd {
 
@@ -74,6 +79,40 @@ MatrixXd regularised_kernel(const Eigen::Ref<const MatrixXd>& X, double sigma, d
   return H;
 }
 
+//! Limit: the share of the memory available when it starts (MemAvailable) that the exact LS-SVM fit and its
+//! leave-one-out may take for their N x N matrices; LSPBD_MEMORY_LIMIT_GIB (GiB) sets the limit instead.
+constexpr double kMemoryLimitShare = 0.8;
+
+double memory_limit_bytes() {
+  if (const char* env = std::getenv("LSPBD_MEMORY_LIMIT_GIB"))
+    return parse_real(env, "LSPBD_MEMORY_LIMIT_GIB (GiB)", 1e-3, 1e6) * 1073741824.0;
+  if (std::FILE* f = std::fopen("/proc/meminfo", "r")) {
+    char line[256];
+    double kib = -1;
+    while (std::fgets(line, sizeof line, f))
+      if (std::sscanf(line, "MemAvailable: %lf kB", &kib) == 1) break;
+    std::fclose(f);
+    if (kib > 0) return kMemoryLimitShare * kib * 1024;
+  }
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGESIZE);
+  return pages > 0 && page > 0 ? kMemoryLimitShare * static_cast<double>(pages) * static_cast<double>(page) : 16.0 * 1073741824.0;
+}
+
+// Before allocating `copies` N x N matrices of doubles: a size the machine cannot hold is a message naming it
+// and what to do, not std::bad_alloc (or the kernel's OOM killer) after minutes.
+void check_kernel_memory(Index n, int copies) {
+  const auto fixed = [](double v) { return std::round(v * 10) / 10; };  // GiB to 0.1
+  const double gib = 1073741824.0, need = 8.0 * static_cast<double>(n) * static_cast<double>(n) * copies;
+  const double limit = memory_limit_bytes();
+  if (need <= limit) return;
+  const double nystrom = 8.0 * static_cast<double>(n) * 2000 * 2 / gib;
+  throw InputError(cat("LS-SVM: the exact fit of ", n, " pairs needs ", copies == 1 ? std::string("a matrix") : cat(copies, " matrices"), " of ", n, " x ", n, " (",
+                       fixed(need / gib), " GiB), more than the memory limit of ", fixed(limit / gib),
+                       " GiB; use fewer pairs (lspbd train: --training-rate or --stride) or the approximate fit ",
+                       "(--approx nystrom:2000, about ", fixed(nystrom),
+                       " GiB), or set LSPBD_MEMORY_LIMIT_GIB to raise the limit"));
+}
+
 // Below this N one thread fills and factorises faster than two start (and the BLAS's threads wake).
 constexpr Index kParallelFitMin = 768;
 
@@ -89,6 +128,7 @@ struct Factorised {
   Factorised(const Eigen::Ref<const MatrixXd>& X, const LssvmParams& p) {
     const Index n = X.rows();
     lapack = detail::lapack_available() && n >= kParallelFitMin && !in_parallel_for();
+    check_kernel_memory(n, 1);
     H = regularised_kernel(X, p.sigma, 1.0 / p.C, lapack ? detail::lapack_threads() : 1);
     bool ok = false;
     if (lapack) {
@@ -286,6 +326,7 @@ MatrixXd loo_residuals(const Eigen::Ref<const MatrixXd>& X, const Eigen::Ref<con
                        const LssvmParams& params) {
   check_params(params);
   check_data(X, Y);
+  check_kernel_memory(X.rows(), 2);  // H's factor and its inverse
   const Factorised f(X, params);
   const Dual d = solve_dual(f, Y, params.bias);
   const MatrixXd Linv = lower_inverse(f);
@@ -324,6 +365,7 @@ MatrixXd block_residuals(const Eigen::Ref<const MatrixXd>& X, const Eigen::Ref<c
     }
     return R;
   }
+  check_kernel_memory(X.rows(), 2);  // H's factor and its inverse
   const Factorised f(X, params);
   const Dual d = solve_dual(f, Y, params.bias);
   const MatrixXd Linv = lower_inverse(f);
@@ -345,6 +387,7 @@ BlockResidualsForEachC block_residuals_for_each_C(const Eigen::Ref<const MatrixX
   const Members members = block_members(X, block);
   const Index n = X.rows(), m = Y.cols();
   // K = Q diag(lambda) Q^T once; then H(C)^-1 = Q diag(1 / (lambda + 1/C)) Q^T for every C.
+  check_kernel_memory(n, 3);  // Q, the eigensolver's work space and H^-1's blocks
   MatrixXd Q = regularised_kernel(X, sigma, 0.0, fit_threads());
   VectorXd lambda;
   if (detail::lapack_available() && !in_parallel_for()) {

@@ -58,6 +58,8 @@ ResolvedOptions resolve(const MotionModel& model, const ReproductionOptions& o) 
   require(std::isfinite(r.dt) && r.dt > 0, cat("dt must be a finite number > 0, got ", r.dt));
   r.t_max = o.t_max.value_or(3.0 * d.longest_duration);
   require(std::isfinite(r.t_max) && r.t_max > 0, cat("t_max must be a finite number > 0, got ", r.t_max));
+  require(r.dt <= r.t_max, cat("dt (", r.dt, " s) is longer than t_max (", r.t_max,
+                               " s): the reproduction would take no step; lower dt or raise t_max"));
   require(r.t_max / r.dt <= kMaxSteps, cat("t_max / dt = ", r.t_max / r.dt, " steps, more than the limit of ",
                                            kMaxSteps, "; raise dt or lower t_max"));
   r.tol = o.tol;

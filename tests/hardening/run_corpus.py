@@ -21,16 +21,16 @@ MAX_STDERR = 2000  # a message names the problem; it never repeats a 10 MB field
 
 
 def case(name, cls, args=None, exit=3, message="", files=None, python=None, absent=(), present=(),
-         robot=False, timeout=120, check=None, setup=None):
+         robot=False, timeout=120, check=None, setup=None, env=None):
     """One case. cls: the issue's class numbers it covers (int or tuple). args: the CLI's arguments (strings,
     with {fix}, {src}, {ex}, {models}); or python: code run by the Python interpreter with the bindings on its path.
     files: name -> str | bytes | callable returning bytes, written into the case's folder first. absent /
     present: names that must not / must exist afterwards (also on success). check(folder) -> "" or a problem.
-    setup(folder): makes what files cannot (a FIFO). Never name a shared device such as /dev/null as an output:
+    setup(folder): makes what files cannot (a FIFO). env: variables set for the run. Never name a shared device such as /dev/null as an output:
     as root, a binary that does not refuse it replaces the machine's /dev/null with a regular file."""
     return dict(name=name, cls=cls if isinstance(cls, tuple) else (cls,), args=args, exit=exit, message=message,
                 files=files or {}, python=python, absent=absent, present=present, robot=robot, timeout=timeout,
-                check=check, setup=setup)
+                check=check, setup=setup, env=env or {})
 
 
 def listing(folder):
@@ -85,7 +85,7 @@ def run_case(c, cli, src, fix, pypath):
             c["setup"](d)
         before = listing(d)
         subst = dict(fix=fix, cli=cli, src=src, ex=os.path.join(src, "examples"), models=os.path.join(src, "models"))
-        env = dict(os.environ)
+        env = dict(os.environ, **c["env"])
         if c["python"] is not None:
             env["PYTHONPATH"] = pypath
             code = c["python"]

@@ -530,3 +530,48 @@ TEST(Lssvm, DirectionalDerivativeIsTheKernelsClosedFormAndACentralDifference) {
                                    Eigen::Ref<VectorXd>, Eigen::Ref<VectorXd>) const noexcept;
   [[maybe_unused]] const RealTime rt = &Lssvm::predict_with_directional_derivative;
 }
+
+// The exact fit's N x N matrix is checked against the memory limit before it is allocated (8 N^2 bytes per
+// matrix): a fit beyond it is an InputError naming the size and the approximate fit, not std::bad_alloc.
+TEST(Lssvm, AFitBeyondTheMemoryLimitIsRefusedBeforeAllocating) {
+  struct Limit {  // LSPBD_MEMORY_LIMIT_GIB = 0.001 (1,073,742 bytes) for the test's duration
+    Limit() { ::setenv("LSPBD_MEMORY_LIMIT_GIB", "0.001", 1); }
+    ~Limit() { ::unsetenv("LSPBD_MEMORY_LIMIT_GIB"); }
+  } limit;
+  std::mt19937 rng(3);
+  std::normal_distribution<double> nd;
+  auto data = [&](int n) {
+    MatrixXd X(n, 2), Y(n, 1);
+    for (int i = 0; i < n; ++i) X(i, 0) = nd(rng), X(i, 1) = nd(rng), Y(i, 0) = nd(rng);
+    return std::make_pair(X, Y);
+  };
+  const LssvmParams p{1.0, 10.0, true};
+  const auto [X366, Y366] = data(366);  // 8 * 366^2 = 1,071,648 bytes: within
+  EXPECT_NO_THROW((void)Lssvm::fit(X366, Y366, p));
+  const auto [X367, Y367] = data(367);  // 8 * 367^2 = 1,077,512 bytes: beyond
+  try {
+    (void)Lssvm::fit(X367, Y367, p);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("the exact fit of 367 pairs needs a matrix of 367 x 367"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("--approx nystrom:"), std::string::npos) << e.what();
+  }
+  // Leave-one-out holds two such matrices: 8 * 2 * 260^2 = 1,081,600 bytes is beyond, 259^2 within.
+  const auto [X260, Y260] = data(260);
+  EXPECT_THROW((void)loo_residuals(X260, Y260, p), InputError);
+  const auto [X259, Y259] = data(259);
+  EXPECT_NO_THROW((void)loo_residuals(X259, Y259, p));
+}
+
+TEST(Lssvm, AMemoryLimitThatIsNotANumberIsNamed) {
+  ::setenv("LSPBD_MEMORY_LIMIT_GIB", "lots", 1);
+  const MatrixXd X = MatrixXd::Random(10, 2), Y = MatrixXd::Random(10, 1);
+  try {
+    (void)Lssvm::fit(X, Y, {1.0, 10.0, true});
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("LSPBD_MEMORY_LIMIT_GIB"), std::string::npos) << e.what();
+  }
+  ::unsetenv("LSPBD_MEMORY_LIMIT_GIB");
+}

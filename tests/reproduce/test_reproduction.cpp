@@ -159,6 +159,10 @@ TEST(Reproduction, OptionErrorsNameTheOption) {
   o = {};
   o.dt = 1e-9;
   EXPECT_NE(error(o).find("steps, more than the limit"), std::string::npos);
+  o = {};
+  o.dt = 2.0;
+  o.t_max = 1.0;
+  EXPECT_EQ(error(o), "dt (2 s) is longer than t_max (1 s): the reproduction would take no step; lower dt or raise t_max");
   MotionGenerator gen(model, {});
   EXPECT_THROW(gen.reset(VectorXd::Zero(3)), InvalidArgument);
 }

@@ -31,7 +31,7 @@ CASES = [
     case("simulate_push_limit_no_log_file", 8, SIM + ["--t-max", "1", "--push", "0.35,0.3,10000,0,0"], exit=0,
          robot=True, absent=["MUJOCO_LOG.TXT"], present=["run/metrics.json"], timeout=300),
     case("reproduce_dt_over_t_max", 8, ["reproduce", "--model", "{fix}/m2.json", "--start", "-100,40", "--dt", "10",
-                                        "--t-max", "1", "-o", "t.csv"], message="--dt 10.000000 s is longer than --t-max"),
+                                        "--t-max", "1", "-o", "t.csv"], message="dt (10 s) is longer than t_max (1 s)"),
     case("task_dt_over_t_max", 8, ["generate-demos", "--task", "t.yaml", "-o", "d.csv"],
          message="key 'reproduction.dt': is longer than reproduction.t_max (5 > 1 s)",
          files={"t.yaml": task(lambda t: t.replace("  dt: 0.05 ", "  dt: 5 ").replace("  t_max: 120", "  t_max: 1"))}),
