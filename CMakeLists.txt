@@ -118,6 +118,7 @@ if(LSPBD_BUILD_ROBOT)
     src/robot/diff_ik.cpp
     src/robot/admittance.cpp
     src/robot/controller.cpp
+    src/robot/observer.cpp
     src/sim/simulation.cpp
     src/sim/run.cpp
   )

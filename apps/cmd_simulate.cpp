@@ -12,8 +12,9 @@ namespace lspbd::cli {
 namespace {
 
 struct SimArgs {
-  std::string task, model, start, push, intruder, out, urdf, mjcf, figures = "auto";
-  bool no_force_loop = false;
+  std::string task, model, start, push, push_body = "tool", intruder, out, urdf, mjcf, figures = "auto", on_contact;
+  bool no_force_loop = false, sensor_noise = false;
+  unsigned noise_seed = 1;
   std::optional<double> t_max;
 };
 
@@ -45,6 +46,13 @@ void run_sim(const SimArgs& a) {
                           std::to_string(sim::kMaxSimSeconds) + " s (leave it out for the task's reproduction t_max)");
   o.t_max = a.t_max.value_or(0.0);
   o.control.force_loop = !a.no_force_loop;
+  // The contact reaction: --on-contact, else the task file's robot.on_contact, else compliant (docs/arm.md).
+  if (!a.on_contact.empty())
+    o.control.contact.on_contact = robot::on_contact_from_string(a.on_contact, "--on-contact");
+  else if (!task.on_contact.empty())
+    o.control.contact.on_contact = robot::on_contact_from_string(task.on_contact, a.task + ": robot.on_contact");
+  o.noise.on = a.sensor_noise;
+  o.noise.seed = a.noise_seed;
   if (!a.start.empty()) {
     const auto s = parse_numbers(a.start, "--start");
     if (s.size() != 3) throw InvalidArgument("--start needs 3 numbers (x', y', z' of the task frame)");
@@ -58,7 +66,7 @@ void run_sim(const SimArgs& a) {
     if (!(Eigen::Vector3d(p[2], p[3], p[4]).norm() <= sim::kMaxPushForce))
       throw InvalidArgument("--push: a force of " + std::to_string(Eigen::Vector3d(p[2], p[3], p[4]).norm()) +
                             " N is more than the limit of " + std::to_string(sim::kMaxPushForce) + " N");
-    o.push = sim::Push{p[0], p[1], Eigen::Vector3d(p[2], p[3], p[4])};
+    o.push = sim::Push{p[0], p[1], Eigen::Vector3d(p[2], p[3], p[4]), a.push_body};
   }
   if (!a.intruder.empty()) o.intruder = parse_intruder(a.intruder);
   const sim::SimRun run = sim::simulate_run(arm, *model, task, o);
@@ -79,7 +87,14 @@ void add_simulate_command(CLI::App& app) {
   sc->add_option(
       "--intruder", s->intruder,
       "t0,duration,from_x,from_y,from_z,to_x,to_y,to_z[,radius]: a sphere moving into the path (task frame)");
-  sc->add_flag("--no-force-loop", s->no_force_loop, "position control only");
+  sc->add_option("--push-body", s->push_body, "the body the push acts on (link_1 ... link_7, tool)")
+      ->capture_default_str();
+  sc->add_flag("--no-force-loop", s->no_force_loop, "no wrist force loop");
+  sc->add_option("--on-contact", s->on_contact,
+                 "stop, reflex, compliant or ignore: the reaction to a contact the joint-torque observer detects "
+                 "(default: the task's robot.on_contact, else compliant)");
+  sc->add_flag("--sensor-noise", s->sensor_noise, "noise on the joint sensors (position, velocity, torque)");
+  sc->add_option("--noise-seed", s->noise_seed, "seed of the sensor noise")->capture_default_str();
   sc->add_option("--t-max", s->t_max, "simulated seconds at most (default: the task's reproduction t_max)");
   sc->add_option("--urdf", s->urdf, "the arm's URDF (default: models/iiwa14.urdf)");
   sc->add_option("--mjcf", s->mjcf, "the arm's MuJoCo model (default: models/iiwa14.xml)");

@@ -368,7 +368,15 @@ def simulate_figures(out):
                         ax3.plot(*[P[[a, b], k] for k in (1, 2, 0)], color="0.4")
     ax3.plot(log["ref_y"], log["ref_z"], log["ref_x"], color="0.6", lw=1, label="reference")
     ax3.plot(log["tool_y"], log["tool_z"], log["tool_x"], color=OK, lw=1.6, label="tool")
-    ax3.scatter([0], [0], [0], marker="*", color="gold", s=120, edgecolor="k")
+    goal = metrics.get("goal", [0, 0, 0])  # the task's goal (task frame), not the frame's origin
+    ax3.scatter([goal[1]], [goal[2]], [goal[0]], marker="*", color="gold", s=120, edgecolor="k", label="goal")
+    intruder = metrics.get("intruder")
+    if intruder:  # its path, and the sphere where it stops
+        a, b, rad = np.array(intruder["from"]), np.array(intruder["to"]), intruder["radius"]
+        ax3.plot([a[1], b[1]], [a[2], b[2]], [a[0], b[0]], color="tab:blue", ls=":", lw=1)
+        u, v = np.meshgrid(np.linspace(0, 2 * np.pi, 20), np.linspace(0, np.pi, 10))
+        ax3.plot_surface(b[1] + rad * np.cos(u) * np.sin(v), b[2] + rad * np.sin(u) * np.sin(v),
+                         b[0] + rad * np.cos(v), color="tab:blue", alpha=0.4)
     ax3.set_xlabel("y' (mm)")
     ax3.set_ylabel("z' (mm)")
     ax3.set_zlabel("x' (mm)")
@@ -378,6 +386,10 @@ def simulate_figures(out):
     for name, r in runs:
         ax.plot(r["tool_y"], r["tool_z"], lw=1.6, label="tool, " + name)
     ax.plot(log["ref_y"], log["ref_z"], color="0.6", lw=0.8, ls="--", label="reference")
+    ax.plot(goal[1], goal[2], marker="*", color="gold", markersize=14, markeredgecolor="k", ls="", label="goal")
+    if intruder:
+        ax.plot([a[1], b[1]], [a[2], b[2]], color="tab:blue", ls=":", lw=1)
+        ax.add_patch(plt.Circle((b[1], b[2]), rad, color="tab:blue", alpha=0.4, label="intruder (at rest)"))
     ax.set_xlabel("y' (mm)")
     ax.set_ylabel("z' (mm)")
     ax.set_aspect("equal", adjustable="datalim")

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <functional>
 #include <kdl/chain.hpp>
+#include <kdl/chaindynparam.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainiksolverpos_lma.hpp>
 #include <kdl/chainjnttojacsolver.hpp>
@@ -36,11 +37,23 @@ struct Arm::Impl {
   mutable KDL::JntArray q;
   mutable KDL::Frame frame;
   mutable KDL::Jacobian J;
+  std::unique_ptr<KDL::ChainDynParam> dyn;
+  mutable KDL::JntArray qd, coriolis, gravity;
+  mutable KDL::JntSpaceInertiaMatrix H;
+  std::vector<int> joint_segment;  // per joint: the index of its segment in the chain
   explicit Impl(KDL::Chain c) : chain(std::move(c)) {
     fk = std::make_unique<KDL::ChainFkSolverPos_recursive>(chain);
     jac = std::make_unique<KDL::ChainJntToJacSolver>(chain);
-    q = KDL::JntArray(chain.getNrOfJoints());
-    J = KDL::Jacobian(chain.getNrOfJoints());
+    dyn = std::make_unique<KDL::ChainDynParam>(chain, KDL::Vector(0, 0, -9.81));
+    const unsigned n = chain.getNrOfJoints();
+    q = KDL::JntArray(n);
+    qd = KDL::JntArray(n);
+    coriolis = KDL::JntArray(n);
+    gravity = KDL::JntArray(n);
+    H = KDL::JntSpaceInertiaMatrix(n);
+    J = KDL::Jacobian(n);
+    for (unsigned s = 0; s < chain.getNrOfSegments(); ++s)
+      if (chain.getSegment(s).getJoint().getType() != KDL::Joint::None) joint_segment.push_back(static_cast<int>(s));
   }
 };
 
@@ -234,7 +247,11 @@ Arm::~Arm() = default;
 Arm::Arm(Arm&&) noexcept = default;
 Arm& Arm::operator=(Arm&&) noexcept = default;
 Arm::Arm(const Arm& o)
-    : impl_(std::make_unique<Impl>(o.impl_->chain)), limits_(o.limits_), base_(o.base_), tip_(o.tip_) {}
+    : impl_(std::make_unique<Impl>(o.impl_->chain)),
+      limits_(o.limits_),
+      joint_links_(o.joint_links_),
+      base_(o.base_),
+      tip_(o.tip_) {}
 Arm& Arm::operator=(const Arm& o) {
   if (this != &o) *this = Arm(o);
   return *this;
@@ -302,6 +319,7 @@ Arm Arm::from_urdf_string(const std::string& xml, const std::string& tip_link, c
       if (!(lo < hi)) throw InputError(cat(where, ": joint '", j->name, "' has lower limit >= upper"));
       if (!(vel > 0)) throw InputError(cat(where, ": joint '", j->name, "' needs a velocity limit > 0"));
       arm.limits_.names.push_back(j->name);
+      arm.joint_links_.push_back((*it)->name);
       auto push = [](Eigen::VectorXd& v, double x) {
         v.conservativeResize(v.size() + 1);
         v(v.size() - 1) = x;
@@ -349,6 +367,55 @@ void Arm::jacobian(const Eigen::Ref<const Eigen::VectorXd>& q, Jacobian& J) cons
   impl_->jac->JntToJac(impl_->q, impl_->J);
   J = Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic>, Eigen::Unaligned>(impl_->J.data.data(), 6,
                                                                                    impl_->J.data.cols());
+}
+
+void Arm::dynamics(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                   JointMatrix& M, JointVector& c, JointVector& g) const noexcept {
+  const Eigen::Index n = dof();
+  view(impl_->q) = q;
+  view(impl_->qd) = qd;
+  impl_->dyn->JntToMass(impl_->q, impl_->H);
+  impl_->dyn->JntToCoriolis(impl_->q, impl_->qd, impl_->coriolis);
+  impl_->dyn->JntToGravity(impl_->q, impl_->gravity);
+  M = Eigen::Map<const Eigen::MatrixXd, Eigen::Unaligned>(impl_->H.data.data(), n, n);
+  c = view(impl_->coriolis);
+  g = view(impl_->gravity);
+}
+
+void Arm::point_jacobian(const Eigen::Ref<const Eigen::VectorXd>& q, int joint, const Eigen::Vector3d& p,
+                         PointJacobian& J) const noexcept {
+  const int n = dof();
+  J.setZero(3, n);
+  view(impl_->q) = q;
+  for (int j = 0; j <= joint && j < n; ++j) {
+    const int s = impl_->joint_segment[static_cast<size_t>(j)];
+    KDL::Frame parent;  // the frame where segment s starts, in which its joint's axis and origin are given
+    impl_->fk->JntToCart(impl_->q, parent, s);
+    const KDL::Joint& kj = impl_->chain.getSegment(static_cast<unsigned>(s)).getJoint();
+    const KDL::Vector a = parent.M * kj.JointAxis(), o = parent * kj.JointOrigin();
+    const Eigen::Vector3d axis(a.x(), a.y(), a.z()), origin(o.x(), o.y(), o.z());
+    if (kj.getType() == KDL::Joint::TransAxis)
+      J.col(j) = axis;
+    else
+      J.col(j) = axis.cross(p - origin);
+  }
+}
+
+void Arm::joint_origins(const Eigen::Ref<const Eigen::VectorXd>& q,
+                        Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxJoints + 1>& origins) const noexcept {
+  const int n = dof();
+  origins.resize(3, n + 1);
+  view(impl_->q) = q;
+  for (int j = 0; j < n; ++j) {
+    const int s = impl_->joint_segment[static_cast<size_t>(j)];
+    KDL::Frame parent;
+    impl_->fk->JntToCart(impl_->q, parent, s);
+    const KDL::Vector o = parent * impl_->chain.getSegment(static_cast<unsigned>(s)).getJoint().JointOrigin();
+    origins.col(j) = Eigen::Vector3d(o.x(), o.y(), o.z());
+  }
+  KDL::Frame tip;
+  impl_->fk->JntToCart(impl_->q, tip);
+  origins.col(n) = Eigen::Vector3d(tip.p.x(), tip.p.y(), tip.p.z());
 }
 
 std::vector<std::pair<std::string, Eigen::Isometry3d>> Arm::link_poses(

@@ -1,5 +1,8 @@
 #include "lspbd/robot/controller.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "core/detail/format.hpp"
 #include "lspbd/core/error.hpp"
 
@@ -18,6 +21,20 @@ ArmController::ArmController(const Arm& arm, const MotionModel& model, const Rep
       dt_(gen_.options().dt),
       q_ref_(Eigen::VectorXd::Zero(arm.dof())),
       qdot_ref_(Eigen::VectorXd::Zero(arm.dof())) {
+  const int n = arm.dof();
+  if (params.contact.observer) observer_.emplace(arm, params.contact.estimator, dt_);
+  const ContactParams& c = params.contact;
+  if (c.max_acceleration.size() == 0)
+    max_acc_ = JointVector::Constant(n, 10.0);
+  else if (c.max_acceleration.size() == n && (c.max_acceleration.array() > 0).all() && c.max_acceleration.allFinite())
+    max_acc_ = c.max_acceleration;
+  else
+    throw InvalidArgument(cat("arm controller: max_acceleration needs ", n, " values > 0"));
+  auto positive = [](double v) { return std::isfinite(v) && v > 0; };
+  if (!positive(c.reflex_speed) || !(c.reflex_time >= 0) || !positive(c.compliance_damping) || !(c.resume_after >= 0))
+    throw InvalidArgument(
+        "arm controller: reflex speed and compliance damping must be > 0, reflex time and resume_after >= 0");
+  reflex_dir_ = JointVector::Zero(n);
   in_.measured_position = Eigen::VectorXd::Zero(model.dim());
   out_ = gen_.make_output();
   if (model.dim() != 3)
@@ -38,12 +55,133 @@ void ArmController::reset(const Eigen::Ref<const Eigen::VectorXd>& q) {
   out_ = gen_.make_output();
 }
 
+void ArmController::reset(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) {
+  reset(q);
+  if (qd.size() != q.size()) throw InvalidArgument(cat("arm controller: ", qd.size(), " joint velocities for ", q.size()));
+  if (observer_) observer_->reset(q, qd);
+  reacting_ = tool_contact_ = false;
+  pending_t_ = -1;
+}
+
+const char* to_string(OnContact c) noexcept {
+  switch (c) {
+    case OnContact::Ignore: return "ignore";
+    case OnContact::Stop: return "stop";
+    case OnContact::Reflex: return "reflex";
+    case OnContact::Compliant: return "compliant";
+  }
+  return "?";
+}
+
+OnContact on_contact_from_string(const std::string& name, const std::string& where) {
+  for (OnContact c : {OnContact::Ignore, OnContact::Stop, OnContact::Reflex, OnContact::Compliant})
+    if (name == to_string(c)) return c;
+  throw InvalidArgument(cat(where, ": '", name, "' is not a contact reaction; expected stop, reflex, compliant or ignore"));
+}
+
 void ArmController::set_goal(const Eigen::Ref<const Eigen::VectorXd>& goal_task) {
   if (goal_task.size() != 3) throw InvalidArgument(cat("arm controller: a goal of ", goal_task.size(), " entries, not 3"));
   in_.goal = goal_task;
 }
 
 void ArmController::set_obstacles(std::vector<Obstacle> obstacles) { in_.obstacles = std::move(obstacles); }
+
+ControlStep ArmController::step(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                                const Eigen::Ref<const Eigen::VectorXd>& tau, const Eigen::Vector3d& F) noexcept {
+  if (!observer_) return step(q, F);
+  observer_->update(q, qd, tau);
+  ControlStep out;
+  out.contact = observer_->in_contact();
+  // A contact the wrist sensor sees is at the tool: the force loop answers it (the observer sees it too).
+  // The wrist sensor's reading trails the joint torques by a period: a detection waits confirm_time for it.
+  const bool at_tool = params_.force_loop && F.norm() > params_.admittance.threshold;
+  const OnContact how = params_.contact.on_contact;
+  if (!out.contact) {
+    pending_t_ = -1, tool_contact_ = false;
+  } else if (!reacting_) {
+    if (pending_t_ < 0) pending_t_ = 0;
+    else pending_t_ += dt_;
+    tool_contact_ = tool_contact_ || at_tool;
+  }
+  if (!reacting_ && out.contact && !tool_contact_ && pending_t_ >= params_.contact.confirm_time - 1e-12 &&
+      how != OnContact::Ignore) {
+    reacting_ = true;
+    react_t_ = quiet_t_ = 0;
+    // From the arm as it is: a reference that leads a blocked arm would keep pressing.
+    q_ref_ = q;
+    qdot_ref_ = qd;
+    const JointVector& r = observer_->residual();
+    const double rmax = r.cwiseAbs().maxCoeff();
+    reflex_dir_ = rmax > 0 ? JointVector(r / rmax) : JointVector::Zero(r.size());
+  }
+  if (reacting_) {
+    x_meas_ = ik_.measure(q).translation();
+    return react(q, out);
+  }
+  const ControlStep nominal = step(q, F);
+  out.status = nominal.status;
+  out.events = nominal.events;
+  out.force_active = nominal.force_active;
+  return out;
+}
+
+ControlStep ArmController::react(const Eigen::Ref<const Eigen::VectorXd>& q, ControlStep out) noexcept {
+  const ContactParams& c = params_.contact;
+  const JointLimits& lim = ik_.arm().limits();
+  const Eigen::Index n = q.size();
+  const JointVector& r = observer_->residual();
+  react_t_ += dt_;
+  out.reacting = true;
+  out.status = Status::Running;
+  // The joint velocity the reaction asks for.
+  JointVector target = JointVector::Zero(n);
+  if (c.on_contact == OnContact::Reflex && react_t_ < c.reflex_time) {
+    target = c.reflex_speed * reflex_dir_;
+  } else if (c.on_contact == OnContact::Compliant && observer_->in_contact()) {
+    // Admittance on the estimated torque with the release threshold as deadband: the arm gives way along r.
+    const JointVector& off = observer_->threshold_off();
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const double e = std::abs(r(j)) > off(j) ? r(j) - std::copysign(off(j), r(j)) : 0.0;
+      target(j) = e / c.compliance_damping;
+    }
+  }
+  // Limits: acceleration, then speed (scaled, direction kept), then position (held inside the margin).
+  JointVector qdot = qdot_ref_;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const double dv = target(j) - qdot(j), dv_max = max_acc_(j) * dt_;
+    if (std::abs(dv) > dv_max) out.accel_clamped = true;
+    qdot(j) += std::clamp(dv, -dv_max, dv_max);
+  }
+  double scale = 1;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const double vmax = params_.ik.speed_share * lim.velocity(j);
+    if (std::abs(qdot(j)) > vmax) scale = std::min(scale, vmax / std::abs(qdot(j)));
+  }
+  if (scale < 1) qdot *= scale, out.events.speed_clamped = true;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const double lo = lim.lower(j) + params_.ik.limit_margin, hi = lim.upper(j) - params_.ik.limit_margin;
+    double next = q_ref_(j) + qdot(j) * dt_;
+    next = std::clamp(next, q(j) - params_.ik.max_lag, q(j) + params_.ik.max_lag);
+    if (next > hi || next < lo) {
+      next = std::clamp(next, lo, hi);
+      out.events.limit_clamped = true;
+      out.events.limit_joints |= 1u << j;
+    }
+    qdot_ref_(j) = (next - q_ref_(j)) / dt_;
+    q_ref_(j) = next;
+  }
+  x_ref_ = x_meas_;
+  // Resume: the contact gone and the arm at rest for resume_after; the DS carries on from where it is.
+  const bool at_rest = qdot_ref_.cwiseAbs().maxCoeff() < 1e-3;
+  quiet_t_ = (!observer_->in_contact() && at_rest) ? quiet_t_ + dt_ : 0.0;
+  if (quiet_t_ >= c.resume_after) {
+    reacting_ = false;
+    admittance_.reset();
+    qdot_ref_.setZero();
+    gen_.reset(frame_.to_task(x_meas_));
+  }
+  return out;
+}
 
 ControlStep ArmController::step(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Vector3d& F) noexcept {
   ControlStep out;

@@ -17,18 +17,37 @@ robot::Arm load_arm(const std::filesystem::path& urdf) {
 
 SimRun simulate_run(const robot::Arm& arm, const MotionModel& model, const Task& task, const SimOptions& options) {
   SimRun run{options, simulate(arm, model, task, options), std::nullopt};
-  if ((options.push || options.intruder) && options.control.force_loop) {
+  const bool reacts = options.control.contact.observer && options.control.contact.on_contact != robot::OnContact::Ignore;
+  if ((options.push || options.intruder) && (options.control.force_loop || reacts)) {
+    // The baseline: position control alone (the observer still reports, it does not act).
     SimOptions off = options;
     off.control.force_loop = false;
+    off.control.contact.on_contact = robot::OnContact::Ignore;
     run.without_force_loop = simulate(arm, model, task, off);
   }
   return run;
 }
 
 nlohmann::json metrics_json(const SimMetrics& m) {
+  nlohmann::json contacts = nlohmann::json::array();
+  for (const ContactEvent& c : m.contacts)
+    contacts.push_back({{"start", c.start},
+                        {"end", c.end},
+                        {"duration_s", c.end - c.start},
+                        {"detected", c.detected >= 0 ? nlohmann::json(c.detected) : nlohmann::json(nullptr)},
+                        {"detection_delay_s",
+                         c.detection_delay >= 0 ? nlohmann::json(c.detection_delay) : nlohmann::json(nullptr)},
+                        {"link", c.link},
+                        {"touched", c.touched},
+                        {"peak_force_n", c.peak_force},
+                        {"peak_force_estimate_n", c.peak_force_estimate},
+                        {"reaction", c.reaction}});
   return {{"reached_goal", m.reached_goal},
           {"status", m.status},
           {"final_error_mm", m.final_error},
+          {"tolerance_mm", m.tolerance},
+          {"goal", {m.goal(0), m.goal(1), m.goal(2)}},
+          {"sensor_zeroing", m.sensor_zeroing},
           {"tracking_error_max_mm", m.tracking_error_max},
           {"tracking_error_rms_mm", m.tracking_error_rms},
           {"path_deviation_mm", m.path_deviation},
@@ -41,6 +60,11 @@ nlohmann::json metrics_json(const SimMetrics& m) {
           {"speed_clamp_steps", m.speed_clamps},
           {"limit_clamp_steps", m.limit_clamps},
           {"limit_clamp_steps_per_joint", m.limit_clamps_per_joint},
+          {"on_contact", m.on_contact},
+          {"contacts", contacts},
+          {"false_detections", m.false_detections},
+          {"observer_residual_max_nm", m.observer_residual_max},
+          {"accel_clamp_steps", m.accel_clamps},
           {"simulated_seconds", m.duration},
           {"wall_seconds", m.wall_seconds},
           {"realtime_factor", m.wall_seconds > 0 ? m.duration / m.wall_seconds : 0.0}};
@@ -52,6 +76,15 @@ nlohmann::json run_json(const SimRun& run, const robot::Arm& arm, const Task& ta
   nlohmann::json j = metrics_json(run.result.metrics);
   j["force_loop"] = o.control.force_loop;
   if (o.start) j["start"] = {(*o.start)(0), (*o.start)(1), (*o.start)(2)};
+  if (o.intruder) {
+    const Intruder& in = *o.intruder;
+    j["intruder"] = {{"t0", in.t0},
+                     {"duration", in.duration},
+                     {"hold", in.hold},
+                     {"from", {in.from(0), in.from(1), in.from(2)}},
+                     {"to", {in.to(0), in.to(1), in.to(2)}},
+                     {"radius", in.radius}};
+  }
   if (run.without_force_loop) j["without_force_loop"] = metrics_json(run.without_force_loop->metrics);
   nlohmann::json limits = nlohmann::json::array();
   for (int i = 0; i < arm.dof(); ++i)
@@ -83,7 +116,7 @@ std::string run_summary(const SimRun& run, const robot::Arm& arm, const std::fil
   os << "simulate: " << m.status << ", final error " << m.final_error << " mm, path deviation " << m.path_deviation
      << " mm, peak contact force " << m.peak_contact_force << " N";
   if (run.without_force_loop)
-    os << " (without the force loop: " << run.without_force_loop->metrics.peak_contact_force << " N, "
+    os << " (without the force loop and the contact reaction: " << run.without_force_loop->metrics.peak_contact_force << " N, "
        << run.without_force_loop->metrics.status << ")";
   os << ", " << m.duration << " s simulated in " << m.wall_seconds << " s\n"
      << "results: " << (out / "sim.csv").string() << ", " << (out / "metrics.json").string() << "\n";
@@ -93,6 +126,18 @@ std::string run_summary(const SimRun& run, const robot::Arm& arm, const std::fil
       if (m.limit_clamps_per_joint[j] > 0) os << arm.limits().names[j] << ": " << m.limit_clamps_per_joint[j] << " ms; ";
     os << "the planned path leaves what the arm reaches with the tool down: check it with lspbd arm ik)\n";
   }
+  for (const ContactEvent& c : m.contacts) {
+    os << "contact at " << c.start << " s for " << c.end - c.start << " s (" << c.touched << "), peak " << c.peak_force
+       << " N: ";
+    if (c.detected >= 0)
+      os << "detected after " << 1000 * c.detection_delay << " ms at " << c.link << ", reaction " << c.reaction << "\n";
+    else
+      os << "not detected\n";
+  }
+  if (m.false_detections > 0) os << "warning: " << m.false_detections << " contact detections without a contact\n";
+  if (!m.reached_goal && m.status == "converged")
+    os << "warning: the reproduction converged but the tool ended " << m.final_error << " mm from the goal (tolerance "
+       << m.tolerance << " mm)\n";
   for (const auto& w : m.mujoco_warnings) os << "warning: MuJoCo: " << w << "\n";
   return os.str();
 }

@@ -8,6 +8,7 @@
 #include <memory>
 #include <mutex>
 #include <vector>
+#include <random>
 #include <set>
 #include <sstream>
 
@@ -134,6 +135,19 @@ ModelPtr load_xml_text(const std::string& xml, const std::string& where) {
   return m;
 }
 
+// A contact's force: MuJoCo's contact normal force, or the push's (a push is no MuJoCo contact).
+double pushing_force_of(double push_norm, bool pushed, double contact) { return pushed ? std::max(push_norm, contact) : contact; }
+
+// Joint speed below which the arm counts as at rest for the sensor's zeroing, rad/s.
+constexpr double kRestSpeed = 1e-3;
+
+// Whether any arm geom (contype 1) touches the scene now.
+bool arm_touches(const mjModel* m, const mjData* d) {
+  for (int c = 0; c < d->ncon; ++c)
+    if (m->geom_contype[d->contact[c].geom1] || m->geom_contype[d->contact[c].geom2]) return true;
+  return false;
+}
+
 int id_of(const mjModel* m, int type, const std::string& name, const std::string& where) {
   const int id = mj_name2id(m, type, name.c_str());
   if (id < 0) throw InputError(cat(where, ": the MuJoCo model has no ", name));
@@ -235,10 +249,12 @@ static SimResult simulate_unchecked(const robot::Arm& arm, const MotionModel& mo
                          " motors; the URDF arm has ", n, " joints"));
   const double dt = m->opt.timestep;
   const int tool_body = id_of(m.get(), mjOBJ_BODY, "tool", mjcf.string());
+  const int push_body = o.push ? id_of(m.get(), mjOBJ_BODY, o.push->body, mjcf.string()) : -1;
   const int flange = id_of(m.get(), mjOBJ_SITE, "flange", mjcf.string());
   const int tip_site = id_of(m.get(), mjOBJ_SITE, "tool_tip", mjcf.string());
   const int force_sensor = id_of(m.get(), mjOBJ_SENSOR, "wrist_force", mjcf.string());
   const int fadr = m->sensor_adr[force_sensor];
+  const double tool_mass = m->body_subtreemass[tool_body];
   const int intruder_body = o.intruder ? id_of(m.get(), mjOBJ_BODY, "intruder", mjcf.string()) : -1;
   const int mocap = intruder_body >= 0 ? m->body_mocapid[intruder_body] : -1;
   std::vector<int> obstacle_mocap;  // per task obstacle: its mocap index when it moves, else -1
@@ -264,7 +280,21 @@ static SimResult simulate_unchecked(const robot::Arm& arm, const MotionModel& mo
   ro.dt = dt;
   const double t_run = o.t_max > 0 ? o.t_max : resolve(model, ro).t_max;
   ro.t_max = t_run;
-  robot::ArmController ctrl(arm, model, ro, frame, o.control, preferred_posture(arm), tool_down());
+  robot::ControllerParams cp = o.control;
+  robot::ObserverParams& est = cp.contact.estimator;
+  // The drives' rotor inertia and viscous friction, which the URDF does not carry: identified on a real arm,
+  // here the MJCF's own.
+  if (est.armature.size() == 0) est.armature = Eigen::Map<const VectorXd>(m->dof_armature, n);
+  if (est.viscous.size() == 0) est.viscous = Eigen::Map<const VectorXd>(m->dof_damping, n);
+  // The DS converges 10% inside the task's tolerance: the tool trails its reference by the tracking error
+  // (under 0.1 mm, test), and the run has reached the goal only when the tool is within the task's tolerance.
+  ReproductionOptions ro_ctrl = ro;
+  ro_ctrl.tol = 0.9 * ro.tol;
+  robot::ArmController ctrl(arm, model, ro_ctrl, frame, cp, preferred_posture(arm), tool_down());
+  const bool observing = cp.contact.observer;
+  std::mt19937_64 rng(o.noise.seed);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  auto noisy = [&](double sigma) { return o.noise.on ? sigma * gauss(rng) : 0.0; };
 
   for (int j = 0; j < n; ++j) d->qpos[j] = q0(j);
   mj_forward(m.get(), d.get());
@@ -274,11 +304,12 @@ static SimResult simulate_unchecked(const robot::Arm& arm, const MotionModel& mo
       ro.modulation.enabled ? reproduce_task(task, model, start, ro) : reproduce(model, start, ro);
   std::vector<Obstacle> obstacles_now;  // the task's obstacles at the motion's time (moving ones moved)
   std::vector<Vector3d> executed;  // the tool every 10 ms, task frame
-  VectorXd q(n), qd(n), q_hold = q0, qd_zero = VectorXd::Zero(n);
+  VectorXd q(n), qd(n), q_hold = q0, qd_zero = VectorXd::Zero(n), tau_applied = VectorXd::Zero(n), tau_meas(n);
   std::vector<std::string> names = {"t"};
   for (int j = 0; j < n; ++j) names.push_back("q" + std::to_string(j + 1));
   for (int j = 0; j < n; ++j) names.push_back("qd" + std::to_string(j + 1));
-  for (const char* k : {"ref_x", "ref_y", "ref_z", "tool_x", "tool_y", "tool_z", "f_x", "f_y", "f_z", "contact"})
+  for (const char* k : {"ref_x", "ref_y", "ref_z", "tool_x", "tool_y", "tool_z", "f_x", "f_y", "f_z", "contact",
+                        "detected", "residual"})
     names.push_back(k);
   std::vector<Eigen::RowVectorXd> rows;
   SimMetrics mt;
@@ -293,25 +324,97 @@ static SimResult simulate_unchecked(const robot::Arm& arm, const MotionModel& mo
   const long max_steps = settle_steps + static_cast<long>(std::ceil(t_run / dt)) + 1;
   Status status = Status::Running;
   std::set<std::string> touching;  // "arm geom with scene geom" pairs that made contact
+  // Contact episodes: physical (MuJoCo's contact forces, or the push), with the observer's detection.
+  // A gap shorter than kMergeGap joins two touches into one contact.
+  constexpr double kMergeGap = 0.05;
+  bool detected_now = false, reacting_now = false, force_active_now = false, detected_before = false;
+  int open = -1;
+  std::vector<std::set<std::string>> touched;
+  const robot::MomentumObserver* obs = ctrl.observer();
+  mt.on_contact = observing ? robot::to_string(cp.contact.on_contact) : "ignore";
+  const auto track_contact = [&](double tm, bool physical, const std::string& pushed,
+                                 const std::set<std::string>& geoms, double force, bool detected, bool reacting,
+                                 const VectorXd& q_now) {
+    if (physical) {
+      if (open < 0) {
+        if (!mt.contacts.empty() && tm - mt.contacts.back().end < kMergeGap) {
+          open = static_cast<int>(mt.contacts.size()) - 1;
+        } else {
+          mt.contacts.emplace_back();
+          mt.contacts.back().start = tm;
+          touched.emplace_back();
+          open = static_cast<int>(mt.contacts.size()) - 1;
+        }
+      }
+      ContactEvent& e = mt.contacts[static_cast<size_t>(open)];
+      e.end = tm;
+      e.peak_force = std::max(e.peak_force, pushing_force_of(o.push ? o.push->force.norm() : 0.0, !pushed.empty(), force));
+      touched[static_cast<size_t>(open)].insert(geoms.begin(), geoms.end());
+      if (!pushed.empty()) touched[static_cast<size_t>(open)].insert(pushed + " (push)");
+    } else {
+      open = -1;
+    }
+    // The contact a detection belongs to: the open one, or one that ended moments ago.
+    ContactEvent* e = nullptr;
+    if (!mt.contacts.empty() && tm - mt.contacts.back().end < 2 * kMergeGap) e = &mt.contacts.back();
+    if (detected && !detected_before) {
+      if (!e) ++mt.false_detections;
+      else if (e->detected < 0) e->detected = tm, e->detection_delay = tm - e->start;
+    }
+    if (detected && e && obs && obs->contact_joint() >= 0) {
+      e->link = arm.joint_link(obs->contact_joint());
+      e->peak_force_estimate = std::max(e->peak_force_estimate, obs->contact_force(q_now).norm());
+      if (reacting)
+        e->reaction = mt.on_contact;
+      else if (e->reaction.empty() || e->reaction == "none")
+        e->reaction = force_active_now ? "force loop" : "none";
+    }
+    if (obs && !detected && !e) mt.observer_residual_max = std::max(mt.observer_residual_max, obs->residual().cwiseAbs().maxCoeff());
+    detected_before = detected;
+  };
   long step = 0;
-  for (; step < max_steps && status == Status::Running; ++step) {
+  // After convergence the control keeps the converged reference for kFinalSettle s (the generator holds it):
+  // the report measures the tool settled on it, not trailing it by the IK's lag (6 time constants of its gain).
+  constexpr double kFinalSettle = 0.3;
+  bool finished = false;
+  long end_step = max_steps;
+  for (; step < end_step; ++step) {
     const double t = step * dt;
     mj_step1(m.get(), d.get());
-    for (int j = 0; j < n; ++j) q(j) = d->qpos[j], qd(j) = d->qvel[j];
+    // The joints as the arm's sensors give them (noise when on); the control uses only these.
+    for (int j = 0; j < n; ++j) {
+      q(j) = d->qpos[j] + noisy(o.noise.q), qd(j) = d->qvel[j] + noisy(o.noise.qd);
+      tau_meas(j) = tau_applied(j) + noisy(o.noise.tau);
+    }
     // The wrist sensor (computed in the previous step), in the base frame, zeroed.
     Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R_site(d->site_xmat + 9 * flange);
     const Vector3d f_site(d->sensordata[fadr], d->sensordata[fadr + 1], d->sensordata[fadr + 2]);
     Vector3d F = Vector3d::Zero();
     if (step < settle_steps) {
-      if (step >= settle_steps / 2) f_bias += f_site, ++bias_samples;
+      // Zeroing only at rest and without contact: a contact zeroed here would stay as a phantom force.
+      if (step >= settle_steps / 2 && qd.norm() < kRestSpeed && !arm_touches(m.get(), d.get()))
+        f_bias += f_site, ++bias_samples;
     } else {
+      if (step == settle_steps) {
+        // Too few clean samples (a contact during the settling): the model of the tool's weight instead. At
+        // rest the parent carries the tool, m g upward, seen in the sensor's frame (the orientation is
+        // locked, so it is constant).
+        if (bias_samples * 4 < settle_steps) {
+          f_bias = R_site.transpose() * (tool_mass * Vector3d(0, 0, 9.81));
+          mt.sensor_zeroing = "tool weight model";
+        } else {
+          f_bias /= bias_samples;
+          mt.sensor_zeroing = "at rest";
+        }
+        mt.sensor_bias = f_bias;
+      }
       // MuJoCo's force sensor gives the force the tool receives from its parent; an external force on
       // the tool changes it by minus that force.
-      F = -(R_site * (f_site - f_bias / std::max(bias_samples, 1)));
+      F = -(R_site * (f_site - f_bias));
     }
     const VectorXd* qr = &q_hold;
     const VectorXd* qdr = &qd_zero;
-    if (step == settle_steps) ctrl.reset(q);
+    if (step == settle_steps) ctrl.reset(q, qd);
     const double tm = t - o.settle;  // motion time
     if (any_moving) {  // the obstacles where they are now, for the controller (clearance, avoidance) and MuJoCo
       obstacles_at(task.obstacles, std::max(tm, 0.0), obstacles_now);
@@ -323,22 +426,30 @@ static SimResult simulate_unchecked(const robot::Arm& arm, const MotionModel& mo
         }
     }
     if (step >= settle_steps) {
-      const robot::ControlStep cs = ctrl.step(q, F);
-      status = cs.status;
+      const robot::ControlStep cs = observing ? ctrl.step(q, qd, tau_meas, F) : ctrl.step(q, F);
+      if (!finished) status = cs.status;
+      detected_now = cs.contact;
+      reacting_now = cs.reacting;
+      force_active_now = cs.force_active;
+      mt.accel_clamps += cs.accel_clamped;
       mt.speed_clamps += cs.events.speed_clamped;
       mt.limit_clamps += cs.events.limit_clamped;
       for (int j = 0; j < n; ++j)
         mt.limit_clamps_per_joint[static_cast<size_t>(j)] += (cs.events.limit_joints >> j) & 1u;
       qr = &ctrl.q_ref();
       qdr = &ctrl.qdot_ref();
+      if (status != Status::Running && !finished) {
+        finished = true;
+        end_step = status == Status::Converged ? step + 1 + static_cast<long>(std::round(kFinalSettle / dt)) : step + 1;
+      }
     }
     for (int j = 0; j < n; ++j) {
       const double tau = kp(j) * ((*qr)(j)-q(j)) + kd(j) * ((*qdr)(j)-qd(j)) + d->qfrc_bias[j];
       d->ctrl[j] = std::clamp(tau, m->actuator_ctrlrange[2 * j], m->actuator_ctrlrange[2 * j + 1]);
     }
-    for (int k = 0; k < 6; ++k) d->xfrc_applied[6 * tool_body + k] = 0;
-    if (o.push && tm >= o.push->t0 && tm < o.push->t0 + o.push->duration)
-      for (int k = 0; k < 3; ++k) d->xfrc_applied[6 * tool_body + k] = o.push->force(k);
+    const bool pushing = o.push && tm >= o.push->t0 && tm < o.push->t0 + o.push->duration;
+    if (push_body >= 0)
+      for (int k = 0; k < 6; ++k) d->xfrc_applied[6 * push_body + k] = pushing && k < 3 ? o.push->force(k) : 0.0;
     if (mocap >= 0) {
       const Intruder& in = *o.intruder;
       double s = 0;
@@ -348,9 +459,11 @@ static SimResult simulate_unchecked(const robot::Arm& arm, const MotionModel& mo
       for (int k = 0; k < 3; ++k) d->mocap_pos[3 * mocap + k] = p(k);
     }
     mj_step2(m.get(), d.get());
+    for (int j = 0; j < n; ++j) tau_applied(j) = d->qfrc_actuator[j];  // what the joint torque sensors see next
 
     // Contacts between the arm (contype 1) and the scene.
     double contact = 0;
+    std::set<std::string> geoms_now;
     for (int c = 0; c < d->ncon; ++c) {
       const mjContact& con = d->contact[c];
       const int g1 = con.geom1, g2 = con.geom2;
@@ -363,7 +476,11 @@ static SimResult simulate_unchecked(const robot::Arm& arm, const MotionModel& mo
       const char* a = mj_id2name(m.get(), mjOBJ_GEOM, arm_geom);
       const char* b = mj_id2name(m.get(), mjOBJ_GEOM, other);
       touching.insert(cat(a ? a : "?", " with ", b ? b : "?"));
+      if (f6[0] != 0) geoms_now.insert(a ? a : "?");
     }
+    if (step >= settle_steps)
+      track_contact(tm, contact > 0 || pushing, pushing ? o.push->body : "", geoms_now, contact, detected_now,
+                    reacting_now, q);
     mt.peak_contact_force = std::max(mt.peak_contact_force, contact);
     mt.peak_wrist_force = std::max(mt.peak_wrist_force, F.norm());
     for (int j = 0; j < n; ++j) {
@@ -380,14 +497,16 @@ static SimResult simulate_unchecked(const robot::Arm& arm, const MotionModel& mo
       track_sq += e * e;
       ++track_n;
     }
-    if (step % std::max(o.record_every, 1) == 0 || status != Status::Running) {
-      Eigen::RowVectorXd r(1 + 2 * n + 10);
+    if (step % std::max(o.record_every, 1) == 0 || step + 1 == end_step) {
+      Eigen::RowVectorXd r(1 + 2 * n + 12);
       r(0) = tm;
       for (int j = 0; j < n; ++j) r(1 + j) = d->qpos[j], r(1 + n + j) = d->qvel[j];
       r.segment(1 + 2 * n, 3) = frame.to_task(step >= settle_steps ? ref : tool).transpose();
       r.segment(4 + 2 * n, 3) = frame.to_task(tool).transpose();
       r.segment(7 + 2 * n, 3) = F.transpose();
       r(10 + 2 * n) = contact;
+      r(11 + 2 * n) = detected_now;  // the observer's detection, and its largest |r_j| (N m)
+      r(12 + 2 * n) = obs && step >= settle_steps ? obs->residual().cwiseAbs().maxCoeff() : 0.0;
       rows.push_back(r);
     }
   }
@@ -398,7 +517,10 @@ static SimResult simulate_unchecked(const robot::Arm& arm, const MotionModel& mo
   const Vector3d tool(d->site_xpos[3 * tip_site], d->site_xpos[3 * tip_site + 1], d->site_xpos[3 * tip_site + 2]);
   mt.final_error = (frame.to_task(tool) - ro.goal.value_or(model.goal())).norm();
   mt.status = to_string(status);
-  mt.reached_goal = status == Status::Converged;
+  mt.goal = ro.goal.value_or(model.goal());
+  mt.tolerance = resolve(model, ro).tol;
+  // The tool, not the generator's state, decides: a phantom force can hold the DS converged away from it.
+  mt.reached_goal = status == Status::Converged && mt.final_error <= mt.tolerance;
   // Path deviation: each executed point's distance to the planned polyline (every 10 ms of it).
   const Eigen::MatrixXd& plan = offline.trajectory.x;
   for (const Vector3d& p : executed) {
@@ -414,6 +536,12 @@ static SimResult simulate_unchecked(const robot::Arm& arm, const MotionModel& mo
   }
   mt.tracking_error_rms = track_n ? std::sqrt(track_sq / static_cast<double>(track_n)) : 0.0;
   mt.links_in_contact.assign(touching.begin(), touching.end());
+  for (size_t k = 0; k < mt.contacts.size(); ++k) {
+    std::string list;
+    for (const auto& g : touched[k]) list += (list.empty() ? "" : ", ") + g;
+    mt.contacts[k].touched = list;
+    if (mt.contacts[k].reaction.empty()) mt.contacts[k].reaction = "none";
+  }
   mt.steps = static_cast<int>(step);
   mt.duration = step * dt - o.settle;
   mt.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

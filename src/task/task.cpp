@@ -319,7 +319,7 @@ Task read_task(const std::filesystem::path& path, TaskLoad mode) {
   if (!root.IsMap()) throw InputError(cat(file, ": a task file is a mapping of keys (name, obstacles, ...)"));
   rd.keys(root, "",
           {"name", "frame", "axes", "tool", "limits", "boundary", "obstacles", "starts", "demonstrations", "model",
-           "reproduction", "experiment"});
+           "reproduction", "experiment", "robot"});
   Task t;
   t.path = path;
   t.name = root["name"] ? rd.string(root, "", "name") : path.stem().string();
@@ -329,6 +329,13 @@ Task read_task(const std::filesystem::path& path, TaskLoad mode) {
   read_model(rd, root, t);
   if (const auto r = root["reproduction"]) t.reproduction = read_reproduction(rd, r, t);
   if (const auto e = root["experiment"]) read_experiment(rd, e, t);
+  if (const auto r = root["robot"]) {
+    rd.keys(r, "robot", {"on_contact"});
+    t.on_contact = rd.string(r, "robot", "on_contact");
+    if (t.on_contact != "stop" && t.on_contact != "reflex" && t.on_contact != "compliant" && t.on_contact != "ignore")
+      rd.fail(r["on_contact"], "robot.on_contact",
+              "'" + t.on_contact + "' is not one of stop, reflex, compliant, ignore (what the arm does on a contact)");
+  }
   check_clear(rd, root, t);
   if (t.avoid_obstacles) t.reproduction = avoiding(t, t.reproduction);
   return t;

@@ -41,8 +41,9 @@ TEST(Simulation, UnperturbedRunFollowsTheReferenceAndReachesTheGoal) {
             << r.metrics.wall_seconds << " s, limit margin " << r.metrics.joint_limit_margin << " rad, speed margin "
             << r.metrics.joint_speed_margin << "\n";
   for (const auto& c : r.metrics.links_in_contact) std::cout << "contact: " << c << "\n";
+
   EXPECT_TRUE(r.metrics.reached_goal);
-  EXPECT_LT(r.metrics.final_error, 2.0);
+  EXPECT_LE(r.metrics.final_error, r.metrics.tolerance);
   EXPECT_LT(r.metrics.tracking_error_max, 0.5);  // mm, per control step
   EXPECT_LT(r.metrics.path_deviation, 5.0);      // mm from the offline reproduction's path
   EXPECT_TRUE(r.metrics.links_in_contact.empty());
@@ -63,20 +64,50 @@ TEST(Simulation, TheForceLoopYieldsToAnIntruderAndTheRunStillReachesTheGoal) {
   in.radius = 40;
   in.to = tool_at + Vector3d(0, 0, -60);  // overlapping the tool (radius 60 + 40 > 60 mm away)
   in.from = in.to + Vector3d(0, 0, -250);
-  sim::SimOptions with;
+  sim::SimOptions with;  // the defaults: the force loop and the observer's compliant reaction
   with.intruder = in;
-  sim::SimOptions without = with;
+  sim::SimOptions loop_only = with;  // the force loop alone
+  loop_only.control.contact.on_contact = robot::OnContact::Ignore;
+  sim::SimOptions without = loop_only;  // position control alone
   without.control.force_loop = false;
   const sim::SimResult a = sim::simulate(s.arm, *s.model, s.task, with);
+  const sim::SimResult c = sim::simulate(s.arm, *s.model, s.task, loop_only);
   const sim::SimResult b = sim::simulate(s.arm, *s.model, s.task, without);
-  std::cout << "peak contact force: with the force loop " << a.metrics.peak_contact_force << " N, without "
-            << b.metrics.peak_contact_force << " N; with: " << a.metrics.status << " " << a.metrics.final_error
-            << " mm\n";
+  std::cout << "peak contact force: defaults " << a.metrics.peak_contact_force << " N, force loop only "
+            << c.metrics.peak_contact_force << " N, neither " << b.metrics.peak_contact_force << " N; defaults: "
+            << a.metrics.status << " " << a.metrics.final_error << " mm\n";
   EXPECT_GT(b.metrics.peak_contact_force, 0.0);  // the intruder did hit the arm
   EXPECT_LT(a.metrics.peak_contact_force, b.metrics.peak_contact_force);
+  EXPECT_LT(c.metrics.peak_contact_force, b.metrics.peak_contact_force);
   EXPECT_TRUE(a.metrics.reached_goal);
-  EXPECT_GT(a.metrics.joint_limit_margin, 0.0);
-  EXPECT_GT(b.metrics.joint_limit_margin, 0.0);
+  EXPECT_TRUE(c.metrics.reached_goal);
+  for (const auto* r : {&a, &b, &c}) {
+    EXPECT_GT(r->metrics.joint_limit_margin, 0.0);
+    EXPECT_GE(r->metrics.joint_speed_margin, 0.0);
+    EXPECT_EQ(r->metrics.reached_goal, r->metrics.status == "converged" && r->metrics.final_error <= r->metrics.tolerance);
+  }
+}
+
+TEST(Simulation, TheSensorIsZeroedAtRestOrFromTheToolsWeightNeverOnAContact) {
+  Scene& s = scene();
+  // Clean settling: zeroed at rest, to the tool's weight seen in the sensor frame (tool down: the frame's z
+  // points down, so the parent's upward 0.5 kg x 9.81 reads -4.905 N along it).
+  const sim::SimResult clean = sim::simulate(s.arm, *s.model, s.task, {});
+  EXPECT_EQ(clean.metrics.sensor_zeroing, "at rest");
+  EXPECT_LT((clean.metrics.sensor_bias - Vector3d(0, 0, -0.5 * 9.81)).norm(), 0.01) << clean.metrics.sensor_bias.transpose();
+  // docs/arm.md's intruder: the sphere starts 80 mm from the tool (radius 40 + 60), in contact while the arm
+  // settles. The zeroing must not take that contact for the tool's weight.
+  sim::Intruder in;
+  in.t0 = 3, in.duration = 1, in.from = Vector3d(-1, -590, -600), in.to = Vector3d(-1, -590, -350), in.radius = 40;
+  sim::SimOptions o;
+  o.intruder = in;
+  const sim::SimResult r = sim::simulate(s.arm, *s.model, s.task, o);
+  std::cout << "docs intruder: " << r.metrics.status << ", final error " << r.metrics.final_error << " mm, zeroing "
+            << r.metrics.sensor_zeroing << ", peak " << r.metrics.peak_contact_force << " N\n";
+  EXPECT_EQ(r.metrics.sensor_zeroing, "tool weight model");
+  EXPECT_NEAR(r.metrics.sensor_bias.norm(), 0.5 * 9.81, 1e-9);  // the weight, in whatever orientation the contact left
+  EXPECT_EQ(r.metrics.reached_goal, r.metrics.status == "converged" && r.metrics.final_error <= r.metrics.tolerance);
+  EXPECT_EQ(r.metrics.goal, Vector3d::Zero());  // the task's goal (its frame's origin here)
 }
 
 TEST(Simulation, AControlStepAllocatesNothing) {
@@ -112,3 +143,4 @@ TEST(Simulation, AnUnreachableStartIsAClearError) {
   o.mjcf = "/nonexistent/arm.xml";
   EXPECT_THROW((void)sim::simulate(s.arm, *s.model, s.task, o), InputError);
 }
+

@@ -26,6 +26,8 @@ inline constexpr double kMaxUrdfInertial = 1e9;
 inline constexpr double kMaxUrdfJointLimit = 1e4;
 using JointVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxJoints, 1>;
 using Jacobian = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxJoints>;  //!< rows v (3), then omega (3)
+using JointMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxJoints, kMaxJoints>;
+using PointJacobian = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxJoints>;  //!< linear velocity of a point
 
 //! Per joint, from the URDF's <limit>.
 struct JointLimits {
@@ -80,6 +82,21 @@ class Arm {
   [[nodiscard]] Eigen::Isometry3d forward(const Eigen::Ref<const Eigen::VectorXd>& q) const;
   //! Geometric Jacobian of the tip (linear velocity of the tip origin, then angular velocity), base frame.
   void jacobian(const Eigen::Ref<const Eigen::VectorXd>& q, Jacobian& J) const noexcept;
+  //! Rigid-body dynamics from the URDF's inertials (KDL ChainDynParam, gravity 9.81 m/s^2 along -z of the
+  //! base): the joint-space inertia M(q), the Coriolis and centrifugal torques C(q, qd) qd and the gravity
+  //! torques g(q), so that M qdd + C qd + g = tau. Allocates nothing, throws nothing (same scratch rule).
+  void dynamics(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                JointMatrix& M, JointVector& c, JointVector& g) const noexcept;
+  //! Linear Jacobian of the point p (base frame, m) taken as fixed to the link that joint `joint` (0-based)
+  //! moves: the columns of the joints after it are zero. Allocates nothing, throws nothing.
+  void point_jacobian(const Eigen::Ref<const Eigen::VectorXd>& q, int joint, const Eigen::Vector3d& p,
+                      PointJacobian& J) const noexcept;
+  //! Origins of the joints (column j: joint j) and, last, the tip, base frame (m). Allocates nothing.
+  void joint_origins(const Eigen::Ref<const Eigen::VectorXd>& q,
+                     Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxJoints + 1>& origins) const noexcept;
+  //! The link that joint j moves (the URDF child link of the joint).
+  [[nodiscard]] const std::string& joint_link(int j) const noexcept { return joint_links_[static_cast<size_t>(j)]; }
+
   //! Poses of every segment's tip (one per KDL segment, fixed joints included) with their link names.
   [[nodiscard]] std::vector<std::pair<std::string, Eigen::Isometry3d>> link_poses(
       const Eigen::Ref<const Eigen::VectorXd>& q) const;
@@ -100,6 +117,7 @@ class Arm {
   struct Impl;
   std::unique_ptr<Impl> impl_;
   JointLimits limits_;
+  std::vector<std::string> joint_links_;
   std::string base_, tip_;
 };
 

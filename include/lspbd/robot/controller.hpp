@@ -4,12 +4,15 @@
 // the differential IK turns it into joint references within the joint and speed limits.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "lspbd/motion/motion_model.hpp"
 #include "lspbd/reproduce/reproduction.hpp"
 #include "lspbd/robot/admittance.hpp"
 #include "lspbd/robot/diff_ik.hpp"
+#include "lspbd/robot/observer.hpp"
 
 namespace lspbd::robot {
 
@@ -24,10 +27,36 @@ struct TaskFrame {
   }
 };
 
+//! What the arm does when the joint-torque observer detects a contact away from the tool (contacts the wrist
+//! sensor sees are the force loop's).
+enum class OnContact {
+  Ignore,     //!< carry on (the observer only reports)
+  Stop,       //!< brake to rest within the joint limits and hold; resume when the contact is gone
+  Reflex,     //!< move back along the estimated external torque for reflex_time, brake, hold, resume
+  Compliant,  //!< joint-space admittance on the estimated torque (the arm gives way), then carry on
+};
+[[nodiscard]] const char* to_string(OnContact c) noexcept;
+//! "ignore", "stop", "reflex", "compliant"; throws InvalidArgument naming `where` and the choices otherwise.
+[[nodiscard]] OnContact on_contact_from_string(const std::string& name, const std::string& where);
+
+struct ContactParams {
+  bool observer = true;  //!< run the momentum observer (needs the joint velocities and torques: step(q, qd, tau, F))
+  OnContact on_contact = OnContact::Compliant;
+  ObserverParams estimator{};
+  Eigen::VectorXd max_acceleration;  //!< rad/s^2 per joint during a reaction (empty: 10 for every joint)
+  double reflex_speed = 0.3;         //!< rad/s: joint speed of the reflex (the largest joint, along r)
+  double reflex_time = 0.15;         //!< s
+  double compliance_damping = 10;    //!< N m s/rad: qdot = (r - deadband) / D during the compliant reaction
+  double resume_after = 0.5;         //!< s without contact (and at rest) before the motion carries on
+  //! s: a detection waits this long for the wrist sensor; a contact it sees is the tool's, the force loop's
+  double confirm_time = 0.003;
+};
+
 struct ControllerParams {
   DiffIkParams ik{};
   AdmittanceParams admittance{};
   bool force_loop = true;
+  ContactParams contact{};
 };
 
 //! What happened in one step.
@@ -35,6 +64,9 @@ struct ControlStep {
   Status status = Status::Running;  //!< the reproduction's
   DiffIkEvents events{};
   bool force_active = false;  //!< the external force exceeded the threshold
+  bool contact = false;       //!< the observer detects a contact
+  bool reacting = false;      //!< a contact reaction drives the joints (not the reproduction)
+  bool accel_clamped = false; //!< the reaction's joint acceleration was held at its limit
 };
 
 class ArmController {
@@ -53,9 +85,19 @@ class ArmController {
   //! The obstacles (task frame) the generator reports the reference's clearance to, from the next step on.
   void set_obstacles(std::vector<Obstacle> obstacles);
 
+  //! Starts from the measured joints q and velocities qd (the observer's p(0)).
+  void reset(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd);
+
   //! One period: measured joints q, measured external force at the wrist F (N, base frame). Updates the
-  //! joint references. Allocates nothing, throws nothing.
+  //! joint references. No observer, no contact reaction. Allocates nothing, throws nothing.
   ControlStep step(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Vector3d& F) noexcept;
+  //! The same with the joint-torque observer: measured velocities qd and the motor torques tau applied over
+  //! the last period; a contact it detects is met as params.contact.on_contact says. Allocates nothing,
+  //! throws nothing.
+  ControlStep step(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                   const Eigen::Ref<const Eigen::VectorXd>& tau, const Eigen::Vector3d& F) noexcept;
+  //! The observer (null when params.contact.observer is off).
+  [[nodiscard]] const MomentumObserver* observer() const noexcept { return observer_ ? &*observer_ : nullptr; }
 
   [[nodiscard]] const Eigen::VectorXd& q_ref() const noexcept { return q_ref_; }
   [[nodiscard]] const Eigen::VectorXd& qdot_ref() const noexcept { return qdot_ref_; }
@@ -80,6 +122,13 @@ class ArmController {
   Eigen::Vector3d x_ref_ = Eigen::Vector3d::Zero(), x_meas_ = Eigen::Vector3d::Zero();
   GeneratorInput in_;  // this cycle's measured position (less the force loop's correction), goal, obstacles
   GeneratorOutput out_;
+  std::optional<MomentumObserver> observer_;
+  JointVector max_acc_;
+  bool reacting_ = false;
+  double react_t_ = 0, quiet_t_ = 0, pending_t_ = -1;
+  bool tool_contact_ = false;
+  JointVector reflex_dir_;
+  ControlStep react(const Eigen::Ref<const Eigen::VectorXd>& q, ControlStep out) noexcept;
 };
 
 }  // namespace lspbd::robot

@@ -16,10 +16,20 @@
 
 namespace lspbd::sim {
 
-//! An external wrench on the tool: force (N, base frame) from t0 for `duration` seconds.
+//! An external force (N, base frame) on a body of the arm, at its centre of mass, from t0 for `duration` s.
 struct Push {
   double t0 = 2.0, duration = 1.0;
   Eigen::Vector3d force = Eigen::Vector3d::Zero();
+  std::string body = "tool";  //!< a body of the MJCF (link_1 ... link_7, tool)
+};
+
+//! What the simulated arm's joint sensors add to the true values: Gaussian, seeded. Off: exact readings.
+struct SensorNoise {
+  bool on = false;
+  double q = 2e-5;    //!< rad (a 19-bit encoder's step is 1.2e-5)
+  double qd = 2e-3;   //!< rad/s (encoder differences, filtered)
+  double tau = 0.1;   //!< N m (joint torque sensors; the iiwa's resolve about 0.1 N m)
+  unsigned seed = 1;
 };
 
 //! A body that moves into the arm's path and makes real contact: a sphere (kinematic, MuJoCo mocap) that
@@ -43,6 +53,7 @@ struct SimOptions {
   std::optional<Push> push;
   std::optional<Intruder> intruder;
   robot::ControllerParams control{};
+  SensorNoise noise{};
   double t_max = 0;       //!< s; 0 = the reproduction's t_max; else in (0, kMaxSimSeconds]
   double settle = 0.3;    //!< s: the arm holds the start this long before the motion (sensor zeroing)
   int record_every = 10;  //!< one row of the log every n steps (10: 100 Hz)
@@ -50,10 +61,29 @@ struct SimOptions {
   Eigen::VectorXd kp, kd;
 };
 
+//! One contact of the arm with the scene (or one push): from MuJoCo's contacts, with what the joint-torque
+//! observer made of it.
+struct ContactEvent {
+  double start = 0, end = 0;   //!< s (motion time): first and last step with a physical contact force
+  double detected = -1;        //!< s: when the observer detected it (-1: never)
+  double detection_delay = -1; //!< s: detected - start (-1: never)
+  std::string link;            //!< the link the observer isolated ("": not detected)
+  std::string touched;         //!< the arm geoms that touched, from MuJoCo ("tool_geom, link_4_geom")
+  double peak_force = 0;       //!< N: the largest summed normal force of the contact (MuJoCo)
+  double peak_force_estimate = 0;  //!< N: the observer's largest estimate at the isolated link
+  std::string reaction;        //!< stop, reflex, compliant, force loop (at the tool), none
+};
+
 struct SimMetrics {
+  //! The run converged and the tool ended within the task's tolerance of the goal (both are needed)
   bool reached_goal = false;
   std::string status;
-  double final_error = 0;  //!< task units
+  double final_error = 0;  //!< task units: the tool's distance from the goal at the end
+  double tolerance = 0;    //!< task units: the reproduction's convergence tolerance
+  Eigen::Vector3d goal = Eigen::Vector3d::Zero();  //!< task frame
+  //! How the wrist sensor was zeroed: "at rest" (samples at rest, without contact) or "tool weight model"
+  std::string sensor_zeroing;
+  Eigen::Vector3d sensor_bias = Eigen::Vector3d::Zero();  //!< N, sensor frame: what zeroing subtracts
   //! |commanded - achieved| tool position per control step (the position loop's error), task units
   double tracking_error_max = 0, tracking_error_rms = 0;
   //! Largest distance of the tool from the path of the offline reproduction (reproduce(), same start, same
@@ -68,6 +98,12 @@ struct SimMetrics {
   double joint_speed_margin = 0;             //!< smallest (1 - |qdot| / limit) over joints and time
   long speed_clamps = 0, limit_clamps = 0;   //!< control steps where the IK clamped
   std::vector<long> limit_clamps_per_joint;  //!< control steps each joint's reference was held at its limit
+  std::vector<ContactEvent> contacts;
+  //! Detections with no physical contact (nor push) within 0.1 s: false alarms
+  int false_detections = 0;
+  std::string on_contact;                    //!< the reaction in force ("ignore" also when the observer is off)
+  double observer_residual_max = 0;          //!< N m, largest |r_j| over the run outside contacts
+  long accel_clamps = 0;                     //!< control steps where a reaction's joint acceleration was held
   double duration = 0;                       //!< simulated s
   double wall_seconds = 0;
   int steps = 0;

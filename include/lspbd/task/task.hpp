@@ -56,6 +56,9 @@ struct Task {
   bool avoid_obstacles = false;
   //! reproduction.safety_margin, units: kept beyond the tool's radius (avoidance_margin()).
   double safety_margin = 0;
+  //! robot.on_contact: what the simulated arm does on a contact its joint-torque observer detects (stop,
+  //! reflex, compliant, ignore; empty: the default, compliant). `lspbd simulate --on-contact` overrides it.
+  std::string on_contact;
   int draws = 10;             //!< K seeded demonstration draws per comparison
   double start_window = 2.0;  //!< s: the velocity characteristic is also reported after it
 };
