@@ -51,6 +51,36 @@ void BM_ControlStep(benchmark::State& state) {
 }
 BENCHMARK(BM_ControlStep)->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
 
+// The same step with the momentum observer (KDL M, C, g every step), as `lspbd simulate` runs it: measured
+// joint velocities and torques in, no contact (the reaction does not run; the observer always does).
+void BM_ControlStepWithObserver(benchmark::State& state) {
+  Scene& s = scene();
+  const robot::TaskFrame frame = sim::task_frame(s.task);
+  const Eigen::VectorXd q0 = sim::start_configuration(s.arm, frame, Eigen::Vector3d(0, -600, -520));
+  ReproductionOptions ro = s.task.reproduction;
+  ro.dt = 0.001;
+  robot::ControllerParams p;
+  p.contact.estimator.armature = Eigen::VectorXd::Constant(7, 0.05);
+  p.contact.estimator.viscous = Eigen::VectorXd::Constant(7, 0.5);
+  robot::ArmController c(s.arm, *s.model, ro, frame, p, sim::preferred_posture(s.arm), sim::tool_down());
+  Eigen::VectorXd q = q0, qd = Eigen::VectorXd::Zero(7), tau = Eigen::VectorXd::Zero(7);
+  c.reset(q0, qd);
+  const Eigen::Vector3d F(12, 0, 0);
+  lspbd::bench::CallTimes times;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const robot::ControlStep st = c.step(q, qd, tau, F);
+    const auto t1 = std::chrono::steady_clock::now();
+    qd = c.qdot_ref();
+    q = c.q_ref();  // an ideal position loop; the residual stays meaningless but costs the same
+    if (st.status != Status::Running) c.reset(q0, Eigen::VectorXd::Zero(7)), q = q0;
+    times.add(t0, t1);
+  }
+  times.report(state);
+  state.SetLabel("observer + generator + force loop + IK");
+}
+BENCHMARK(BM_ControlStepWithObserver)->Unit(benchmark::kMicrosecond);
+
 void BM_Simulate(benchmark::State& state) {
   Scene& s = scene();
   sim::SimOptions o;

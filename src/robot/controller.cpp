@@ -25,7 +25,7 @@ ArmController::ArmController(const Arm& arm, const MotionModel& model, const Rep
   if (params.contact.observer) observer_.emplace(arm, params.contact.estimator, dt_);
   const ContactParams& c = params.contact;
   if (c.max_acceleration.size() == 0)
-    max_acc_ = JointVector::Constant(n, 10.0);
+    max_acc_ = JointVector::Constant(n, 30.0);
   else if (c.max_acceleration.size() == n && (c.max_acceleration.array() > 0).all() && c.max_acceleration.allFinite())
     max_acc_ = c.max_acceleration;
   else
@@ -160,14 +160,17 @@ ControlStep ArmController::react(const Eigen::Ref<const Eigen::VectorXd>& q, Con
   if (scale < 1) qdot *= scale, out.events.speed_clamped = true;
   for (Eigen::Index j = 0; j < n; ++j) {
     const double lo = lim.lower(j) + params_.ik.limit_margin, hi = lim.upper(j) - params_.ik.limit_margin;
-    double next = q_ref_(j) + qdot(j) * dt_;
+    // Compliant: from the arm as it is, so the position loop does not hold it against the contact (only its
+    // damping acts, toward qdot); stop and reflex: from the reference, which they hold.
+    const double base = c.on_contact == OnContact::Compliant ? q(j) : q_ref_(j);
+    double next = base + qdot(j) * dt_;
     next = std::clamp(next, q(j) - params_.ik.max_lag, q(j) + params_.ik.max_lag);
     if (next > hi || next < lo) {
       next = std::clamp(next, lo, hi);
       out.events.limit_clamped = true;
       out.events.limit_joints |= 1u << j;
     }
-    qdot_ref_(j) = (next - q_ref_(j)) / dt_;
+    qdot_ref_(j) = c.on_contact == OnContact::Compliant ? (next - base) / dt_ : (next - q_ref_(j)) / dt_;
     q_ref_(j) = next;
   }
   x_ref_ = x_meas_;

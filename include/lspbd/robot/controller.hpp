@@ -43,10 +43,10 @@ struct ContactParams {
   bool observer = true;  //!< run the momentum observer (needs the joint velocities and torques: step(q, qd, tau, F))
   OnContact on_contact = OnContact::Compliant;
   ObserverParams estimator{};
-  Eigen::VectorXd max_acceleration;  //!< rad/s^2 per joint during a reaction (empty: 10 for every joint)
+  Eigen::VectorXd max_acceleration;  //!< rad/s^2 per joint during a reaction (empty: 30 for every joint)
   double reflex_speed = 0.3;         //!< rad/s: joint speed of the reflex (the largest joint, along r)
   double reflex_time = 0.15;         //!< s
-  double compliance_damping = 10;    //!< N m s/rad: qdot = (r - deadband) / D during the compliant reaction
+  double compliance_damping = 5;     //!< N m s/rad: qdot = (r - deadband) / D during the compliant reaction
   double resume_after = 0.5;         //!< s without contact (and at rest) before the motion carries on
   //! s: a detection waits this long for the wrist sensor; a contact it sees is the tool's, the force loop's
   double confirm_time = 0.003;
