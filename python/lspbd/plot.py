@@ -337,7 +337,7 @@ def simulate_figures(out):
     runs = [("force loop" if metrics.get("force_loop", True) else "no force loop", read_csv(os.path.join(out, "sim.csv")))]
     other = os.path.join(out, "sim_no_force_loop.csv")
     if os.path.exists(other):
-        runs.append(("no force loop", read_csv(other)))
+        runs.append(("no force loop, no contact reaction", read_csv(other)))
     geometry = metrics["geometry"]
     os.makedirs(os.path.join(out, "figures"), exist_ok=True)
     made = []

@@ -10,6 +10,7 @@
 #include <functional>
 #include <kdl/chain.hpp>
 #include <kdl/chaindynparam.hpp>
+#include <kdl/chainidsolver_recursive_newton_euler.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainiksolverpos_lma.hpp>
 #include <kdl/chainjnttojacsolver.hpp>
@@ -38,14 +39,20 @@ struct Arm::Impl {
   mutable KDL::Frame frame;
   mutable KDL::Jacobian J;
   std::unique_ptr<KDL::ChainDynParam> dyn;
-  mutable KDL::JntArray qd, coriolis, gravity;
+  std::unique_ptr<KDL::ChainIdSolver_RNE> rne;  // C qd + g in one pass (qdd = 0, no external wrench)
+  mutable KDL::JntArray qd, coriolis, gravity, qdd0, bias;
+  mutable KDL::Wrenches f0;
   mutable KDL::JntSpaceInertiaMatrix H;
   std::vector<int> joint_segment;  // per joint: the index of its segment in the chain
   explicit Impl(KDL::Chain c) : chain(std::move(c)) {
     fk = std::make_unique<KDL::ChainFkSolverPos_recursive>(chain);
     jac = std::make_unique<KDL::ChainJntToJacSolver>(chain);
     dyn = std::make_unique<KDL::ChainDynParam>(chain, KDL::Vector(0, 0, -9.81));
+    rne = std::make_unique<KDL::ChainIdSolver_RNE>(chain, KDL::Vector(0, 0, -9.81));
     const unsigned n = chain.getNrOfJoints();
+    qdd0 = KDL::JntArray(n);
+    bias = KDL::JntArray(n);
+    f0.assign(chain.getNrOfSegments(), KDL::Wrench::Zero());
     q = KDL::JntArray(n);
     qd = KDL::JntArray(n);
     coriolis = KDL::JntArray(n);
@@ -380,6 +387,17 @@ void Arm::dynamics(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<
   M = Eigen::Map<const Eigen::MatrixXd, Eigen::Unaligned>(impl_->H.data.data(), n, n);
   c = view(impl_->coriolis);
   g = view(impl_->gravity);
+}
+
+void Arm::dynamics(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                   JointMatrix& M, JointVector& h) const noexcept {
+  const Eigen::Index n = dof();
+  view(impl_->q) = q;
+  view(impl_->qd) = qd;
+  impl_->dyn->JntToMass(impl_->q, impl_->H);
+  impl_->rne->CartToJnt(impl_->q, impl_->qd, impl_->qdd0, impl_->f0, impl_->bias);
+  M = Eigen::Map<const Eigen::MatrixXd, Eigen::Unaligned>(impl_->H.data.data(), n, n);
+  h = view(impl_->bias);
 }
 
 void Arm::point_jacobian(const Eigen::Ref<const Eigen::VectorXd>& q, int joint, const Eigen::Vector3d& p,

@@ -1,6 +1,7 @@
 #include "lspbd/robot/controller.hpp"
 
 #include <algorithm>
+#include <Eigen/Cholesky>
 #include <cmath>
 
 #include "core/detail/format.hpp"
@@ -138,11 +139,18 @@ ControlStep ArmController::react(const Eigen::Ref<const Eigen::VectorXd>& q, Con
   if (c.on_contact == OnContact::Reflex && react_t_ < c.reflex_time) {
     target = c.reflex_speed * reflex_dir_;
   } else if (c.on_contact == OnContact::Compliant && observer_->in_contact()) {
-    // Admittance on the estimated torque with the release threshold as deadband: the arm gives way along r.
-    const JointVector& off = observer_->threshold_off();
-    for (Eigen::Index j = 0; j < n; ++j) {
-      const double e = std::abs(r(j)) > off(j) ? r(j) - std::copysign(off(j), r(j)) : 0.0;
-      target(j) = e / c.compliance_damping;
+    // Cartesian admittance at the assumed contact point: it gives way along the estimated force at
+    // (|F| - deadband) / D, by the least joint motion (damped pseudo-inverse), so that the joints with the
+    // longer levers do the escaping instead of the one next to the contact.
+    PointJacobian J;
+    const Eigen::Vector3d Fc = observer_->contact_force(q, J);
+    const double f = Fc.norm();
+    if (f > c.compliance_deadband) {
+      const Eigen::Vector3d v = Fc * ((f - c.compliance_deadband) / (f * c.compliance_damping));
+      Eigen::Matrix3d A = J.lazyProduct(J.transpose());
+      A.diagonal().array() += 1e-4;
+      const Eigen::Vector3d w = A.llt().solve(v);
+      target = J.transpose().lazyProduct(w);
     }
   }
   // Limits: acceleration, then speed (scaled, direction kept), then position (held inside the margin).
@@ -181,7 +189,8 @@ ControlStep ArmController::react(const Eigen::Ref<const Eigen::VectorXd>& q, Con
     reacting_ = false;
     admittance_.reset();
     qdot_ref_.setZero();
-    gen_.reset(frame_.to_task(x_meas_));
+    // No reset (it allocates and may throw): the generator steps from the measured position every cycle,
+    // so the DS carries on from where the arm is; its clock stood still during the reaction.
   }
   return out;
 }

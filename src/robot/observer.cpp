@@ -36,8 +36,7 @@ MomentumObserver::MomentumObserver(const Arm& arm, const ObserverParams& p, doub
   if ((off_.array() > on_.array()).any()) throw InvalidArgument("observer: threshold_off must not exceed threshold_on");
   M_.setZero(n, n);
   M_prev_.setZero(n, n);
-  c_.setZero(n);
-  g_.setZero(n);
+  h_.setZero(n);
   p0_.setZero(n);
   integral_.setZero(n);
   r_.setZero(n);
@@ -46,12 +45,12 @@ MomentumObserver::MomentumObserver(const Arm& arm, const ObserverParams& p, doub
 
 void MomentumObserver::reset(const Eigen::Ref<const Eigen::VectorXd>& q,
                              const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
-  arm_.dynamics(q, qd, M_, c_, g_);
+  arm_.dynamics(q, qd, M_, h_);
   M_.diagonal() += armature_;
   p0_.noalias() = M_.lazyProduct(qd);
   integral_.setZero();
   r_.setZero();
-  drive_prev_ = -(g_ + c_);
+  drive_prev_ = -h_;
   M_prev_ = M_;
   started_ = true;
   contact_ = false;
@@ -64,7 +63,7 @@ void MomentumObserver::update(const Eigen::Ref<const Eigen::VectorXd>& q, const 
     reset(q, qd);
     return;
   }
-  arm_.dynamics(q, qd, M_, c_, g_);
+  arm_.dynamics(q, qd, M_, h_);
   M_.diagonal() += armature_;
   // p_k+1 - p_k = dt (tau - D qd - C qd - g)_k + (M_k+1 - M_k) qd_k+1: the step's own C^T qd term
   // (dM/dt = C + C^T), exact for a semi-implicit Euler integrator such as MuJoCo's.
@@ -72,7 +71,7 @@ void MomentumObserver::update(const Eigen::Ref<const Eigen::VectorXd>& q, const 
   integral_ += dt_ * (tau - viscous_.cwiseProduct(qd) + drive_prev_ + r_) + dM_qd;
   JointVector p = M_.lazyProduct(qd);
   r_ = p_.gain * (p - p0_ - integral_);
-  drive_prev_ = -(g_ + c_);
+  drive_prev_ = -h_;
   M_prev_ = M_;
   // Detection with hysteresis, then isolation: the last joint with a significant residual.
   const Eigen::Index n = r_.size();
@@ -94,11 +93,19 @@ void MomentumObserver::update(const Eigen::Ref<const Eigen::VectorXd>& q, const 
 }
 
 Eigen::Vector3d MomentumObserver::contact_force(const Eigen::Ref<const Eigen::VectorXd>& q) const noexcept {
-  if (joint_ < 0) return Eigen::Vector3d::Zero();
+  PointJacobian J;
+  return contact_force(q, J);
+}
+
+Eigen::Vector3d MomentumObserver::contact_force(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                                PointJacobian& J) const noexcept {
+  if (joint_ < 0) {
+    J.setZero(3, r_.size());
+    return Eigen::Vector3d::Zero();
+  }
   Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxJoints + 1> o;
   arm_.joint_origins(q, o);
   const Eigen::Vector3d point = 0.5 * (o.col(joint_) + o.col(joint_ + 1));
-  PointJacobian J;
   arm_.point_jacobian(q, joint_, point, J);
   // Least squares |J^T F - r|, lightly damped (a link near the base moves the point along few directions).
   Eigen::Matrix3d A = J.lazyProduct(J.transpose());

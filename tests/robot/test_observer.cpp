@@ -154,6 +154,10 @@ TEST(Dynamics, KdlFromTheUrdfAgreesWithMujocoFromTheMjcf) {
       // MuJoCo's qfrc_bias is C qd + g; damping is passive (qfrc_passive), not in it.
       worst_bias = std::max(worst_bias, std::abs(c(i) + g(i) - s.d->qfrc_bias[i]));
     }
+    JointMatrix M2;
+    JointVector h;
+    arm.dynamics(q, qd, M2, h);  // the one-pass form the observer uses
+    for (int i = 0; i < 7; ++i) worst_bias = std::max(worst_bias, std::abs(h(i) - s.d->qfrc_bias[i]));
   }
   std::cout << "URDF (KDL) vs MJCF (MuJoCo): M within " << worst_m << " kg m^2, C qd + g within " << worst_bias
             << " N m\n";

@@ -127,6 +127,28 @@ TEST(Simulation, AControlStepAllocatesNothing) {
     q = c.q_ref();
   }
   EXPECT_EQ(count.count(), 0u);
+  // With the observer, through a detected contact and each reaction (a made-up torque on joint 2 for 0.2 s,
+  // then quiet until the motion resumes).
+  for (robot::OnContact how : {robot::OnContact::Stop, robot::OnContact::Reflex, robot::OnContact::Compliant}) {
+    robot::ControllerParams p;
+    p.contact.on_contact = how;
+    robot::ArmController co(s.arm, *s.model, ro, frame, p, sim::preferred_posture(s.arm), sim::tool_down());
+    VectorXd qo = q0, qd = VectorXd::Zero(7), tau = VectorXd::Zero(7);
+    robot::JointMatrix M;
+    robot::JointVector cqd, g;
+    s.arm.dynamics(qo, qd, M, cqd, g);  // the motors hold the arm still against gravity
+    co.reset(qo, qd);
+    bool reacted = false;
+    test::AllocCounter count2;
+    for (int k = 0; k < 1500; ++k) {
+      tau = g;
+      if (k >= 100 && k < 300) tau(1) += 40;  // the arm does not move: the observer sees -40 N m external
+      const robot::ControlStep st = co.step(qo, qd, tau, Vector3d::Zero());
+      reacted = reacted || st.reacting;
+    }
+    EXPECT_EQ(count2.count(), 0u) << robot::to_string(how);
+    EXPECT_TRUE(reacted) << robot::to_string(how);
+  }
 }
 
 TEST(Simulation, AnUnreachableStartIsAClearError) {

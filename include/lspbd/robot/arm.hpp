@@ -87,6 +87,9 @@ class Arm {
   //! torques g(q), so that M qdd + C qd + g = tau. Allocates nothing, throws nothing (same scratch rule).
   void dynamics(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
                 JointMatrix& M, JointVector& c, JointVector& g) const noexcept;
+  //! The same with h = C(q, qd) qd + g(q) from one recursive Newton-Euler pass (the observer's, cheaper).
+  void dynamics(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                JointMatrix& M, JointVector& h) const noexcept;
   //! Linear Jacobian of the point p (base frame, m) taken as fixed to the link that joint `joint` (0-based)
   //! moves: the columns of the joints after it are zero. Allocates nothing, throws nothing.
   void point_jacobian(const Eigen::Ref<const Eigen::VectorXd>& q, int joint, const Eigen::Vector3d& p,

@@ -46,7 +46,9 @@ struct ContactParams {
   Eigen::VectorXd max_acceleration;  //!< rad/s^2 per joint during a reaction (empty: 30 for every joint)
   double reflex_speed = 0.3;         //!< rad/s: joint speed of the reflex (the largest joint, along r)
   double reflex_time = 0.15;         //!< s
-  double compliance_damping = 5;     //!< N m s/rad: qdot = (r - deadband) / D during the compliant reaction
+  //! N s/m: the compliant reaction moves the contact point along the estimated force F at (|F| - deadband) / D
+  double compliance_damping = 150;
+  double compliance_deadband = 10;  //!< N
   double resume_after = 0.5;         //!< s without contact (and at rest) before the motion carries on
   //! s: a detection waits this long for the wrist sensor; a contact it sees is the tool's, the force loop's
   double confirm_time = 0.003;

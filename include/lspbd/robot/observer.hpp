@@ -47,6 +47,8 @@ class MomentumObserver {
   //! The estimated contact force (N, base frame) at the assumed point: the middle of the isolated link (the
   //! segment from its joint to the next joint, or the tool tip for the last).
   [[nodiscard]] Eigen::Vector3d contact_force(const Eigen::Ref<const Eigen::VectorXd>& q) const noexcept;
+  //! The same with the linear Jacobian of the assumed contact point (3 x dof). Allocates nothing.
+  [[nodiscard]] Eigen::Vector3d contact_force(const Eigen::Ref<const Eigen::VectorXd>& q, PointJacobian& J) const noexcept;
   [[nodiscard]] const ObserverParams& params() const noexcept { return p_; }
   [[nodiscard]] const JointVector& threshold_on() const noexcept { return on_; }
   [[nodiscard]] const JointVector& threshold_off() const noexcept { return off_; }
@@ -58,7 +60,7 @@ class MomentumObserver {
   double dt_;
   JointVector on_, off_, armature_, viscous_;
   JointMatrix M_, M_prev_;
-  JointVector c_, g_, p0_, integral_, r_, drive_prev_;  // drive_prev_: -(g + C qd) of the last period
+  JointVector h_, p0_, integral_, r_, drive_prev_;  // h = C qd + g; drive_prev_: -h of the last period
   bool started_ = false, contact_ = false;
   int joint_ = -1;
 };
