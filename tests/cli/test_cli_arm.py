@@ -118,8 +118,16 @@ with tempfile.TemporaryDirectory() as tmp:
     check(r.returncode == 0 and m3["reached_goal"], "pushed run reaches the goal")
     check(abs(m3["peak_wrist_force_n"] - 40) < 10, "the wrist sensor measures the 40 N push: %g" % m3["peak_wrist_force_n"])
 
+    check(m3["contacts"] and m3["contacts"][0]["reaction"] == "force loop" and m3["contacts"][0]["detection_delay_s"] < 0.02,
+          "the push is detected within 20 ms and left to the force loop: %s" % m3["contacts"])
+    check(m3["reached_goal"] == (m3["status"] == "converged" and m3["final_error_mm"] <= m3["tolerance_mm"]),
+          "reached_goal agrees with the final error")
+
     # Bad inputs: exit 3, a message naming the problem, nothing written.
     bad = os.path.join(tmp, "bad")
+    r = run("simulate", "--task", task, "--model", model, "--out", bad, "--on-contact", "dodge")
+    check(r.returncode == 3 and "'dodge' is not a contact reaction" in r.stderr and not os.path.exists(bad),
+          "unknown --on-contact: %s" % r.stderr)
     r = run("simulate", "--task", task, "--model", model, "--out", bad, "--start", "0,-600,2000")
     check(r.returncode == 3 and "out of the arm's reach" in r.stderr, "unreachable start: %s" % r.stderr)
     garbage = os.path.join(tmp, "arm.urdf")

@@ -131,7 +131,11 @@ TEST(Task, ErrorsNameTheLineAndKey) {
   EXPECT_EQ(task_error(dir, kMinimal), "no error");
   EXPECT_EQ(task_error(dir, std::string(kMinimal) + "colour: red\n"),
             " line 5, key 'colour': unknown key (expected one of: axes, boundary, demonstrations, experiment, frame, "
-            "limits, model, name, obstacles, reproduction, starts, tool)");
+            "limits, model, name, obstacles, reproduction, robot, starts, tool)");
+  EXPECT_EQ(task_error(dir, std::string(kMinimal) + "robot: {on_contact: dodge}\n"),
+            " line 5, key 'robot.on_contact': 'dodge' is not one of stop, reflex, compliant, ignore (what the arm "
+            "does on a contact)");
+  EXPECT_EQ(task_error(dir, std::string(kMinimal) + "robot: {on_contact: reflex}\n"), "no error");
   EXPECT_EQ(task_error(dir, std::string(kMinimal) + "obstacles:\n  - {type: sphere, center: [0, 0, 0], radius: -5}\n"),
             " line 6, key 'obstacles[0].radius': must be > 0, got -5");
   EXPECT_EQ(task_error(dir, std::string(kMinimal) + "boundary: {min: [-10, -10, -10], max: [10, 10, 10]}\n"),
