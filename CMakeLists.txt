@@ -79,6 +79,7 @@ add_library(lspbd
   src/task/paper_configs.cpp
   src/task/training.cpp
   src/task/tune.cpp
+  src/task/view.cpp
   src/benchmark/lasa.cpp
   src/benchmark/lasa_methods.cpp
   src/benchmark/lasa_report.cpp
@@ -132,6 +133,7 @@ if(LSPBD_BUILD_ROBOT)
 endif()
 
 if(LSPBD_BUILD_APPS)
+  add_subdirectory(viewer)
   add_subdirectory(apps)
 endif()
 # Before the tests, which register the Python ones only when the module is built.

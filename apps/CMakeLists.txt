@@ -12,6 +12,7 @@ add_executable(lspbd_cli
   cmd_predict.cpp
   cmd_reproduce.cpp
   cmd_train.cpp
+  cmd_view.cpp
 )
 set_target_properties(lspbd_cli PROPERTIES OUTPUT_NAME lspbd)
 target_link_libraries(lspbd_cli PRIVATE lspbd::lspbd CLI11::CLI11)
@@ -30,3 +31,10 @@ endif()
 target_compile_definitions(lspbd_cli PRIVATE LSPBD_BUILD_PYTHON_PATH="${PROJECT_BINARY_DIR}/python"
                                              LSPBD_PYTHON="${lspbd_python_exe}")
 install(TARGETS lspbd_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# `lspbd view`: the viewer's script of this build (viewer/), or the installed one.
+target_compile_definitions(lspbd_cli PRIVATE LSPBD_VIEWER_BUNDLE_BUILD="${LSPBD_VIEWER_BUNDLE}"
+  LSPBD_VIEWER_BUNDLE_INSTALLED="${CMAKE_INSTALL_FULL_DATADIR}/lspbd/lspbd-viewer.js"
+  LSPBD_SOURCE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+if(LSPBD_HAVE_VIEWER)
+  add_dependencies(lspbd_cli lspbd_viewer)
+endif()

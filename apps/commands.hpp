@@ -2,6 +2,7 @@
 // Each subcommand file registers itself on the root app. A subcommand's callback does the work; it throws
 // lspbd::Error for bad input (exit 3) and writes its outputs only once everything has succeeded.
 #include <CLI/CLI.hpp>
+#include <nlohmann/json_fwd.hpp>
 #include <Eigen/Core>
 #include <filesystem>
 #include <optional>
@@ -25,6 +26,7 @@ void add_tune_command(CLI::App& app);
 void add_lasa_command(CLI::App& app);
 void add_arm_commands(CLI::App& app);  // arm ik
 void add_simulate_command(CLI::App& app);
+void add_view_command(CLI::App& app);
 
 //! Parses "a,b,c" into doubles; throws InvalidArgument naming the option.
 std::vector<double> parse_numbers(const std::string& text, const std::string& option);
@@ -49,6 +51,11 @@ void make_figures(const std::string& mode, const std::string& kind, const std::f
 void strict_numbers(CLI::App& app);
 //! Limit: the landmarks a Nystrom fit may ask for (--approx nystrom:M).
 inline constexpr long long kMaxLandmarks = 10'000'000;
+//! The viewer's page of `document` (lspbd/task/view.hpp) with the built viewer script; throws InputError
+//! saying how to build it when it is missing.
+std::string view_page(const nlohmann::json& document, const std::string& title);
+//! The bundled arm: models/iiwa14.urdf of the source tree.
+std::filesystem::path default_urdf();
 //! Splits "x,y,z" into names.
 std::vector<std::string> split_names(const std::string& text);
 

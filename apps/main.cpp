@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   lspbd::cli::add_experiment_command(app);
   lspbd::cli::add_tune_command(app);
   lspbd::cli::add_lasa_command(app);
+  lspbd::cli::add_view_command(app);
 #ifdef LSPBD_WITH_ROBOT
   lspbd::cli::add_arm_commands(app);
   lspbd::cli::add_simulate_command(app);

@@ -1,0 +1,82 @@
+// Opens a page of `lspbd view` in headless chromium (WebGL on SwiftShader) and checks it: no console
+// errors or page errors, no request beyond the file itself (the page is self-contained), the arm's joint
+// angles the page reports at a time equal sim.csv's there (linear between its rows, computed here from the
+// file), and a screenshot that is not blank. Exit 0 when every check holds, 1 otherwise (the reasons on
+// stderr). Usage: node check-page.mjs PAGE.html SIM.csv TIME SCREENSHOT.png
+import fs from 'node:fs';
+import path from 'node:path';
+import puppeteer from 'puppeteer-core';
+import { PNG } from 'pngjs';
+
+const [page_file, sim_file, time_arg, shot_file] = process.argv.slice(2);
+if (!shot_file) { console.error('usage: node check-page.mjs PAGE.html SIM.csv TIME SCREENSHOT.png'); process.exit(2); }
+const T = Number(time_arg);
+const failures = [];
+const fail = (why) => { failures.push(why); console.error('FAIL: ' + why); };
+
+// sim.csv's joint angles at T, interpolated linearly between the rows around it.
+function expectedAngles(file, t) {
+  const lines = fs.readFileSync(file, 'utf8').trim().split('\n');
+  const head = lines[0].split(',');
+  const ti = head.indexOf('t');
+  const qi = head.map((h, i) => [h, i]).filter(([h]) => /^q\d+$/.test(h)).map(([, i]) => i);
+  const rows = lines.slice(1).map((l) => l.split(',').map(Number));
+  let k = rows.findIndex((r) => r[ti] > t);
+  if (k <= 0) throw new Error(`time ${t} s is not inside sim.csv's ${rows[0][ti]} .. ${rows[rows.length - 1][ti]} s`);
+  const a = rows[k - 1], b = rows[k], w = (t - a[ti]) / (b[ti] - a[ti]);
+  return qi.map((i) => a[i] + w * (b[i] - a[i]));
+}
+
+const executablePath = process.env.CHROMIUM || '/usr/bin/chromium';
+const browser = await puppeteer.launch({
+  executablePath,
+  headless: true,
+  args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--window-size=1000,700'],
+  defaultViewport: { width: 1000, height: 700 },
+});
+try {
+  const page = await browser.newPage();
+  const url = 'file://' + path.resolve(page_file);
+  page.on('console', (m) => { if (m.type() === 'error') fail(`console error: ${m.text()}`); });
+  page.on('pageerror', (e) => fail(`page error: ${e.message}`));
+  page.on('request', (r) => {
+    const u = r.url();
+    if (u !== url && !u.startsWith('data:') && !u.startsWith('blob:')) fail(`the page asked for ${u} (it must need nothing else)`);
+  });
+  await page.goto(url, { waitUntil: 'load' });
+  const ready = await page.waitForFunction(() => window.lspbdViewer && window.lspbdViewer.ready, { timeout: 30000 })
+    .then(() => true, () => false);
+  if (!ready) {
+    fail('window.lspbdViewer never became ready');
+  } else {
+    const names = await page.evaluate(() => window.lspbdViewer.jointNames());
+    const got = await page.evaluate((t) => window.lspbdViewer.jointAngles(t), T);
+    const want = expectedAngles(sim_file, T);
+    if (!got || names.length !== want.length) {
+      fail(`the page reports ${names.length} joints, sim.csv has ${want.length}`);
+    } else {
+      let worst = 0;
+      names.forEach((n, j) => { worst = Math.max(worst, Math.abs(got[n] - want[j])); });
+      console.log(`joint angles at t = ${T} s: page ${names.map((n) => got[n].toFixed(6)).join(' ')}`);
+      console.log(`                     sim.csv ${want.map((v) => v.toFixed(6)).join(' ')}  (worst |diff| ${worst.toExponential(2)} rad)`);
+      if (!(worst <= 1e-9)) fail(`joint angles differ from sim.csv by ${worst} rad at t = ${T} s`);
+    }
+    await page.evaluate((t) => window.lspbdViewer.setTime(t), T);
+    await new Promise((r) => setTimeout(r, 300));
+    const png = PNG.sync.read(await page.screenshot({ path: shot_file }));
+    let drawn = 0;
+    const colours = new Set();
+    for (let i = 0; i < png.data.length; i += 4) {
+      const [r, g, b] = [png.data[i], png.data[i + 1], png.data[i + 2]];
+      if (r < 245 || g < 245 || b < 245) drawn++;
+      colours.add((r >> 3) << 10 | (g >> 3) << 5 | (b >> 3));
+    }
+    const share = drawn / (png.width * png.height);
+    console.log(`screenshot ${shot_file}: ${png.width}x${png.height}, ${(100 * share).toFixed(1)}% drawn, ${colours.size} colours`);
+    if (share < 0.02 || colours.size < 16) fail(`the screenshot is blank (${(100 * share).toFixed(2)}% drawn, ${colours.size} colours)`);
+  }
+} finally {
+  await browser.close();
+}
+if (failures.length) { console.error(`${failures.length} check(s) failed`); process.exit(1); }
+console.log('page ok');
