@@ -8,6 +8,7 @@
 #include "lspbd/core/error.hpp"
 #include "lspbd/io/io.hpp"
 #include "lspbd/task/experiment.hpp"
+#include "lspbd/task/view.hpp"
 #include "progress.hpp"
 
 namespace lspbd::cli {
@@ -17,10 +18,12 @@ struct Args {
   std::optional<int> draws;
   int threads = 0;
   std::string trajectories = "draw0";
+  bool view = false;
 };
 
 void run(const Args& a) {
   OutputStage::check_folder(a.out);
+  if (a.view) (void)viewer_bundle();  // before the work
   const Task task = load_task(a.task);
   std::vector<ExperimentConfig> configs = paper_configs(task);
   if (!a.configs.empty()) {
@@ -42,12 +45,18 @@ void run(const Args& a) {
 
   const std::filesystem::path out(a.out);
   OutputStage stage;  // the folder's files all at once, or none (and no folder) on an error
+  std::vector<std::pair<std::string, NamedMatrix>> draw0;  // the page shows draw 0
   for (const auto& c : r.configs)
     for (size_t k = 0; k < c.draws.size(); ++k)  // draw 0 as <config>.csv; the others with --trajectories all
       if (k == 0 || opt.keep_every_draw) {
         const auto path = out / "trajectories" / (c.config.name + (k ? ".draw" + std::to_string(k) : "") + ".csv");
-        stage.file(path, format_matrix_csv(trajectory_table(c.draws[k].reproductions, r.demos[0].names), path.string()));
+        NamedMatrix table = trajectory_table(c.draws[k].reproductions, r.demos[0].names);
+        stage.file(path, format_matrix_csv(table, path.string()));
+        if (k == 0 && a.view) draw0.emplace_back(c.config.name, std::move(table));
       }
+  if (a.view)
+    stage.file(out / "view.html", view_page(view_document(nlohmann::json::array({experiment_scene(task, &r.demos[0], draw0)})),
+                                            "lspbd experiment: " + task.name));
   stage.file(out / "training_demos.csv", format_demonstrations_csv(r.demos[0]));
   nlohmann::json j = to_json(r, task);
   j["demonstrations_file"] = std::filesystem::absolute(task.demos.file).string();
@@ -57,6 +66,7 @@ void run(const Args& a) {
   stage.commit();
   std::cout << md << "\nresults: " << (out / "results.json").string() << ", " << (out / "summary.md").string()
             << ", trajectories in " << (out / "trajectories").string() << "\n";
+  if (a.view) std::cout << "view: " << (out / "view.html").string() << "\n";
 }
 }  // namespace
 
@@ -74,6 +84,7 @@ void add_experiment_command(CLI::App& app) {
                   "draw0: trajectories/<config>.csv of draw 0; all: also <config>.draw<k>.csv of every draw k")
       ->check(CLI::IsMember({"draw0", "all"}))
       ->capture_default_str();
+  cmd->add_flag("--view", a->view, "also write view.html: draw 0's reproductions in 3-D in a browser (lspbd view)");
   cmd->callback([a] { run(*a); });
 }
 

@@ -9,6 +9,7 @@
 #include "lspbd/io/io.hpp"
 #include "lspbd/reproduce/reproduction.hpp"
 #include "lspbd/task/task.hpp"
+#include "lspbd/task/view.hpp"
 
 namespace lspbd::cli {
 namespace {
@@ -17,7 +18,7 @@ namespace {
 struct ReproduceArgs {
   std::string model, task, start, starts, out, summary, field_mode, integrator, ds2_integration, goal;
   std::optional<double> dt, t_max, tol, field_radius, time_scale, max_speed, max_acceleration;
-  std::string workspace_min, workspace_max;
+  std::string workspace_min, workspace_max, view;
   bool avoid = false;
 };
 
@@ -46,6 +47,10 @@ void run_reproduce(const ReproduceArgs& a) {
   if (a.avoid && a.task.empty()) throw InvalidArgument("--avoid needs --task (the obstacles are the task's)");
   OutputStage::check_file(a.out);  // before the work: a bad target costs nothing
   if (!a.summary.empty()) OutputStage::check_file(a.summary, {a.out});
+  if (!a.view.empty()) {
+    OutputStage::check_file(a.view, {a.out, a.summary});
+    (void)viewer_bundle();
+  }
   const std::optional<Task> task = a.task.empty() ? std::nullopt : std::optional<Task>(load_task(a.task));
   const auto model =
       !a.model.empty() ? load_motion_model(a.model) : learn_task_model(*task, task_demonstrations(*task));
@@ -77,8 +82,25 @@ void run_reproduce(const ReproduceArgs& a) {
     summary.back().update({{"start_index", i}, {"start", std::vector<double>(s.data(), s.data() + s.size())}});
     if (task) clearance = std::min(clearance, runs[i].clearance - task->tool_diameter / 2);
   }
-  OutputStage stage;  // both files or neither
-  stage.file(a.out, format_matrix_csv(trajectory_table(runs, model->names()), a.out));
+  OutputStage stage;  // every file or none
+  const NamedMatrix table = trajectory_table(runs, model->names());
+  stage.file(a.out, format_matrix_csv(table, a.out));
+  if (!a.view.empty()) {
+    if (model->dim() != 2 && model->dim() != 3)
+      throw InvalidArgument("--view: the page draws 2-D or 3-D motions, the model has " + std::to_string(model->dim()) +
+                            " dimensions");
+    nlohmann::json scene;
+    if (task) {
+      scene = task_scene(*task);
+    } else {  // no task: the motion and the model's goal alone
+      const Eigen::VectorXd g = model->goal();
+      scene = {{"dim", model->dim()}, {"axes", model->names()}, {"unit", "the demonstrations' units"},
+               {"goal", std::vector<double>(g.data(), g.data() + g.size())}, {"reproductions", nlohmann::json::array()}};
+    }
+    scene["title"] = "reproduce: " + std::filesystem::path(a.out).filename().string();
+    add_trajectory_table(scene, table, model->names(), "reproduction");
+    stage.file(a.view, view_page(view_document(nlohmann::json::array({scene})), scene["title"].get<std::string>()));
+  }
   if (!a.summary.empty()) stage.file(a.summary, summary.dump(1) + "\n");
   stage.commit();
   std::cerr << "reproduce: " << converged << " of " << runs.size() << " converged"
@@ -116,6 +138,7 @@ void add_reproduce_command(CLI::App& app) {
   cmd->add_option("--workspace-min", a->workspace_min, "workspace box: lower corner a,b,... (with --workspace-max)");
   cmd->add_option("--workspace-max", a->workspace_max, "workspace box: upper corner a,b,...");
   cmd->add_option("-o,--output", a->out, "trajectories CSV: start,t,<names>,d_<names>,dd_<names>")->required();
+  cmd->add_option("--view", a->view, "also write this HTML page: the reproductions (with --task, its scene) in a browser");
   cmd->add_option("--summary", a->summary, "summary JSON: one record per start (with --task: min_clearance)");
   cmd->callback([a, start, starts, model, task] {
     if (start->count() == 0 && starts->count() == 0) throw CLI::RequiredError("--start or --starts");

@@ -7,13 +7,14 @@
 #include "lspbd/io/io.hpp"
 #include "lspbd/sim/run.hpp"
 #include "lspbd/task/task.hpp"
+#include "lspbd/task/view.hpp"
 
 namespace lspbd::cli {
 namespace {
 
 struct SimArgs {
   std::string task, model, start, push, intruder, out, urdf, mjcf, figures = "auto";
-  bool no_force_loop = false;
+  bool no_force_loop = false, view = false;
   std::optional<double> t_max;
 };
 
@@ -61,9 +62,20 @@ void run_sim(const SimArgs& a) {
     o.push = sim::Push{p[0], p[1], Eigen::Vector3d(p[2], p[3], p[4])};
   }
   if (!a.intruder.empty()) o.intruder = parse_intruder(a.intruder);
+  if (a.view) (void)viewer_bundle();  // before the simulation: a missing script costs nothing
   const sim::SimRun run = sim::simulate_run(arm, *model, task, o);
-  sim::write_run(run, arm, task, a.task, a.out);
+  std::vector<std::pair<std::string, std::string>> extra;
+  if (a.view) {  // the run's page, staged with its files
+    nlohmann::json scene = task_scene(task);
+    scene["title"] = task.name + ": simulation";
+    const std::filesystem::path urdf = a.urdf.empty() ? default_urdf() : std::filesystem::path(a.urdf);
+    add_simulation_log(scene, run.result.log, arm.limits().names, task, ViewArm{urdf});
+    scene["note"] = "status " + run.result.metrics.status;
+    extra.emplace_back("view.html", view_page(view_document(nlohmann::json::array({scene})), "lspbd simulate: " + task.name));
+  }
+  sim::write_run(run, arm, task, a.task, a.out, extra);
   std::cout << sim::run_summary(run, arm, a.out);
+  if (a.view) std::cout << "view: " << (std::filesystem::path(a.out) / "view.html").string() << "\n";
   make_figures(a.figures, "simulate", a.out);
 }
 
@@ -84,6 +96,7 @@ void add_simulate_command(CLI::App& app) {
   sc->add_option("--urdf", s->urdf, "the arm's URDF (default: models/iiwa14.urdf)");
   sc->add_option("--mjcf", s->mjcf, "the arm's MuJoCo model (default: models/iiwa14.xml)");
   sc->add_option("--out", s->out, "output directory: sim.csv, metrics.json, figures/")->required();
+  sc->add_flag("--view", s->view, "also write view.html: the run in 3-D in a browser (lspbd view)");
   sc->add_option("--figures", s->figures, "auto (if matplotlib is there), on, off")->capture_default_str();
   sc->callback([s] { run_sim(*s); });
 }

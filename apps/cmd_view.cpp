@@ -11,19 +11,27 @@
 
 namespace lspbd::cli {
 
-std::filesystem::path default_urdf() { return std::filesystem::path(LSPBD_SOURCE_MODELS_DIR) / "iiwa14.urdf"; }
+std::filesystem::path default_urdf() {
+  // As the simulation finds it (lspbd/sim/simulation.hpp default_models_dir): $LSPBD_MODELS_DIR first.
+  if (const char* env = std::getenv("LSPBD_MODELS_DIR"); env && *env) return std::filesystem::path(env) / "iiwa14.urdf";
+  return std::filesystem::path(LSPBD_SOURCE_MODELS_DIR) / "iiwa14.urdf";
+}
 
-std::string view_page(const nlohmann::json& document, const std::string& title) {
+std::filesystem::path viewer_bundle() {
   // The viewer's script: $LSPBD_VIEWER_BUNDLE, else this build's, else the installed one.
   std::vector<std::filesystem::path> candidates;
   if (const char* env = std::getenv("LSPBD_VIEWER_BUNDLE"); env && *env) candidates.emplace_back(env);
   candidates.emplace_back(LSPBD_VIEWER_BUNDLE_BUILD);
   candidates.emplace_back(LSPBD_VIEWER_BUNDLE_INSTALLED);
   for (const auto& c : candidates)
-    if (std::filesystem::is_regular_file(c)) return view_html(document, read_file(c), title);
+    if (std::filesystem::is_regular_file(c)) return c;
   throw InputError("the viewer's script lspbd-viewer.js is not built (looked at " + candidates.front().string() +
                    (candidates.size() > 1 ? " and " + candidates[1].string() : "") +
                    "): install node and npm (scripts/install-deps) and rebuild, or set LSPBD_VIEWER_BUNDLE");
+}
+
+std::string view_page(const nlohmann::json& document, const std::string& title) {
+  return view_html(document, read_file(viewer_bundle()), title);
 }
 
 namespace {
@@ -35,6 +43,7 @@ void run(const Args& a) {
   const std::filesystem::path dir(a.dir);
   const std::filesystem::path out = a.out.empty() ? dir / "view.html" : std::filesystem::path(a.out);
   OutputStage::check_file(out);
+  (void)viewer_bundle();
   const std::filesystem::path urdf = a.urdf.empty() ? default_urdf() : std::filesystem::path(a.urdf);
   const nlohmann::json doc =
       view_of_folder(dir, urdf, a.task.empty() ? std::nullopt : std::optional<std::filesystem::path>(a.task));

@@ -54,7 +54,10 @@ inline constexpr long long kMaxLandmarks = 10'000'000;
 //! The viewer's page of `document` (lspbd/task/view.hpp) with the built viewer script; throws InputError
 //! saying how to build it when it is missing.
 std::string view_page(const nlohmann::json& document, const std::string& title);
-//! The bundled arm: models/iiwa14.urdf of the source tree.
+//! The viewer's script (lspbd-viewer.js): $LSPBD_VIEWER_BUNDLE, this build's, or the installed one; throws
+//! InputError saying how to build it when none is there.
+std::filesystem::path viewer_bundle();
+//! The bundled arm: $LSPBD_MODELS_DIR/iiwa14.urdf, else models/iiwa14.urdf of the source tree.
 std::filesystem::path default_urdf();
 //! Splits "x,y,z" into names.
 std::vector<std::string> split_names(const std::string& text);

@@ -66,7 +66,7 @@ nlohmann::json run_json(const SimRun& run, const robot::Arm& arm, const Task& ta
 }
 
 void write_run(const SimRun& run, const robot::Arm& arm, const Task& task, const std::filesystem::path& task_file,
-               const std::filesystem::path& out) {
+               const std::filesystem::path& out, const std::vector<std::pair<std::string, std::string>>& extra) {
   OutputStage::check_folder(out);
   OutputStage stage;  // all the run's files, or none (and no folder) on an error
   stage.file(out / "sim.csv", format_matrix_csv(run.result.log, (out / "sim.csv").string()));
@@ -74,6 +74,7 @@ void write_run(const SimRun& run, const robot::Arm& arm, const Task& task, const
     stage.file(out / "sim_no_force_loop.csv",
                format_matrix_csv(run.without_force_loop->log, (out / "sim_no_force_loop.csv").string()));
   stage.file(out / "metrics.json", run_json(run, arm, task, task_file).dump(1) + "\n");
+  for (const auto& [name, contents] : extra) stage.file(out / name, contents);
   stage.commit();
 }
 

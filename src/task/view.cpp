@@ -129,30 +129,18 @@ json experiment_view(const std::filesystem::path& dir, const json& results,
   else
     throw InputError(cat((dir / "results.json").string(), ": no key 'task_file'; give the task with --task"));
   const Task task = load_task(tf, TaskLoad::AllowMissingDemos);
-  json scene = task_scene(task);
-  scene["title"] = cat(task.name, ": experiment (", dir.filename().string(), ")");
-  if (std::filesystem::exists(dir / "training_demos.csv")) {  // the demonstrations the models learned from
-    scene["demonstrations"] = json::array();
-    const Demonstrations demos = read_demonstrations_csv(dir / "training_demos.csv");
-    for (const auto& d : demos.demos) {
-      json p = json::array(), t = json::array();
-      for (Eigen::Index i = 0; i < d.samples(); ++i) {
-        json r = json::array();
-        for (Eigen::Index k = 0; k < d.x.cols(); ++k) r.push_back(d.x(i, k));
-        p.push_back(r);
-        t.push_back(d.t(i));
-      }
-      scene["demonstrations"].push_back({{"name", cat("demo ", d.id)}, {"t", t}, {"p", p}});
-    }
-  }
-  const std::vector<std::string> names = task.demos.columns;
+  std::optional<Demonstrations> training;
+  if (std::filesystem::exists(dir / "training_demos.csv")) training = read_demonstrations_csv(dir / "training_demos.csv");
+  std::vector<std::pair<std::string, NamedMatrix>> trajectories;
   if (results.contains("configs") && results["configs"].is_array())
     for (const auto& c : results["configs"]) {
       if (!c.contains("name") || !c["name"].is_string()) continue;
       const std::string name = c["name"];
       const auto file = dir / "trajectories" / (name + ".csv");
-      if (std::filesystem::exists(file)) add_trajectory_table(scene, read_matrix_csv(file), names, name);
+      if (std::filesystem::exists(file)) trajectories.emplace_back(name, read_matrix_csv(file));
     }
+  json scene = experiment_scene(task, training ? &*training : nullptr, trajectories);
+  scene["title"] = cat(task.name, ": experiment (", dir.filename().string(), ")");
   return view_document(json::array({scene}));
 }
 
@@ -217,6 +205,30 @@ json lasa_view(const std::filesystem::path& dir) {
 
 }  // namespace
 
+json demonstrations_json(const Demonstrations& demos) {
+  json out = json::array();
+  for (const auto& d : demos.demos) {
+    json p = json::array(), t = json::array();
+    for (Eigen::Index i = 0; i < d.samples(); ++i) {
+      json r = json::array();
+      for (Eigen::Index k = 0; k < d.x.cols(); ++k) r.push_back(d.x(i, k));
+      p.push_back(r);
+      t.push_back(d.t(i));
+    }
+    out.push_back({{"name", cat("demo ", d.id)}, {"t", t}, {"p", p}});
+  }
+  return out;
+}
+
+json experiment_scene(const Task& task, const Demonstrations* training,
+                      const std::vector<std::pair<std::string, NamedMatrix>>& trajectories) {
+  json scene = task_scene(task);
+  scene["title"] = cat(task.name, ": experiment");
+  if (training) scene["demonstrations"] = demonstrations_json(*training);  // what the models learned from
+  for (const auto& [name, table] : trajectories) add_trajectory_table(scene, table, task.demos.columns, name);
+  return scene;
+}
+
 json task_scene(const Task& task) {
   const bool two_d = task.demos.columns.size() == 2;
   json scene{{"title", task.name},
@@ -238,20 +250,8 @@ json task_scene(const Task& task) {
   scene["obstacles"] = obstacles;
   scene["workspace"] = geometry["boundary"];
   scene["starts"] = geometry["starts"];
-  scene["demonstrations"] = json::array();
-  if (std::filesystem::exists(task.demos.file)) {
-    const Demonstrations demos = recorded_demonstrations(task);
-    for (const auto& d : demos.demos) {
-      json p = json::array(), t = json::array();
-      for (Eigen::Index i = 0; i < d.samples(); ++i) {
-        json r = json::array();
-        for (Eigen::Index k = 0; k < d.x.cols(); ++k) r.push_back(d.x(i, k));
-        p.push_back(r);
-        t.push_back(d.t(i));
-      }
-      scene["demonstrations"].push_back({{"name", cat("demo ", d.id)}, {"t", t}, {"p", p}});
-    }
-  }
+  scene["demonstrations"] = std::filesystem::exists(task.demos.file) ? demonstrations_json(recorded_demonstrations(task))
+                                                                      : json::array();
   scene["reproductions"] = json::array();
   return scene;
 }

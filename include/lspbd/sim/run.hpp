@@ -32,9 +32,11 @@ struct SimRun {
 [[nodiscard]] nlohmann::json run_json(const SimRun& run, const robot::Arm& arm, const Task& task,
                                       const std::filesystem::path& task_file);
 
-//! Writes sim.csv (and sim_no_force_loop.csv) and metrics.json into `out` (created if missing).
+//! Writes sim.csv (and sim_no_force_loop.csv) and metrics.json into `out` (created if missing), with the
+//! `extra` files (name in `out`, contents; e.g. the viewer's page) in the same all-or-nothing stage.
 void write_run(const SimRun& run, const robot::Arm& arm, const Task& task, const std::filesystem::path& task_file,
-               const std::filesystem::path& out);
+               const std::filesystem::path& out,
+               const std::vector<std::pair<std::string, std::string>>& extra = {});
 
 //! The lines `lspbd simulate` prints: status, errors, forces, where the files are, and a warning when joint
 //! limits held the reference.

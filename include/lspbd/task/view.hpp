@@ -23,6 +23,14 @@ struct ViewArm {
 //! file is there, the recorded demonstrations.
 [[nodiscard]] nlohmann::json task_scene(const Task& task);
 
+//! Demonstrations as the viewer's series ({"name", "t", "p"} each).
+[[nodiscard]] nlohmann::json demonstrations_json(const Demonstrations& demos);
+
+//! The scene of an experiment: the task's, the demonstrations the models learned from (when given) instead of
+//! the task file's, and each configuration's trajectory table (name, table) as a group of reproductions.
+[[nodiscard]] nlohmann::json experiment_scene(const Task& task, const Demonstrations* training,
+                                              const std::vector<std::pair<std::string, NamedMatrix>>& trajectories);
+
 //! Adds the reproductions of a trajectory table (start,t,<names>,...: reproduce's -o, experiment's
 //! trajectories/) to `scene`, one per start, labelled `group` in the legend.
 void add_trajectory_table(nlohmann::json& scene, const NamedMatrix& table, const std::vector<std::string>& names,
