@@ -276,8 +276,10 @@ function main() {
       camera.position.set(centre.x, centre.y, size);
     } else {
       camera = new THREE.PerspectiveCamera(45, 1, size / 1000, size * 100);
-      camera.up.set(0, 0, 1);
-      camera.position.copy(centre).add(new THREE.Vector3(1.2, -1.6, 0.9).multiplyScalar(size));
+      // Up is the robot base's z (gravity's opposite) when there is an arm, else the data's z.
+      const b = doc.scenes[index].arm ? doc.scenes[index].arm.base : null;
+      if (b) camera.up.set(b[8], b[9], b[10]).normalize(); else camera.up.set(0, 0, 1);
+      camera.position.copy(centre).add(new THREE.Vector3(1.2, -1.6, 0.9).normalize().multiplyScalar(1.3 * size));
     }
     if (controls) controls.dispose();
     controls = new OrbitControls(camera, renderer.domElement);

@@ -38,14 +38,18 @@ try {
   const page = await browser.newPage();
   const url = 'file://' + path.resolve(page_file);
   page.on('console', (m) => { if (m.type() === 'error') fail(`console error: ${m.text()}`); });
-  page.on('pageerror', (e) => fail(`page error: ${e.message}`));
+  let crashed;
+  const crash = new Promise((resolve) => { crashed = resolve; });
+  page.on('pageerror', (e) => { fail(`page error: ${e.message}`); crashed(false); });
   page.on('request', (r) => {
     const u = r.url();
     if (u !== url && !u.startsWith('data:') && !u.startsWith('blob:')) fail(`the page asked for ${u} (it must need nothing else)`);
   });
   await page.goto(url, { waitUntil: 'load' });
-  const ready = await page.waitForFunction(() => window.lspbdViewer && window.lspbdViewer.ready, { timeout: 30000 })
-    .then(() => true, () => false);
+  // Ready, or a script error first (then waiting longer would only delay the failure).
+  const ready = await Promise.race([
+    page.waitForFunction(() => window.lspbdViewer && window.lspbdViewer.ready, { timeout: 30000 }).then(() => true, () => false),
+    crash]);
   if (!ready) {
     fail('window.lspbdViewer never became ready');
   } else {
@@ -62,6 +66,8 @@ try {
       if (!(worst <= 1e-9)) fail(`joint angles differ from sim.csv by ${worst} rad at t = ${T} s`);
     }
     await page.evaluate((t) => window.lspbdViewer.setTime(t), T);
+    // Only the WebGL canvas counts: the HTML controls and legend are hidden for the screenshot.
+    await page.evaluate(() => { document.getElementById('lspbd-ui').style.display = 'none'; });
     await new Promise((r) => setTimeout(r, 300));
     const png = PNG.sync.read(await page.screenshot({ path: shot_file }));
     let drawn = 0;
@@ -73,7 +79,7 @@ try {
     }
     const share = drawn / (png.width * png.height);
     console.log(`screenshot ${shot_file}: ${png.width}x${png.height}, ${(100 * share).toFixed(1)}% drawn, ${colours.size} colours`);
-    if (share < 0.02 || colours.size < 16) fail(`the screenshot is blank (${(100 * share).toFixed(2)}% drawn, ${colours.size} colours)`);
+    if (share < 0.01 || colours.size < 16) fail(`the screenshot is blank (${(100 * share).toFixed(2)}% drawn, ${colours.size} colours)`);
   }
 } finally {
   await browser.close();

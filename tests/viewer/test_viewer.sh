@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# The viewer in a real headless browser (viewer/test/check-page.mjs: chromium, WebGL on SwiftShader).
+#   good:   a simulated run's page (simulate --view and lspbd view) loads without console errors, needs no
+#           network, shows the joint angles of sim.csv at t = 2.005 s (between two logged rows) and a
+#           screenshot that is not blank.
+#   broken: the same checks on a page made with a broken viewer script (cut in half) fail, naming the error.
+# Skipped (exit 77) when chromium or the built viewer is missing; CI installs chromium (scripts/install-deps).
+# Usage: test_viewer.sh LSPBD EXAMPLES VIEWER_SRC BUNDLE good|broken
+set -euo pipefail
+cli=$1 examples=$2 viewer=$3 bundle=$4 mode=$5
+chromium=${CHROMIUM:-$(command -v chromium || command -v chromium-browser || true)}
+if [[ -z "$chromium" ]]; then echo "SKIP: no chromium (scripts/install-deps installs it)"; exit 77; fi
+if [[ ! -f "$bundle" || ! -d "$viewer/node_modules/puppeteer-core" ]] || ! command -v node >/dev/null; then
+  echo "SKIP: the viewer is not built (needs node and npm: scripts/install-deps)"; exit 77
+fi
+export CHROMIUM="$chromium"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+"$cli" train --demos "$examples/paper_demos.csv" --model-type ds2 --sigma 300 --C 16 --training-rate 2 \
+  --no-preprocess -o "$tmp/m.json" 2>/dev/null
+check() { node "$viewer/test/check-page.mjs" "$@"; }
+
+if [[ $mode == good ]]; then
+  "$cli" simulate --task "$examples/paper_task.yaml" --model "$tmp/m.json" --out "$tmp/sim" --t-max 4 \
+    --figures off --view >/dev/null
+  "$cli" view "$tmp/sim" -o "$tmp/view.html" >/dev/null
+  check "$tmp/sim/view.html" "$tmp/sim/sim.csv" 2.005 "$tmp/simulate-view.png"
+  check "$tmp/view.html" "$tmp/sim/sim.csv" 3.333 "$tmp/view.png"
+  if grep -qE '(src|href)="https?:' "$tmp/view.html"; then echo "FAIL: the page links to the network"; exit 1; fi
+  echo "viewer ok"
+else
+  head -c $(($(stat -c %s "$bundle") / 2)) "$bundle" > "$tmp/broken.js"
+  "$cli" simulate --task "$examples/paper_task.yaml" --model "$tmp/m.json" --out "$tmp/sim" --t-max 4 \
+    --figures off >/dev/null
+  LSPBD_VIEWER_BUNDLE="$tmp/broken.js" "$cli" view "$tmp/sim" -o "$tmp/broken.html" >/dev/null
+  if check "$tmp/broken.html" "$tmp/sim/sim.csv" 2.005 "$tmp/broken.png" > "$tmp/out.txt" 2>&1; then
+    cat "$tmp/out.txt"; echo "FAIL: the check passed on a page with a broken viewer script"; exit 1
+  fi
+  cat "$tmp/out.txt"
+  grep -q "page error: .*" "$tmp/out.txt" || { echo "FAIL: the check did not name the script's error"; exit 1; }
+  grep -q "never became ready" "$tmp/out.txt" || { echo "FAIL: the check did not see the page fail to start"; exit 1; }
+  echo "broken bundle caught"
+fi
