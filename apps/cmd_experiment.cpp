@@ -17,12 +17,13 @@ struct Args {
   std::string task, out, configs;
   std::optional<int> draws;
   int threads = 0;
-  std::string trajectories = "draw0";
+  std::string trajectories = "draw0", figures = "auto";
   bool view = false;
 };
 
 void run(const Args& a) {
   OutputStage::check_folder(a.out);
+  check_figures_mode(a.figures);
   if (a.view) (void)viewer_bundle();  // before the work
   const Task task = load_task(a.task);
   std::vector<ExperimentConfig> configs = paper_configs(task);
@@ -67,6 +68,7 @@ void run(const Args& a) {
   std::cout << md << "\nresults: " << (out / "results.json").string() << ", " << (out / "summary.md").string()
             << ", trajectories in " << (out / "trajectories").string() << "\n";
   if (a.view) std::cout << "view: " << (out / "view.html").string() << "\n";
+  make_figures(a.figures, "experiment", out);
 }
 }  // namespace
 
@@ -75,7 +77,7 @@ void add_experiment_command(CLI::App& app) {
   auto* cmd =
       app.add_subcommand("experiment", "Run the paper's comparisons (formalism, sigma, C, velocity field) on a task");
   cmd->add_option("--task", a->task, "task file (YAML), e.g. examples/paper_task.yaml")->required();
-  cmd->add_option("--out", a->out, "output directory: results.json, summary.md, trajectories/")->required();
+  cmd->add_option("--out", a->out, "output directory: results.json, summary.md, trajectories/, figures/")->required();
   cmd->add_option("--draws", a->draws, "demonstration draws K (default: the task's experiment.draws)")
       ->check(CLI::Range(1, 1000));
   cmd->add_option("--threads", a->threads, "worker threads (default: every core)")->check(CLI::Range(0, 256));
@@ -84,6 +86,7 @@ void add_experiment_command(CLI::App& app) {
                   "draw0: trajectories/<config>.csv of draw 0; all: also <config>.draw<k>.csv of every draw k")
       ->check(CLI::IsMember({"draw0", "all"}))
       ->capture_default_str();
+  cmd->add_option("--figures", a->figures, "auto (if matplotlib is there), on, off")->capture_default_str();
   cmd->add_flag("--view", a->view, "also write view.html: draw 0's reproductions in 3-D in a browser (lspbd view)");
   cmd->callback([a] { run(*a); });
 }

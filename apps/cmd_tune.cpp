@@ -10,12 +10,14 @@
 namespace lspbd::cli {
 namespace {
 struct Args {
+  std::string figures = "auto";
   std::string task, out, sigmas = "100,150,210,300,450,700,1166", Cs = "0.2,1,4,16,50,200";
   int draws = 1, threads = 0;
   bool avoid = false;
 };
 
 void run(const Args& a) {
+  check_figures_mode(a.figures);
   const Task task = load_task(a.task);
   TuneOptions o;
   o.sigmas = parse_numbers(a.sigmas, "--sigmas");
@@ -27,6 +29,7 @@ void run(const Args& a) {
   const TuneResult r = run_tune(task, o);
   write_tune(r, a.out);
   std::cout << tune_markdown(r);
+  make_figures(a.figures, "tune", a.out);
 }
 }  // namespace
 
@@ -35,13 +38,14 @@ void add_tune_command(CLI::App& app) {
   auto* cmd =
       app.add_subcommand("tune", "Search sigma x C on a task by simulated success and leave-one-demo-out error");
   cmd->add_option("--task", a->task, "task file (YAML)")->required();
-  cmd->add_option("--out", a->out, "output directory: tune.json, tune.md")->required();
+  cmd->add_option("--out", a->out, "output directory: tune.json, tune.md, figures/")->required();
   cmd->add_option("--sigmas", a->sigmas, "sigma grid (default 100,150,210,300,450,700,1166)");
   cmd->add_option("--Cs", a->Cs, "C grid (default 0.2,1,4,16,50,200)");
   cmd->add_option("--draws", a->draws, "demonstration draws per grid point (default 1: the task's file)")
       ->check(CLI::Range(1, 1000));
   cmd->add_option("--threads", a->threads, "worker threads (default: every core)")->check(CLI::Range(0, 256));
   cmd->add_flag("--avoid", a->avoid, "avoid the task's obstacles by DS modulation (as reproduction.avoid_obstacles)");
+  cmd->add_option("--figures", a->figures, "auto (if matplotlib is there), on, off")->capture_default_str();
   cmd->callback([a] { run(*a); });
 }
 

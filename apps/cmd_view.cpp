@@ -19,10 +19,14 @@ std::filesystem::path default_urdf() {
 
 std::filesystem::path viewer_bundle() {
   // The viewer's script: $LSPBD_VIEWER_BUNDLE, else this build's, else the installed one.
+  // A path the user gives is the only one looked at: falling back would hide the mistake.
   std::vector<std::filesystem::path> candidates;
-  if (const char* env = std::getenv("LSPBD_VIEWER_BUNDLE"); env && *env) candidates.emplace_back(env);
-  candidates.emplace_back(LSPBD_VIEWER_BUNDLE_BUILD);
-  candidates.emplace_back(LSPBD_VIEWER_BUNDLE_INSTALLED);
+  if (const char* env = std::getenv("LSPBD_VIEWER_BUNDLE"); env && *env) {
+    candidates.emplace_back(env);
+  } else {
+    candidates.emplace_back(LSPBD_VIEWER_BUNDLE_BUILD);
+    candidates.emplace_back(LSPBD_VIEWER_BUNDLE_INSTALLED);
+  }
   for (const auto& c : candidates)
     if (std::filesystem::is_regular_file(c)) return c;
   throw InputError("the viewer's script lspbd-viewer.js is not built (looked at " + candidates.front().string() +
@@ -42,6 +46,8 @@ struct Args {
 void run(const Args& a) {
   const std::filesystem::path dir(a.dir);
   const std::filesystem::path out = a.out.empty() ? dir / "view.html" : std::filesystem::path(a.out);
+  if (!std::filesystem::is_directory(dir))
+    throw InputError(dir.string() + ": not a folder (give the --out folder of simulate, experiment or lasa)");
   OutputStage::check_file(out);
   (void)viewer_bundle();
   const std::filesystem::path urdf = a.urdf.empty() ? default_urdf() : std::filesystem::path(a.urdf);

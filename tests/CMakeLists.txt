@@ -143,7 +143,7 @@ set_tests_properties(cli_paper_draws PROPERTIES TIMEOUT 900)
 
 # The browser viewer (lspbd view, --view) in headless chromium: a good page passes, a broken script fails.
 if(LSPBD_BUILD_APPS AND LSPBD_BUILD_ROBOT)
-  foreach(mode good broken)
+  foreach(mode good broken errors)
     add_test(NAME viewer_browser_${mode} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer/test_viewer.sh
       $<TARGET_FILE:lspbd_cli> ${PROJECT_SOURCE_DIR}/examples ${PROJECT_SOURCE_DIR}/viewer ${LSPBD_VIEWER_BUNDLE} ${mode})
     set_tests_properties(viewer_browser_${mode} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)

@@ -20,6 +20,16 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 OK, FAIL, DEMO = "#2b8cbe", "#e34a33", "#111111"
+GOAL = dict(marker="*", color="gold", markersize=14, markeredgecolor="k", ls="none")
+
+
+def goal_of(geometry):
+    """The task's goal in its frame: the result file's (older files have none: the goal frame's origin)."""
+    return np.asarray(geometry.get("goal", [0.0] * len(geometry.get("axes", "xyz"))), dtype=float)
+
+
+def goal_handle():
+    return plt.Line2D([], [], label="goal", **GOAL)
 
 
 def read_csv(path):
@@ -40,9 +50,9 @@ def split_by(table, key):
     return out
 
 
-def draw_obstacles(ax, geometry, plane=(1, 2)):
-    """Obstacles (filled), their inflation by the tool radius (dashed) and the boundary, in a plane of the
-    goal frame given by two axis indices (default y', z')."""
+def draw_obstacles(ax, geometry, plane=(1, 2), goal=None):
+    """Obstacles (filled), their inflation by the tool radius (dashed), the boundary and the goal (the
+    geometry's, or `goal`), in a plane of the goal frame given by two axis indices (default y', z')."""
     i, j = plane
     r_tool = 0.5 * geometry["tool_diameter"]
     for o in geometry["obstacles"]:
@@ -63,7 +73,8 @@ def draw_obstacles(ax, geometry, plane=(1, 2)):
     b = geometry["boundary"]
     ax.add_patch(patches.Rectangle((b["min"][i], b["min"][j]), b["max"][i] - b["min"][i], b["max"][j] - b["min"][j],
                                    fill=False, color="k", lw=0.8))
-    ax.plot([0], [0], marker="*", color="gold", markersize=14, markeredgecolor="k", zorder=5)
+    g = goal_of(geometry) if goal is None else np.asarray(goal, dtype=float)
+    ax.plot([g[i]], [g[j]], zorder=5, label="goal", **GOAL)
 
 
 def plane_axes(ax, geometry, plane=(1, 2)):
@@ -100,8 +111,9 @@ def fig_plane(out, results, configs, titles):
         trajectories_in_plane(ax, out, c, results, t)
     handles = [plt.Line2D([], [], color=OK, label="success"), plt.Line2D([], [], color=FAIL, label="failure"),
                plt.Line2D([], [], color=DEMO, lw=2, label="demonstration"),
-               patches.Patch(fill=False, ls="--", label="inflated by the tool radius")]
-    fig.legend(handles=handles, loc="lower center", ncol=4, fontsize=8)
+               patches.Patch(color="0.45", label="obstacle"),
+               patches.Patch(fill=False, ls="--", label="inflated by the tool radius"), goal_handle()]
+    fig.legend(handles=handles, loc="lower center", ncol=6, fontsize=8)
     fig.tight_layout(rect=(0, 0.06, 1, 1))
     return fig
 
@@ -110,20 +122,24 @@ def fig_tremble(out, results, axis_index=None):
     """The paper's Fig. 3/4: one coordinate over time, without and with the velocity field. By default the
     axis along which the runs without the field stop farthest from the target (the paper's was z)."""
     axes = results["geometry"]["axes"]
+    goal = goal_of(results["geometry"])
     if axis_index is None:
         runs = split_by(read_csv(os.path.join(out, "trajectories", "ds2-no-vf.csv")), "start")
-        ends = np.array([[abs(r[a][-1]) for a in axes] for r in runs])
+        ends = np.array([[abs(r[a][-1] - goal[k]) for k, a in enumerate(axes)] for r in runs])
         axis_index = int(np.argmax(np.median(ends, axis=0)))
     fig, axs = plt.subplots(1, 2, figsize=(10, 3.8), sharey=True)
     for ax, config, title in zip(axs, ("ds2-no-vf", "ds2"), ("without the velocity field (Fig. 3)",
                                                            "with the velocity field (Fig. 4)")):
         runs = split_by(read_csv(os.path.join(out, "trajectories", config + ".csv")), "start")
-        for run in runs[-12:]:  # the starts nearest the demonstrations
-            ax.plot(run["t"], run[axes[axis_index]], lw=0.8)
-        ax.axhline(0, color="k", lw=0.6)
-        ax.set_ylim(-80, 40)
+        for k, run in enumerate(runs[-12:]):  # the starts nearest the demonstrations
+            ax.plot(run["t"], run[axes[axis_index]], lw=0.8,
+                    label="a run from one start (the 12 nearest the demonstrations)" if k == 0 else None)
+        g = goal[axis_index]
+        ax.axhline(g, color="k", lw=0.6, label=f"goal ({'xyz'[axis_index]}' = {g:g} mm)")
+        ax.set_ylim(g - 80, g + 40)
         ax.set_title(title, fontsize=9)
         ax.set_xlabel("t (s)")
+        ax.legend(fontsize=7, loc="lower right")
     axs[0].set_ylabel(f"{'xyz'[axis_index]}' (mm)")
     fig.tight_layout()
     return fig
@@ -138,12 +154,15 @@ def fig_velocity(out, results, axis_index=1):
     fig, axs = plt.subplots(2, 2, figsize=(10, 6.5), sharex="col")
     for col, (config, title) in enumerate((("position", "position recursion"), ("ds2", "second-order DS"))):
         runs = split_by(read_csv(os.path.join(out, "trajectories", config + ".csv")), "start")
-        for run in runs:
-            axs[0, col].plot(run["t"], run["d_" + name], lw=0.5, alpha=0.7)
-            axs[1, col].plot(run["t"], run["dd_" + name], lw=0.5, alpha=0.7)
-        for row, key in ((0, "speed"), (1, "acceleration")):
+        for k, run in enumerate(runs):
+            one = "a run from one start" if k == 0 else None
+            axs[0, col].plot(run["t"], run["d_" + name], lw=0.5, alpha=0.7, label=one)
+            axs[1, col].plot(run["t"], run["dd_" + name], lw=0.5, alpha=0.7, label=one)
+        for row, key, unit in ((0, "speed", "mm/s"), (1, "acceleration", "mm/s$^2$")):
             for sign in (1, -1):
-                axs[row, col].axhline(sign * lim[key], color="k", ls="--", lw=0.8)
+                axs[row, col].axhline(sign * lim[key], color="k", ls="--", lw=0.8,
+                                      label="limit $\\pm$%g %s" % (lim[key], unit) if sign == 1 else None)
+            axs[row, col].legend(fontsize=7, loc="upper right")
         axs[0, col].set_title(title, fontsize=9)
         axs[1, col].set_xlabel("t (s)")
         axs[1, col].set_yscale("symlog", linthresh=lim["acceleration"])
@@ -241,7 +260,11 @@ def fig_tune(out):
             for j in range(len(cs)):
                 ax.text(j, i, f"{100 * data[i, j]:.0f}", ha="center", va="center", fontsize=7,
                         color="w" if data[i, j] < 0.6 else "k")
-        fig.colorbar(im, ax=ax)
+        bi, bj = sig.index(t["best"]["sigma"]), cs.index(t["best"]["C"])
+        ax.add_patch(patches.Rectangle((bj - 0.5, bi - 0.5), 1, 1, fill=False, ec="red", lw=2,
+                                       label="best: sigma = %g mm, C = %g" % (t["best"]["sigma"], t["best"]["C"])))
+        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(0, -0.14))
+        fig.colorbar(im, ax=ax, label=title + " (%)")
     best = t["best"]
     fig.suptitle(f"{t['task']}: best sigma = {best['sigma']:g}, C = {best['C']:g}", fontsize=10)
     fig.tight_layout()
@@ -276,6 +299,7 @@ def fig_lasa_shape(out, shape, results):
     pts = np.vstack([np.column_stack([d[n] for n in names]) for d in demos])
     lo, hi = pts.min(axis=0), pts.max(axis=0)
     pad = 0.25 * (hi - lo)
+    goal = lasa_goal(demos, names)
     reach = results["protocol"]["reach_share"] * entry["start_distance"]
     for ax, method in zip(axes.ravel(), order):
         m = entry["methods"][method]
@@ -289,14 +313,16 @@ def fig_lasa_shape(out, shape, results):
         roll = read_csv(os.path.join(base, method + "_rollouts.csv"))
         for r in split_by({k: v[roll["kind"] == 1] for k, v in roll.items()}, "index"):
             x, y = r[names[0]], r[names[1]]
-            ok = np.hypot(x[-1], y[-1]) < reach
+            ok = np.hypot(x[-1] - goal[0], y[-1] - goal[1]) < reach
             ax.plot(x, y, color=OK if ok else FAIL, lw=0.4, alpha=0.5)
         for d in demos:
             ax.plot(d[names[0]], d[names[1]], color=DEMO if d["split"][0] == 0 else "0.55", lw=1.6)
         test = {k: v[(roll["kind"] == 0) & (roll["split"] == 1)] for k, v in roll.items()}
         for r in split_by(test, "index"):
             ax.plot(r[names[0]], r[names[1]], color="#0b5394", lw=1.4, ls="--")
-        ax.plot([0], [0], marker="*", color="k", ms=10)
+        ax.plot([goal[0]], [goal[1]], zorder=5, **GOAL)
+        ax.set_xlabel(names[0] + " (mm)")
+        ax.set_ylabel(names[1] + " (mm)")
         ax.set_xlim(lo[0] - pad[0], hi[0] + pad[0])
         ax.set_ylim(lo[1] - pad[1], hi[1] + pad[1])
         rmse = m["test"]["rmse"]
@@ -309,7 +335,62 @@ def fig_lasa_shape(out, shape, results):
     for ax in axes.ravel()[len(order):]:
         ax.axis("off")
     fig.suptitle("LASA %s: demos (black train, grey test), test rollouts (dashed), grid rollouts" % shape)
-    fig.tight_layout()
+    fig.legend(handles=lasa_handles(grid=True), loc="lower center", ncol=4, fontsize=8)
+    fig.tight_layout(rect=(0, 0.07, 1, 1))
+    return fig
+
+
+def lasa_goal(demos, names):
+    """A LASA shape's goal: where its demonstrations end (the dataset puts it at the origin)."""
+    return np.mean([[d[n][-1] for n in names] for d in demos], axis=0)
+
+
+def lasa_handles(grid=False):
+    h = [plt.Line2D([], [], color="0.6", lw=0.8, label="streamlines of the learned field"),
+         plt.Line2D([], [], color=DEMO, lw=1.6, label="training demonstration"),
+         plt.Line2D([], [], color="0.55", lw=1.6, label="test demonstration")]
+    if grid:
+        h += [plt.Line2D([], [], color="#0b5394", lw=1.4, ls="--", label="rollout from a test demo's start"),
+              plt.Line2D([], [], color=OK, lw=0.6, label="grid rollout reaching the goal"),
+              plt.Line2D([], [], color=FAIL, lw=0.6, label="grid rollout ending away from it")]
+    return h + [goal_handle()]
+
+
+def fig_lasa_streamlines(out, results, method):
+    """The per-shape grid: one panel per shape with the streamlines of `method`'s learned field and the
+    demonstrations (from OUT/rollouts/<shape>/<method>_field.csv and demos.csv)."""
+    shapes = [s["name"] for s in results["shapes"]
+              if os.path.exists(os.path.join(out, "rollouts", s["name"], method + "_field.csv"))]
+    if not shapes:
+        return None
+    cols = int(np.ceil(np.sqrt(len(shapes))))
+    rows = (len(shapes) + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(3.2 * cols, 3.0 * rows + 0.8), squeeze=False)
+    for ax, shape in zip(axes.ravel(), shapes):
+        base = os.path.join(out, "rollouts", shape)
+        demos = split_by(read_csv(os.path.join(base, "demos.csv")), "demo")
+        names = [k for k in demos[0].keys() if k not in ("split", "demo", "t") and not k.startswith("d_")]
+        f = read_csv(os.path.join(base, method + "_field.csv"))
+        n = int(round(np.sqrt(len(f[names[0]]))))
+        gx, gy = f[names[0]].reshape(n, n), f[names[1]].reshape(n, n)
+        u, v = f["f_" + names[0]].reshape(n, n), f["f_" + names[1]].reshape(n, n)
+        ax.streamplot(gx, gy, u, v, color="0.6", density=0.8, linewidth=0.5, arrowsize=0.6)
+        for d in demos:
+            ax.plot(d[names[0]], d[names[1]], color=DEMO if d["split"][0] == 0 else "0.55", lw=1.2)
+        goal = lasa_goal(demos, names)
+        ax.plot([goal[0]], [goal[1]], zorder=5, **dict(GOAL, markersize=10))
+        ax.set_xlim(gx.min(), gx.max())
+        ax.set_ylim(gy.min(), gy.max())
+        ax.set_title(shape, fontsize=9)
+        ax.tick_params(labelsize=6)
+        ax.set_xlabel(names[0] + " (mm)", fontsize=7)
+        ax.set_ylabel(names[1] + " (mm)", fontsize=7)
+        ax.set_aspect("equal", adjustable="box")
+    for ax in axes.ravel()[len(shapes):]:
+        ax.axis("off")
+    fig.suptitle("LASA, %s: the learned field's streamlines and the demonstrations, per shape" % method)
+    fig.legend(handles=lasa_handles(), loc="lower center", ncol=4, fontsize=8)
+    fig.tight_layout(rect=(0, 0.8 / (3.0 * rows + 0.8), 1, 1))
     return fig
 
 
@@ -322,6 +403,15 @@ def lasa_figures(out):
     for s in results["shapes"]:
         fig = fig_lasa_shape(out, s["name"], results)
         path = os.path.join(out, "figures", s["name"] + ".png")
+        fig.savefig(path, dpi=90)
+        plt.close(fig)
+        made.append(path)
+    methods = list(dict.fromkeys(m for s in results["shapes"] for m in s["methods"]))
+    for method in methods:  # the per-shape grid of streamlines, one figure per method
+        fig = fig_lasa_streamlines(out, results, method)
+        if fig is None:
+            continue
+        path = os.path.join(out, "figures", "streamlines_%s.png" % method)
         fig.savefig(path, dpi=90)
         plt.close(fig)
         made.append(path)
@@ -339,6 +429,8 @@ def simulate_figures(out):
     if os.path.exists(other):
         runs.append(("no force loop", read_csv(other)))
     geometry = metrics["geometry"]
+    # The goal the run went to (the model's, in the task frame); files before it was written: the task's.
+    goal = np.asarray(metrics.get("goal", goal_of(geometry)), dtype=float)
     os.makedirs(os.path.join(out, "figures"), exist_ok=True)
     made = []
     log = runs[0][1]
@@ -368,13 +460,13 @@ def simulate_figures(out):
                         ax3.plot(*[P[[a, b], k] for k in (1, 2, 0)], color="0.4")
     ax3.plot(log["ref_y"], log["ref_z"], log["ref_x"], color="0.6", lw=1, label="reference")
     ax3.plot(log["tool_y"], log["tool_z"], log["tool_x"], color=OK, lw=1.6, label="tool")
-    ax3.scatter([0], [0], [0], marker="*", color="gold", s=120, edgecolor="k")
+    ax3.plot([goal[1]], [goal[2]], [goal[0]], **GOAL, label="goal")
     ax3.set_xlabel("y' (mm)")
     ax3.set_ylabel("z' (mm)")
     ax3.set_zlabel("x' (mm)")
     ax3.legend(loc="upper left", fontsize=8)
     ax = fig.add_subplot(1, 2, 2)
-    draw_obstacles(ax, geometry)
+    draw_obstacles(ax, geometry, goal=goal)
     for name, r in runs:
         ax.plot(r["tool_y"], r["tool_z"], lw=1.6, label="tool, " + name)
     ax.plot(log["ref_y"], log["ref_z"], color="0.6", lw=0.8, ls="--", label="reference")
@@ -392,11 +484,12 @@ def simulate_figures(out):
     limits = metrics["joint_limits"]
     fig, axes = plt.subplots(len(limits), 1, figsize=(8, 1.3 * len(limits)), sharex=True)
     for k, (ax, lim) in enumerate(zip(axes, limits)):
-        ax.plot(log["t"], np.degrees(log["q%d" % (k + 1)]), color=OK)
-        ax.axhline(lim["lower_deg"], color=FAIL, lw=0.8)
+        ax.plot(log["t"], np.degrees(log["q%d" % (k + 1)]), color=OK, label="measured angle")
+        ax.axhline(lim["lower_deg"], color=FAIL, lw=0.8, label="joint limits")
         ax.axhline(lim["upper_deg"], color=FAIL, lw=0.8)
         ax.set_ylabel("q%d (deg)" % (k + 1), fontsize=8)
     axes[-1].set_xlabel("t (s)")
+    axes[0].legend(fontsize=7, loc="upper right", ncol=2)
     fig.suptitle("Joint angles and their limits (smallest margin %.1f deg)" % metrics["joint_limit_margin_deg"])
     fig.tight_layout()
     made.append(os.path.join(out, "figures", "joints.png"))
@@ -411,6 +504,7 @@ def simulate_figures(out):
     ax[1].set_ylabel("contact force (N)")
     ax[1].set_xlabel("t (s)")
     ax[0].legend(fontsize=8)
+    ax[1].legend(fontsize=8)
     fig.suptitle("External force with and without the force loop" if len(runs) > 1 else "External force")
     fig.tight_layout()
     made.append(os.path.join(out, "figures", "force.png"))

@@ -51,6 +51,7 @@ nlohmann::json run_json(const SimRun& run, const robot::Arm& arm, const Task& ta
   const SimOptions& o = run.options;
   nlohmann::json j = metrics_json(run.result.metrics);
   j["force_loop"] = o.control.force_loop;
+  j["goal"] = {run.result.goal(0), run.result.goal(1), run.result.goal(2)};  // task frame: the figures' goal
   if (o.start) j["start"] = {(*o.start)(0), (*o.start)(1), (*o.start)(2)};
   if (run.without_force_loop) j["without_force_loop"] = metrics_json(run.without_force_loop->metrics);
   nlohmann::json limits = nlohmann::json::array();

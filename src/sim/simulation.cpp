@@ -396,7 +396,8 @@ static SimResult simulate_unchecked(const robot::Arm& arm, const MotionModel& mo
   res.log.values.resize(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(names.size()));
   for (size_t i = 0; i < rows.size(); ++i) res.log.values.row(static_cast<Eigen::Index>(i)) = rows[i];
   const Vector3d tool(d->site_xpos[3 * tip_site], d->site_xpos[3 * tip_site + 1], d->site_xpos[3 * tip_site + 2]);
-  mt.final_error = (frame.to_task(tool) - ro.goal.value_or(model.goal())).norm();
+  res.goal = ro.goal.value_or(model.goal());
+  mt.final_error = (frame.to_task(tool) - res.goal).norm();
   mt.status = to_string(status);
   mt.reached_goal = status == Status::Converged;
   // Path deviation: each executed point's distance to the planned polyline (every 10 ms of it).

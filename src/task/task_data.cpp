@@ -50,6 +50,10 @@ nlohmann::json geometry_json(const Task& task) {
               {"tool_diameter", task.tool_diameter},
               {"axes", task.demos.columns},
               {"starts", starts},
+              {"goal", task.reproduction.goal ? std::vector<double>(task.reproduction.goal->data(),
+                                                                    task.reproduction.goal->data() +
+                                                                        task.reproduction.goal->size())
+                                              : std::vector<double>(task.demos.columns.size(), 0.0)},
               {"tol", task.reproduction.tol},
               {"velocity_field_radius", task.reproduction.velocity_field.radius}};
 }

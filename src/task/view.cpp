@@ -55,7 +55,10 @@ json series(const Eigen::MatrixXd& M, Eigen::Index first, Eigen::Index end, Eige
     if (t_col >= 0) t.push_back(M(i, t_col));
     p.push_back(row_json(M, i, cols));
   }
-  if (step > 1 && (n - 1) % step != 0) p.push_back(row_json(M, end - 1, cols));
+  if (step > 1 && (n - 1) % step != 0) {
+    p.push_back(row_json(M, end - 1, cols));
+    if (t_col >= 0) t.push_back(M(end - 1, t_col));
+  }
   json s{{"p", p}};
   if (t_col >= 0) s["t"] = t;
   return s;
@@ -178,7 +181,9 @@ json lasa_view(const std::filesystem::path& dir) {
     scene["goal"] = names.size() == 2 ? json::array({goal(0), goal(1)}) : v3(goal);
     std::vector<std::filesystem::path> methods;
     for (const auto& e : std::filesystem::directory_iterator(s))
-      if (e.path().extension() == ".csv" && e.path().filename() != "demos.csv") methods.push_back(e.path());
+      if (const std::string f = e.path().filename().string();
+          f.size() > 13 && f.compare(f.size() - 13, 13, "_rollouts.csv") == 0)
+        methods.push_back(e.path());
     std::sort(methods.begin(), methods.end());
     for (const auto& m : methods) {
       const NamedMatrix r = read_matrix_csv(m);
@@ -191,7 +196,8 @@ json lasa_view(const std::filesystem::path& dir) {
         while (j < R.rows() && R(j, kind) == R(i, kind) && R(j, index) == R(i, index) && R(j, sp) == R(i, sp)) ++j;
         if (R(i, kind) == 0) {  // the rollouts from the demonstrations' starts (the grid's are the figures')
           json x = series(R, i, j, -1, rc, 400);
-          x["group"] = m.stem().string();
+          const std::string stem = m.stem().string();
+          x["group"] = stem.substr(0, stem.size() - 9);  // the method: <method>_rollouts
           scene["reproductions"].push_back(x);
         }
         i = j;
@@ -266,7 +272,7 @@ void add_trajectory_table(json& scene, const NamedMatrix& table, const std::vect
   for (Eigen::Index i = 0; i < M.rows();) {
     Eigen::Index j = i;
     while (j < M.rows() && M(j, start) == M(i, start)) ++j;
-    json r = series(M, i, j, t, cols);
+    json r = series(M, i, j, t, cols, 2000);  // at most 2000 points a run: the page stays a few MB
     r["name"] = cat(group, " from start ", M(i, start));
     r["group"] = group;
     scene["reproductions"].push_back(r);

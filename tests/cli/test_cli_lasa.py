@@ -108,5 +108,23 @@ with tempfile.TemporaryDirectory() as tmp:
     else:
         for name in ("Angle", "Sine"):
             check(os.path.getsize(os.path.join(out, "figures", name + ".png")) > 10000, "%s figure" % name)
+        # The per-shape grid of streamlines, one figure per method (each method here writes its field).
+        for method in ("ds1", "stable-ds1"):
+            check(os.path.getsize(os.path.join(out, "figures", "streamlines_%s.png" % method)) > 10000,
+                  "%s streamline grid" % method)
+    # The 2-D viewer: one scene per shape, the demonstrations and each method's rollouts from them.
+    page = os.path.join(out, "view.html")
+    r = run("view", out)
+    if "not built" in r.stderr:
+        print("view not checked:", r.stderr.strip())
+    else:
+        check(r.returncode == 0 and "2 scenes" in r.stdout, "lspbd view of the lasa run: %s %s" % (r.stdout, r.stderr))
+        with open(page) as f:
+            html = f.read()
+        data = json.loads(html.split('<script id="lspbd-data" type="application/json">')[1].split("</script>")[0])
+        check([s["title"] for s in data["scenes"]] == ["Angle", "Sine"] and all(s["dim"] == 2 for s in data["scenes"]),
+              "one 2-D scene per shape")
+        check(all(len(s["demonstrations"]) == 7 and s["reproductions"] for s in data["scenes"]),
+              "the 7 demonstrations (4 train, 3 test) and the rollouts of every shape")
 
 finish()

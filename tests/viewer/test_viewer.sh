@@ -8,6 +8,25 @@
 # Usage: test_viewer.sh LSPBD EXAMPLES VIEWER_SRC BUNDLE good|broken
 set -euo pipefail
 cli=$1 examples=$2 viewer=$3 bundle=$4 mode=$5
+if [[ $mode == errors ]]; then  # the command's bad inputs, no browser needed: exit 3 and what to do
+  tmp=$(mktemp -d)
+  trap 'rm -rf "$tmp"' EXIT
+  expect() {  # expect EXIT REGEX -- ARGS...
+    local want=$1 re=$2; shift 3
+    set +e; "$cli" "$@" > "$tmp/out" 2> "$tmp/err"; local rc=$?; set -e
+    if [[ $rc != "$want" ]] || ! grep -qE "$re" "$tmp/err"; then
+      echo "FAIL: lspbd $*: exit $rc (want $want), stderr:"; cat "$tmp/err"; exit 1
+    fi
+  }
+  mkdir "$tmp/empty"
+  expect 3 "holds none of sim.csv .* give the --out folder of one of them" -- view "$tmp/empty"
+  expect 3 "not a folder \\(give the --out folder of simulate, experiment or lasa\\)" -- view "$tmp/nothing"
+  LSPBD_VIEWER_BUNDLE="$tmp/none.js" expect 3 "lspbd-viewer.js is not built .*none.js.*set LSPBD_VIEWER_BUNDLE" -- \
+    view "$tmp/empty"
+  [[ ! -e "$tmp/empty/view.html" ]] || { echo "FAIL: a page was written on an error"; exit 1; }
+  echo "view errors ok"
+  exit 0
+fi
 chromium=${CHROMIUM:-$(command -v chromium || command -v chromium-browser || true)}
 if [[ -z "$chromium" ]]; then echo "SKIP: no chromium (scripts/install-deps installs it)"; exit 77; fi
 if [[ ! -f "$bundle" || ! -d "$viewer/node_modules/puppeteer-core" ]] || ! command -v node >/dev/null; then

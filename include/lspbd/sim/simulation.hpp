@@ -76,6 +76,7 @@ struct SimMetrics {
 struct SimResult {
   NamedMatrix log;  //!< t, q*, qd*, ref_*, tool_* (task frame), f_* (N, base), contact
   SimMetrics metrics;
+  Eigen::Vector3d goal = Eigen::Vector3d::Zero();  //!< the goal the run went to (task frame): the model's or options'
 };
 
 //! The task frame of a task (its X_BG, task units to metres by `unit`).

@@ -77,7 +77,7 @@ struct Task {
 //! Whether load_task insists that the demonstrations file exists (generate-demos makes it).
 enum class TaskLoad { RequireDemos, AllowMissingDemos };
 
-//! The task's geometry as JSON (obstacles, boundary, tool, axes, starts, tol, field radius), as the result
+//! The task's geometry as JSON (obstacles, boundary, tool, axes, starts, goal, tol, field radius), as the result
 //! files carry it for plotting.
 [[nodiscard]] nlohmann::json geometry_json(const Task& task);
 

@@ -32,7 +32,7 @@ struct ViewArm {
                                               const std::vector<std::pair<std::string, NamedMatrix>>& trajectories);
 
 //! Adds the reproductions of a trajectory table (start,t,<names>,...: reproduce's -o, experiment's
-//! trajectories/) to `scene`, one per start, labelled `group` in the legend.
+//! trajectories/) to `scene`, one per start (at most 2000 points each, thinned evenly), labelled `group`.
 void add_trajectory_table(nlohmann::json& scene, const NamedMatrix& table, const std::vector<std::string>& names,
                           const std::string& group);
 
