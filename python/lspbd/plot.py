@@ -365,7 +365,7 @@ def fig_lasa_streamlines(out, results, method):
         return None
     cols = int(np.ceil(np.sqrt(len(shapes))))
     rows = (len(shapes) + cols - 1) // cols
-    fig, axes = plt.subplots(rows, cols, figsize=(3.2 * cols, 3.0 * rows + 0.8), squeeze=False)
+    fig, axes = plt.subplots(rows, cols, figsize=(max(3.2 * cols, 7.0), 3.0 * rows + 0.8), squeeze=False)
     for ax, shape in zip(axes.ravel(), shapes):
         base = os.path.join(out, "rollouts", shape)
         demos = split_by(read_csv(os.path.join(base, "demos.csv")), "demo")
@@ -388,7 +388,7 @@ def fig_lasa_streamlines(out, results, method):
         ax.set_aspect("equal", adjustable="box")
     for ax in axes.ravel()[len(shapes):]:
         ax.axis("off")
-    fig.suptitle("LASA, %s: the learned field's streamlines and the demonstrations, per shape" % method)
+    fig.suptitle("LASA, %s: the learned field's streamlines\nand the demonstrations, per shape" % method, fontsize=10)
     fig.legend(handles=lasa_handles(), loc="lower center", ncol=4, fontsize=8)
     fig.tight_layout(rect=(0, 0.8 / (3.0 * rows + 0.8), 1, 1))
     return fig
