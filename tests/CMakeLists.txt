@@ -24,6 +24,7 @@ add_executable(lspbd_tests
   evaluate/test_convergence_check.cpp
   task/test_task.cpp
   task/test_tune.cpp
+  task/test_view.cpp
   reproduce/test_safety.cpp
   io/test_atomic_write.cpp
   learn/test_model_selection.cpp
@@ -41,6 +42,7 @@ target_compile_options(lspbd_tests PRIVATE ${LSPBD_ARCH_FLAGS} -Wno-restrict)
 target_compile_definitions(lspbd_tests PRIVATE
   LSPBD_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   LSPBD_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
+  LSPBD_MODELS_DIR_FOR_TESTS="${PROJECT_SOURCE_DIR}/models"
   LSPBD_DEFAULT_LASA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/lasa")
 gtest_discover_tests(lspbd_tests DISCOVERY_TIMEOUT 60)
 
