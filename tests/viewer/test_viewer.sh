@@ -46,6 +46,23 @@ if [[ $mode == good ]]; then
   check "$tmp/sim/view.html" "$tmp/sim/sim.csv" 2.005 "$tmp/simulate-view.png"
   check "$tmp/view.html" "$tmp/sim/sim.csv" 3.333 "$tmp/view.png"
   if grep -qE '(src|href)="https?:' "$tmp/view.html"; then echo "FAIL: the page links to the network"; exit 1; fi
+  # A ball crossing the path at (0, -24, 32) mm/s from (0, -206.6, -383.4): at t = 2.005 s the page draws it
+  # at the centre + velocity * t, and the arm still matches sim.csv.
+  cat > "$tmp/ball.yaml" <<YAML
+frame: {position: [483, -446, 250], rpy: [0, -90, 146]}
+axes: [x, y, z]
+tool: {diameter: 120}
+limits: {speed: 50, acceleration: 20}
+boundary: {min: [-150, -700, -1100], max: [150, 150, 150]}
+obstacles: [{name: ball, type: sphere, center: [0, -206.6, -383.4], radius: 30, velocity: [0, -24, 32]}]
+starts: {list: [[0, -600, -300]]}
+model: {type: ds2, sigma: 300, C: 16}
+demonstrations: {file: $examples/paper_demos.csv, training_rate: 2}
+reproduction: {dt: 0.05, t_max: 120, max_speed: 50, velocity_field: {radius: 40}}
+YAML
+  "$cli" simulate --task "$tmp/ball.yaml" --model "$tmp/m.json" --out "$tmp/ball" --t-max 4 --figures off --view >/dev/null
+  echo '[[0, -254.72, -319.24]]' > "$tmp/ball_at.json"
+  check "$tmp/ball/view.html" "$tmp/ball/sim.csv" 2.005 "$tmp/ball.png" "$tmp/ball_at.json"
   echo "viewer ok"
 else
   head -c $(($(stat -c %s "$bundle") / 2)) "$bundle" > "$tmp/broken.js"

@@ -96,6 +96,7 @@ class SceneView {
     this.group = new THREE.Group();
     this.movers = [];      // objects with update(t)
     this.legend = [];      // [label, css color]
+    this.obstacles = [];   // their meshes, in the data's order
     const range = timeRange(data);
     this.t0 = range[0];
     this.t1 = range[1];
@@ -150,11 +151,15 @@ class SceneView {
       mesh.update = (t) => { mesh.position.copy(c).addScaledVector(vel, Math.max(t, 0)); };
       g.add(mesh);
       this.movers.push(mesh);
+      this.obstacles.push(mesh);
       if (i === 0) this.legend.push(['obstacles', '#b03030']);
     });
     (d.contacts || []).forEach((c, i) => {
-      const m = new THREE.Mesh(new THREE.SphereGeometry(this.markerSize() * 1.3, 16, 8),
-                               new THREE.MeshBasicMaterial({ color: 0xff0000 }));
+      // Drawn over everything (the contact is at the tool, inside its own shape), about the tool's size.
+      const r = Math.max(this.markerSize() * 1.3, 1.15 * (d.tool_radius || 0));
+      const m = new THREE.Mesh(new THREE.SphereGeometry(r, 16, 8), new THREE.MeshBasicMaterial(
+        { color: 0xff0000, transparent: true, opacity: 0.35, depthTest: false }));
+      m.renderOrder = 10;
       m.position.copy(v3(c.p));
       m.update = (t) => { m.visible = t >= c.t; };
       g.add(m);
@@ -335,6 +340,8 @@ function main() {
     // The arm's joint angles (rad) at time tt, read back from the URDF model the page draws.
     jointAngles: (tt) => { const q = view.jointAngles(tt); setTime(tt); renderer.render(scene, camera); return q; },
     jointNames: () => (view.data.arm ? view.data.arm.joints.slice() : []),
+    // Where the page draws each obstacle's centre at time tt (task frame): moving ones move.
+    obstacleCentres: (tt) => { setTime(tt); return view.obstacles.map((m) => m.position.toArray()); },
     // The arm's box in the task frame ([min, max], task units) and its mesh count, for checks and debugging.
     armBox: () => {
       if (!view.robot) return null;

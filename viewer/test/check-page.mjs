@@ -8,7 +8,8 @@ import path from 'node:path';
 import puppeteer from 'puppeteer-core';
 import { PNG } from 'pngjs';
 
-const [page_file, sim_file, time_arg, shot_file] = process.argv.slice(2);
+// OBSTACLES (optional): a JSON file of where each obstacle's centre must be at TIME (moving ones moved).
+const [page_file, sim_file, time_arg, shot_file, obstacles_file] = process.argv.slice(2);
 if (!shot_file) { console.error('usage: node check-page.mjs PAGE.html SIM.csv TIME SCREENSHOT.png'); process.exit(2); }
 const T = Number(time_arg);
 const failures = [];
@@ -64,6 +65,13 @@ try {
       console.log(`joint angles at t = ${T} s: page ${names.map((n) => got[n].toFixed(6)).join(' ')}`);
       console.log(`                     sim.csv ${want.map((v) => v.toFixed(6)).join(' ')}  (worst |diff| ${worst.toExponential(2)} rad)`);
       if (!(worst <= 1e-9)) fail(`joint angles differ from sim.csv by ${worst} rad at t = ${T} s`);
+    }
+    if (obstacles_file) {
+      const want = JSON.parse(fs.readFileSync(obstacles_file, 'utf8'));
+      const got = await page.evaluate((t) => window.lspbdViewer.obstacleCentres(t), T);
+      const worst = Math.max(...want.map((c, k) => Math.max(...c.map((v, i) => Math.abs(v - got[k][i])))));
+      console.log(`obstacle centres at t = ${T} s: page ${JSON.stringify(got)}, expected ${JSON.stringify(want)}`);
+      if (got.length !== want.length || !(worst <= 1e-9)) fail(`obstacles drawn at ${JSON.stringify(got)}, not ${JSON.stringify(want)}`);
     }
     await page.evaluate((t) => window.lspbdViewer.setTime(t), T);
     // Only the WebGL canvas counts: the HTML controls and legend are hidden for the screenshot.
