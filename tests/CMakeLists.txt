@@ -24,6 +24,7 @@ add_executable(lspbd_tests
   evaluate/test_convergence_check.cpp
   task/test_task.cpp
   task/test_tune.cpp
+  task/test_view.cpp
   reproduce/test_safety.cpp
   io/test_atomic_write.cpp
   learn/test_model_selection.cpp
@@ -42,6 +43,7 @@ target_compile_options(lspbd_tests PRIVATE ${LSPBD_ARCH_FLAGS} -Wno-restrict)
 target_compile_definitions(lspbd_tests PRIVATE
   LSPBD_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   LSPBD_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
+  LSPBD_MODELS_DIR_FOR_TESTS="${PROJECT_SOURCE_DIR}/models"
   LSPBD_DEFAULT_LASA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/lasa")
 gtest_discover_tests(lspbd_tests DISCOVERY_TIMEOUT 60)
 
@@ -142,3 +144,12 @@ set_tests_properties(cli_defaults PROPERTIES TIMEOUT 600)
 add_test(NAME cli_paper_draws COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_paper_draws.py
   $<TARGET_FILE:lspbd_cli> ${PROJECT_SOURCE_DIR}/examples)
 set_tests_properties(cli_paper_draws PROPERTIES TIMEOUT 900)
+
+# The browser viewer (lspbd view, --view) in headless chromium: a good page passes, a broken script fails.
+if(LSPBD_BUILD_APPS AND LSPBD_BUILD_ROBOT)
+  foreach(mode good broken errors)
+    add_test(NAME viewer_browser_${mode} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer/test_viewer.sh
+      $<TARGET_FILE:lspbd_cli> ${PROJECT_SOURCE_DIR}/examples ${PROJECT_SOURCE_DIR}/viewer ${LSPBD_VIEWER_BUNDLE} ${mode})
+    set_tests_properties(viewer_browser_${mode} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)
+  endforeach()
+endif()

@@ -75,6 +75,7 @@ nlohmann::json run_json(const SimRun& run, const robot::Arm& arm, const Task& ta
   const SimOptions& o = run.options;
   nlohmann::json j = metrics_json(run.result.metrics);
   j["force_loop"] = o.control.force_loop;
+  j["goal"] = {run.result.goal(0), run.result.goal(1), run.result.goal(2)};  // task frame: the figures' goal
   if (o.start) j["start"] = {(*o.start)(0), (*o.start)(1), (*o.start)(2)};
   if (o.intruder) {
     const Intruder& in = *o.intruder;
@@ -99,7 +100,7 @@ nlohmann::json run_json(const SimRun& run, const robot::Arm& arm, const Task& ta
 }
 
 void write_run(const SimRun& run, const robot::Arm& arm, const Task& task, const std::filesystem::path& task_file,
-               const std::filesystem::path& out) {
+               const std::filesystem::path& out, const std::vector<std::pair<std::string, std::string>>& extra) {
   OutputStage::check_folder(out);
   OutputStage stage;  // all the run's files, or none (and no folder) on an error
   stage.file(out / "sim.csv", format_matrix_csv(run.result.log, (out / "sim.csv").string()));
@@ -107,6 +108,7 @@ void write_run(const SimRun& run, const robot::Arm& arm, const Task& task, const
     stage.file(out / "sim_no_force_loop.csv",
                format_matrix_csv(run.without_force_loop->log, (out / "sim_no_force_loop.csv").string()));
   stage.file(out / "metrics.json", run_json(run, arm, task, task_file).dump(1) + "\n");
+  for (const auto& [name, contents] : extra) stage.file(out / name, contents);
   stage.commit();
 }
 

@@ -515,7 +515,8 @@ static SimResult simulate_unchecked(const robot::Arm& arm, const MotionModel& mo
   res.log.values.resize(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(names.size()));
   for (size_t i = 0; i < rows.size(); ++i) res.log.values.row(static_cast<Eigen::Index>(i)) = rows[i];
   const Vector3d tool(d->site_xpos[3 * tip_site], d->site_xpos[3 * tip_site + 1], d->site_xpos[3 * tip_site + 2]);
-  mt.final_error = (frame.to_task(tool) - ro.goal.value_or(model.goal())).norm();
+  res.goal = ro.goal.value_or(model.goal());
+  mt.final_error = (frame.to_task(tool) - res.goal).norm();
   mt.status = to_string(status);
   mt.goal = ro.goal.value_or(model.goal());
   mt.tolerance = resolve(model, ro).tol;
