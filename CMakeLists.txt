@@ -127,7 +127,10 @@ if(LSPBD_BUILD_ROBOT)
   target_include_directories(lspbd_robot PRIVATE ${PROJECT_SOURCE_DIR}/src ${orocos_kdl_INCLUDE_DIRS} ${TINYXML_INCLUDE_DIR})
   # -Wno-array-bounds: g++ 12 false positive on Eigen fixed-size vectors under AVX (GCC bug 106247).
   target_compile_options(lspbd_robot PRIVATE ${LSPBD_ARCH_FLAGS} -Wall -Wextra -Wno-restrict -Wno-array-bounds)
-  target_compile_definitions(lspbd_robot PUBLIC LSPBD_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+  # Only where it is read (src/sim/simulation.cpp, the robot tests): an absolute path in every target's flags
+  # would defeat ccache between clones (pip install from a fresh clone).
+  set_source_files_properties(src/sim/simulation.cpp PROPERTIES COMPILE_DEFINITIONS
+                              LSPBD_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
   set_target_properties(lspbd_robot PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endif()
 

@@ -2,6 +2,7 @@ find_package(CLI11 2.1 REQUIRED)
 add_executable(lspbd_cli
   main.cpp
   cli_support.cpp
+  cli_help.cpp
   figures.cpp
   cmd_experiment.cpp
   cmd_generate_demos.cpp
@@ -27,6 +28,7 @@ if(Python3_EXECUTABLE)
 else()
   set(lspbd_python_exe /usr/bin/python3)
 endif()
-target_compile_definitions(lspbd_cli PRIVATE LSPBD_BUILD_PYTHON_PATH="${PROJECT_BINARY_DIR}/python"
-                                             LSPBD_PYTHON="${lspbd_python_exe}")
+# Only on the file that reads them: absolute paths in every file's flags would defeat ccache between clones.
+set_source_files_properties(figures.cpp PROPERTIES COMPILE_DEFINITIONS
+  "LSPBD_BUILD_PYTHON_PATH=\"${PROJECT_BINARY_DIR}/python\";LSPBD_PYTHON=\"${lspbd_python_exe}\"")
 install(TARGETS lspbd_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

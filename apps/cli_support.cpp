@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
 
 #include "commands.hpp"
 #include "lspbd/core/error.hpp"
@@ -90,6 +91,28 @@ CLI::Validator strict(const std::string& type) {
 }
 
 }  // namespace
+
+CLI::Validator whole_range(long long lo, long long hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& text) -> std::string {
+        const auto v = to_integer(text);
+        if (v && *v >= lo && *v <= hi) return "";
+        return lspbd::quoted(text) + " is not a whole number from " + std::to_string(lo) + " to " + std::to_string(hi);
+      },
+      "INT in [" + std::to_string(lo) + " - " + std::to_string(hi) + "]");
+}
+
+CLI::Validator at_least(double lo, const std::string& unit) {
+  std::ostringstream bound;
+  bound << lo;
+  return CLI::Validator(
+      [lo, unit, b = bound.str()](std::string& text) -> std::string {
+        const auto v = to_real(text);
+        if (v && *v >= lo) return "";
+        return lspbd::quoted(text) + " is not a number >= " + b + (unit.empty() ? "" : " " + unit);
+      },
+      ">= " + bound.str());
+}
 
 void strict_numbers(CLI::App& app) {
   for (CLI::Option* o : app.get_options()) {

@@ -64,11 +64,12 @@ void add_experiment_command(CLI::App& app) {
   auto a = std::make_shared<Args>();
   auto* cmd =
       app.add_subcommand("experiment", "Run the paper's comparisons (formalism, sigma, C, velocity field) on a task");
+  set_example(cmd, "lspbd experiment --task examples/paper_task.yaml --draws 1 --out out/experiment");
   cmd->add_option("--task", a->task, "task file (YAML), e.g. examples/paper_task.yaml")->required();
   cmd->add_option("--out", a->out, "output directory: results.json, summary.md, trajectories/")->required();
   cmd->add_option("--draws", a->draws, "demonstration draws K (default: the task's experiment.draws)")
-      ->check(CLI::Range(1, 1000));
-  cmd->add_option("--threads", a->threads, "worker threads (default: every core)")->check(CLI::Range(0, 256));
+      ->check(whole_range(1, 1000));
+  cmd->add_option("--threads", a->threads, "worker threads (default: every core)")->check(whole_range(0, 256));
   cmd->add_option("--configs", a->configs, "only these configurations, e.g. ds2,position");
   cmd->add_option("--trajectories", a->trajectories,
                   "draw0: trajectories/<config>.csv of draw 0; all: also <config>.draw<k>.csv of every draw k")

@@ -30,6 +30,7 @@ void run(const Args& a) {
 void add_generate_demos_command(CLI::App& app) {
   auto a = std::make_shared<Args>();
   auto* cmd = app.add_subcommand("generate-demos", "Draw kinesthetic demonstrations with a task's generator");
+  set_example(cmd, "lspbd generate-demos --task examples/paper_task.yaml -o demos.csv");
   cmd->add_option("--task", a->task, "task file (YAML) with demonstrations.generator")->required();
   cmd->add_option("--seed", a->seed, "seed (default: the generator's)");
   cmd->add_option("-o,--output", a->out, "CSV to write (default: the task's demonstrations.file)");

@@ -63,6 +63,7 @@ void run(const Args& a) {
 void add_lasa_command(CLI::App& app) {
   auto a = std::make_shared<Args>();
   auto* cmd = app.add_subcommand("lasa", "Benchmark the methods on the LASA handwriting dataset (your own copy)");
+  set_example(cmd, "lspbd lasa --data $LSPBD_LASA_DIR --shapes Angle,CShape --out out/lasa");
   cmd->add_option("--data", a->data, "folder with the LASA .mat files (e.g. $LSPBD_LASA_DIR)")->required();
   cmd->add_option("--out", a->out, "output directory: results.json, summary.md, rollouts/, figures/")->required();
   cmd->add_option("--shapes", a->shapes, "all, or a list such as Angle,CShape")->capture_default_str();
@@ -72,12 +73,12 @@ void add_lasa_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--protocol", a->protocol, "evaluation protocol (seds)")->capture_default_str();
   cmd->add_option("--start-grid", a->start_grid, "grid convergence: N x N starts")
-      ->check(CLI::Range(1, 100))
+      ->check(whole_range(1, 100))
       ->capture_default_str();
   cmd->add_option("--gmr-max-components", a->gmr_max, "gmr: BIC chooses the number of components in 1..this")
-      ->check(CLI::Range(1, 64))
+      ->check(whole_range(1, 64))
       ->capture_default_str();
-  cmd->add_option("--threads", a->threads, "worker threads (default: every core)")->check(CLI::Range(0, 256));
+  cmd->add_option("--threads", a->threads, "worker threads (default: every core)")->check(whole_range(0, 256));
   cmd->add_option("--figures", a->figures, "auto (if matplotlib is there), on, off")->capture_default_str();
   cmd->add_flag("--quiet", a->quiet, "no progress lines on stderr");
   cmd->callback([a] { run(*a); });

@@ -50,10 +50,12 @@ void run_predict(const PredictArgs& a) {
 
 void add_lssvm_commands(CLI::App& app) {
   auto* lssvm = app.add_subcommand("lssvm", "The LS-SVM regressor on matrix CSV files (eq. 3-6)");
+  set_example(lssvm, "lspbd lssvm fit --x X.csv --y Y.csv --sigma 1 --C 100 -o f.json");
   lssvm->require_subcommand(1);
 
   auto fa = std::make_shared<FitArgs>();
   auto* fit = lssvm->add_subcommand("fit", "Fit f: X -> Y (Gaussian kernel exp(-|a-b|^2/sigma^2), penalty C)");
+  set_example(fit, "lspbd lssvm fit --x X.csv --y Y.csv --sigma 1 --C 100 -o f.json");
   fit->add_option("--x", fa->x, "inputs: CSV with a header of names, one row per sample")->required();
   fit->add_option("--y", fa->y, "outputs: CSV with a header of names, same rows as --x")->required();
   fit->add_option("--sigma", fa->sigma, "kernel width, in input units (> 0)")->required();
@@ -64,6 +66,7 @@ void add_lssvm_commands(CLI::App& app) {
 
   auto pa = std::make_shared<PredictArgs>();
   auto* pred = lssvm->add_subcommand("predict", "Evaluate a fitted LS-SVM at the rows of a CSV");
+  set_example(pred, "lspbd lssvm predict --model f.json --x X.csv -o Y_hat.csv");
   pred->add_option("--model", pa->model, "model file written by `lspbd lssvm fit`")->required();
   pred->add_option("--x", pa->x, "query inputs: CSV whose header names the model's inputs")->required();
   pred->add_option("-o,--output", pa->out, "predictions to write: CSV, header = the model's outputs")->required();

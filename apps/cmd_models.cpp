@@ -11,6 +11,7 @@ namespace lspbd::cli {
 void add_models_command(CLI::App& app) {
   auto json = std::make_shared<bool>(false);
   auto* cmd = app.add_subcommand("models", "List the model kinds (name, order, stable or not, description)");
+  set_example(cmd, "lspbd models --json");
   cmd->add_flag("--json", *json, "as a JSON array of {name, order, stable, learner, description}");
   cmd->callback([json] {
     if (*json) {

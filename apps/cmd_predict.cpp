@@ -24,6 +24,7 @@ void run_predict(const PredictArgs& a) {
 void add_predict_command(CLI::App& app) {
   auto a = std::make_shared<PredictArgs>();
   auto* cmd = app.add_subcommand("predict", "Evaluate a motion model's f at the rows of a CSV");
+  set_example(cmd, "lspbd predict --model model.json --x states.csv -o f.csv   (states.csv: x,y,d_x,d_y for a ds2)");
   cmd->add_option("--model", a->model, "model file written by `lspbd train`")->required();
   cmd->add_option("--x", a->x,
                   "CSV whose header names the model's inputs in absolute coordinates "

@@ -91,6 +91,7 @@ void run_reproduce(const ReproduceArgs& a) {
 void add_reproduce_command(CLI::App& app) {
   auto a = std::make_shared<ReproduceArgs>();
   auto* cmd = app.add_subcommand("reproduce", "Reproduce the learned motion from new starts");
+  set_example(cmd, "lspbd reproduce --model model.json --start -120,60 -o runs.csv");
   auto* model = cmd->add_option("--model", a->model, "model file (lspbd train); with --task, default: the task's");
   auto* task = cmd->add_option("--task", a->task, "task file: its reproduction options and obstacles (task frame)");
   cmd->add_flag("--avoid", a->avoid, "avoid the task's obstacles (as its reproduction.avoid_obstacles: true)");

@@ -1,5 +1,6 @@
 // `lspbd train`: learn a motion model of any registry kind (`lspbd models`) from demonstrations.
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <utility>
 
@@ -65,6 +66,7 @@ void run_train(const TrainArgs& a) {
 void add_train_command(CLI::App& app) {
   auto a = std::make_shared<TrainArgs>();
   auto* cmd = app.add_subcommand("train", "Learn a motion model from demonstrations (LS-SVM, eq. 1-7)");
+  set_example(cmd, "lspbd train --demos examples/demos_2d.csv -o model.json");
   cmd->add_option("--demos", a->demos, "demonstrations: CSV (demo,t,<positions>) or a LASA .mat file")->required();
   cmd->add_option("--columns", a->columns, "position columns of a CSV, e.g. x,y,z (default: all but demo, t)");
   std::vector<std::string> kinds;
@@ -76,10 +78,10 @@ void add_train_command(CLI::App& app) {
   cmd->add_option("--C", a->C, "penalty of the training errors (> 0); with --sigma (default: chosen)");
   cmd->add_option("--goal", a->goal, "goal g1,g2,... (default: mean of the demos' last positions)");
   cmd->add_option("--stride", a->stride, "keep every k-th sample after differencing (default 1)")
-      ->check(CLI::PositiveNumber);
+      ->check(whole_range(1, std::numeric_limits<int>::max()));
   cmd->add_option("--training-rate", a->training_rate,
                   "Hz: downsample to it before differencing (0: as recorded; default: about 100 samples per demo)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(at_least(0, "Hz"));
   cmd->add_flag("--no-preprocess", a->no_preprocess,
                 "learn from the recording as it is (no smoothing, trimming, alignment)");
   cmd->add_flag("--no-smooth", a->no_smooth, "no Savitzky-Golay smoothing of the positions");

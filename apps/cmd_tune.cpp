@@ -34,13 +34,14 @@ void add_tune_command(CLI::App& app) {
   auto a = std::make_shared<Args>();
   auto* cmd =
       app.add_subcommand("tune", "Search sigma x C on a task by simulated success and leave-one-demo-out error");
+  set_example(cmd, "lspbd tune --task examples/paper_task.yaml --sigmas 210,300 --Cs 4,16 --out out/tune");
   cmd->add_option("--task", a->task, "task file (YAML)")->required();
   cmd->add_option("--out", a->out, "output directory: tune.json, tune.md")->required();
   cmd->add_option("--sigmas", a->sigmas, "sigma grid (default 100,150,210,300,450,700,1166)");
   cmd->add_option("--Cs", a->Cs, "C grid (default 0.2,1,4,16,50,200)");
   cmd->add_option("--draws", a->draws, "demonstration draws per grid point (default 1: the task's file)")
-      ->check(CLI::Range(1, 1000));
-  cmd->add_option("--threads", a->threads, "worker threads (default: every core)")->check(CLI::Range(0, 256));
+      ->check(whole_range(1, 1000));
+  cmd->add_option("--threads", a->threads, "worker threads (default: every core)")->check(whole_range(0, 256));
   cmd->add_flag("--avoid", a->avoid, "avoid the task's obstacles by DS modulation (as reproduction.avoid_obstacles)");
   cmd->callback([a] { run(*a); });
 }

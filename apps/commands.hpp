@@ -25,6 +25,15 @@ void add_tune_command(CLI::App& app);
 void add_lasa_command(CLI::App& app);
 void add_arm_commands(CLI::App& app);  // arm ik
 void add_simulate_command(CLI::App& app);
+void add_completion_command(CLI::App& app);  // lspbd completion bash
+
+//! Before CLI11 parses argv: "" or the message for a command or long option that `app` does not know, with
+//! the nearest known names by edit distance ("trian" -> "train", "--demo" -> "--demos").
+std::string check_names(const CLI::App& app, int argc, const char* const* argv);
+//! The example that `lspbd COMMAND --help` ends with.
+void set_example(CLI::App* cmd, const std::string& example);
+//! The bash completion script of `app`'s commands and options.
+std::string bash_completion(const CLI::App& app);
 
 //! Parses "a,b,c" into doubles; throws InvalidArgument naming the option.
 std::vector<double> parse_numbers(const std::string& text, const std::string& option);
@@ -47,6 +56,10 @@ void make_figures(const std::string& mode, const std::string& kind, const std::f
 //! Puts the strict number parser (lspbd/core/parse.hpp) in front of every FLOAT, INT and UINT option of
 //! `app` and its subcommands: finite decimal numbers only, integers within their type (never wrapped).
 void strict_numbers(CLI::App& app);
+//! A check of a whole-number option whose message states its range: "'0' is not a whole number from 1 to 1000".
+CLI::Validator whole_range(long long lo, long long hi);
+//! A check of a number option whose message states its bound: "'-1' is not a number >= 0 Hz".
+CLI::Validator at_least(double lo, const std::string& unit = "");
 //! Limit: the landmarks a Nystrom fit may ask for (--approx nystrom:M).
 inline constexpr long long kMaxLandmarks = 10'000'000;
 //! Splits "x,y,z" into names.

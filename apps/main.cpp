@@ -21,7 +21,13 @@ int main(int argc, char** argv) {
   lspbd::cli::add_arm_commands(app);
   lspbd::cli::add_simulate_command(app);
 #endif
+  lspbd::cli::add_completion_command(app);
   lspbd::cli::strict_numbers(app);
+  // CLI11 would report a missing required option before an unknown one, and never suggests a name.
+  if (const std::string wrong = lspbd::cli::check_names(app, argc, argv); !wrong.empty()) {
+    std::cerr << "lspbd: error: " << wrong << "\n";
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

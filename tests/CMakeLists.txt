@@ -49,7 +49,8 @@ if(LSPBD_BUILD_ROBOT)
   add_executable(lspbd_robot_tests robot/test_arm.cpp sim/test_sim.cpp)
   target_link_libraries(lspbd_robot_tests PRIVATE lspbd_test_support lspbd::robot)
   target_compile_options(lspbd_robot_tests PRIVATE ${LSPBD_ARCH_FLAGS} -Wno-restrict -Wno-array-bounds)
-  target_compile_definitions(lspbd_robot_tests PRIVATE LSPBD_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+  target_compile_definitions(lspbd_robot_tests PRIVATE LSPBD_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
+                                                       LSPBD_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
   gtest_discover_tests(lspbd_robot_tests DISCOVERY_TIMEOUT 60)
   # `lspbd arm ik` and `lspbd simulate` end to end.
   add_test(NAME cli_arm COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_arm.py
@@ -91,6 +92,12 @@ endif()
 add_test(NAME cli_lasa COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_lasa.py
   $<TARGET_FILE:lspbd_cli> ${PROJECT_SOURCE_DIR}/../shared/data/lasa)
 set_tests_properties(cli_lasa PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+
+# Issue 20 part 5: suggestions for mistyped names, stated ranges, the named slips' messages, each command's
+# --help example, the bash completion.
+add_test(NAME cli_usability COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_usability.py
+  $<TARGET_FILE:lspbd_cli> ${PROJECT_SOURCE_DIR}/examples)
+set_tests_properties(cli_usability PROPERTIES TIMEOUT 600)
 
 # The bad-input corpus through every reader; the error catalogue in sync with the code.
 add_test(NAME cli_bad_inputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_bad_inputs.sh $<TARGET_FILE:lspbd_cli>

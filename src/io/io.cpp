@@ -369,9 +369,20 @@ Demonstrations read_demonstrations_csv(const fs::path& path, const DemoCsvOption
     throw InputError(cat(file, ": recorded accelerations 'dd_<name>' exist for some position columns but not all"));
 
   const Index did = col["demo"], tid = col["t"];
+  // A demo's rows resuming after another's: the rows are interleaved (sample 1 of each, then sample 2 of
+  // each...). Said first, before a demo looks one sample long.
+  std::set<double> ended;
+  for (Index r = 1; r < csv.values.rows(); ++r) {
+    const double previous = csv.values(r - 1, did), id = csv.values(r, did);
+    if (id == previous) continue;
+    ended.insert(previous);
+    if (ended.count(id))
+      throw InputError(cat(file, " line ", csv.lines[r], ": the rows of demo ", id, " resume after rows of demo ",
+                           previous, ": the demonstrations' rows are interleaved or out of order; put each demo's "
+                           "rows together, in time order (sort by demo, then t)"));
+  }
   Demonstrations out;
   out.names = names;
-  std::set<int> finished;
   Index r = 0;
   const Index rows = csv.values.rows();
   while (r < rows) {
@@ -379,9 +390,6 @@ Demonstrations read_demonstrations_csv(const fs::path& path, const DemoCsvOption
     if (idv != std::floor(idv) || std::abs(idv) > 1e9)
       throw InputError(cat(file, " line ", csv.lines[r], ": column 'demo' is not an integer (", idv, ")"));
     const int id = static_cast<int>(idv);
-    if (finished.count(id))
-      throw InputError(cat(file, " line ", csv.lines[r], ": demo ", id,
-                           " appears again after other demos (a demo's rows must be contiguous)"));
     Index e = r;
     while (e < rows && csv.values(e, did) == idv) ++e;
     const Index n = e - r;
@@ -406,7 +414,6 @@ Demonstrations read_demonstrations_csv(const fs::path& path, const DemoCsvOption
       throw InputError(cat(file, " line ", csv.lines[r], ": demo ", id, " has ", n,
                            " samples; at least 3 are needed (two differences)"));
     out.demos.push_back(std::move(d));
-    finished.insert(id);
     r = e;
   }
   return out;
@@ -454,6 +461,10 @@ std::string format_demonstrations_csv(const Demonstrations& demos) {
 Demonstrations read_demonstrations(const fs::path& path, const DemoCsvOptions& options) {
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (ext == ".yaml" || ext == ".yml")
+    throw InputError(cat(path.string(), ": a YAML file (a task?) where demonstrations are expected: give a CSV "
+                                        "(demo,t,<positions>) or a LASA .mat file; a task goes to --task, and "
+                                        "`lspbd generate-demos --task FILE -o demos.csv` draws its demonstrations"));
   if (ext == ".mat") {
     if (!options.columns.empty())
       throw InvalidArgument(cat(path.string(), ": column selection applies to CSV files, not .mat"));

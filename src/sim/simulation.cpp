@@ -63,11 +63,27 @@ Eigen::VectorXd start_configuration(const robot::Arm& arm, const robot::TaskFram
   robot::IkOptions o;
   o.restarts = 40;
   const robot::IkResult r = tool_down_ik(arm, p, std::nullopt, o);
-  if (!r.ok)
-    throw InvalidArgument(cat("start (", start.transpose(), ") is out of the arm's reach with the tool pointing down (",
-                              p.transpose(), " m in the base frame; the best joint solution misses it by ",
-                              1000 * r.position_error, " mm, ", r.orientation_error, " rad)"));
-  return r.q;
+  if (r.ok) return r.q;
+  const auto list = [](const Vector3d& v) { return cat(v.x(), ", ", v.y(), ", ", v.z()); };
+  // The pose may be reached, but only beyond a joint's limits (then a distance of 1e-13 mm would say nothing).
+  const robot::JointLimits& lim = arm.limits();
+  std::string joints;
+  for (Eigen::Index j = 0; j < r.q.size(); ++j) {
+    const double deg = 180 / M_PI, q = r.q(j), lo = lim.lower(j), hi = lim.upper(j);
+    if (q < lo || q > hi)
+      joints += cat(joints.empty() ? "" : "; ", lim.names[static_cast<size_t>(j)], " would be at ", q * deg,
+                    " deg, its limits are ", lo * deg, " to ", hi * deg, " deg");
+  }
+  if (r.position_error <= o.position_tolerance && r.orientation_error <= o.orientation_tolerance && !joints.empty())
+    throw InvalidArgument(cat("start (", list(start), ") of the task frame, (", list(p),
+                              ") m in the base frame, is out of the arm's reach with the tool pointing down: the arm "
+                              "reaches it only beyond its joint limits (",
+                              joints, "); give a --start closer to the demonstrations' starts"));
+  throw InvalidArgument(cat("start (", list(start), ") of the task frame, (", list(p),
+                            ") m in the base frame, is out of the arm's reach with the tool pointing down: the nearest "
+                            "pose misses it by ",
+                            1000 * r.position_error, " mm and ", r.orientation_error * 180 / M_PI,
+                            " deg; give a --start closer to the demonstrations' starts"));
 }
 
 namespace {

@@ -109,7 +109,12 @@ TEST(DemoCsv, BadInputMessagesNameFileLineAndColumn) {
   EXPECT_EQ(demo_error(dir, "demo,t\n0,0\n"), "demos.csv: no position columns (only 'demo' and 't')");
   EXPECT_EQ(demo_error(dir, "demo,t,x\n0.5,0,1\n"), "demos.csv line 2: column 'demo' is not an integer (0.5)");
   EXPECT_EQ(demo_error(dir, "demo,t,x\n0,0,1\n0,1,1\n0,2,1\n1,0,1\n1,1,1\n1,2,1\n0,3,1\n"),
-            "demos.csv line 8: demo 0 appears again after other demos (a demo's rows must be contiguous)");
+            "demos.csv line 8: the rows of demo 0 resume after rows of demo 1: the demonstrations' rows are "
+            "interleaved or out of order; put each demo's rows together, in time order (sort by demo, then t)");
+  // Two demos' rows alternating: said as such, not as a demo of 1 sample.
+  EXPECT_EQ(demo_error(dir, "demo,t,x\n1,0,1\n2,0,5\n1,1,2\n2,1,6\n1,2,3\n2,2,7\n"),
+            "demos.csv line 4: the rows of demo 1 resume after rows of demo 2: the demonstrations' rows are "
+            "interleaved or out of order; put each demo's rows together, in time order (sort by demo, then t)");
   EXPECT_EQ(demo_error(dir, "demo,t,x,x\n0,0,1,1\n"), "demos.csv line 1: column 'x' appears twice in the header");
   EXPECT_EQ(demo_error(dir, "demo,t,x,y,d_x\n0,0,1,1,1\n"),
             "demos.csv: recorded velocities 'd_<name>' exist for some position columns but not all");
