@@ -10,7 +10,7 @@ target_compile_options(lspbd_python PRIVATE ${LSPBD_ARCH_FLAGS} -Wno-restrict)
 set(LSPBD_PYTHON_DIR ${PROJECT_BINARY_DIR}/python/lspbd)
 set_target_properties(lspbd_python PROPERTIES OUTPUT_NAME _lspbd LIBRARY_OUTPUT_DIRECTORY ${LSPBD_PYTHON_DIR})
 set(copied)
-foreach(f __init__.py __main__.py plot.py)
+foreach(f __init__.py __main__.py plot.py sklearn.py _friendly.py _cli.py _lspbd.pyi py.typed)
   add_custom_command(OUTPUT ${LSPBD_PYTHON_DIR}/${f}
     COMMAND ${CMAKE_COMMAND} -E copy_if_different ${PROJECT_SOURCE_DIR}/python/lspbd/${f} ${LSPBD_PYTHON_DIR}/${f}
     DEPENDS ${PROJECT_SOURCE_DIR}/python/lspbd/${f})
@@ -20,5 +20,7 @@ add_custom_target(lspbd_python_files ALL DEPENDS ${copied})
 if(LSPBD_PYTHON_INSTALL_DIR)
   install(TARGETS lspbd_python LIBRARY DESTINATION ${LSPBD_PYTHON_INSTALL_DIR}/lspbd)
   install(FILES ${PROJECT_SOURCE_DIR}/python/lspbd/__init__.py ${PROJECT_SOURCE_DIR}/python/lspbd/__main__.py
-                ${PROJECT_SOURCE_DIR}/python/lspbd/plot.py DESTINATION ${LSPBD_PYTHON_INSTALL_DIR}/lspbd)
+                ${PROJECT_SOURCE_DIR}/python/lspbd/plot.py ${PROJECT_SOURCE_DIR}/python/lspbd/sklearn.py
+                ${PROJECT_SOURCE_DIR}/python/lspbd/_friendly.py ${PROJECT_SOURCE_DIR}/python/lspbd/_cli.py ${PROJECT_SOURCE_DIR}/python/lspbd/_lspbd.pyi
+                ${PROJECT_SOURCE_DIR}/python/lspbd/py.typed DESTINATION ${LSPBD_PYTHON_INSTALL_DIR}/lspbd)
 endif()

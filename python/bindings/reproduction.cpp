@@ -1,6 +1,7 @@
 #include "lspbd/reproduce/reproduction.hpp"
 
 #include "bindings.hpp"
+#include "lspbd/core/error.hpp"
 
 namespace lspbd::python {
 
@@ -169,6 +170,16 @@ void bind_reproduction(py::module_& m) {
       .def("step", py::overload_cast<const GeneratorInput&, GeneratorOutput&>(&MotionGenerator::step), py::arg("input"),
            py::arg("output"),
            "One cycle: this cycle's measured position, goal and obstacles in; reference and status out.")
+      .def(
+          "set_goal",
+          [](MotionGenerator& g, const Eigen::VectorXd& goal) {
+            if (const std::string why = g.set_goal(goal); !why.empty()) throw InvalidArgument("set_goal: " + why);
+          },
+          py::arg("goal"),
+          "A new goal from the next step on (a converged motion restarts toward it). Raises InvalidArgument "
+          "(keeping the goal) for a wrong size, a NaN or a goal outside the workspace box.")
+      .def("set_obstacles", &MotionGenerator::set_obstacles, py::arg("obstacles"),
+           "The obstacles avoided (with options.modulation on) from the next step on, e.g. moved ones.")
       .def_property_readonly("goal", &MotionGenerator::goal)
       .def_property_readonly("status", &MotionGenerator::status)
       .def_property_readonly("time", &MotionGenerator::time)

@@ -4,6 +4,7 @@
 // the obstacles of this cycle; the output the reference, its derivatives and a status. Goal and obstacles
 // may change every cycle. step() allocates nothing and throws nothing.
 #include <Eigen/Core>
+#include <utility>
 #include <vector>
 
 #include "lspbd/core/geometry.hpp"
@@ -90,8 +91,15 @@ class MotionGenerator {
   //! True when reset() moved the start onto the workspace box.
   [[nodiscard]] bool start_clamped() const noexcept { return start_clamped_; }
 
+  //! A new goal from the next step on (dim(), finite, inside the workspace box): "" when taken, else why it
+  //! was refused (the goal is kept). What a GeneratorInput's goal does, between steps.
+  const char* set_goal(const Eigen::VectorXd& goal) noexcept;
+  //! The obstacles step() and step(measured_position) avoid from the next step on (the options' static ones
+  //! until then); a GeneratorInput with obstacles still overrides them for its cycle. Allocates: between
+  //! cycles, not inside a real-time one (pass them in the GeneratorInput there).
+  void set_obstacles(std::vector<Obstacle> obstacles) { opt_.obstacles = std::move(obstacles); }
+
  private:
-  const char* set_goal(const Eigen::VectorXd& goal) noexcept;  // "" or why it was refused
   void fill(GeneratorOutput& out, const std::vector<Obstacle>& obstacles) const noexcept;
   Status advance(const std::vector<Obstacle>& obstacles) noexcept;  // one step, avoiding these obstacles
   void advance_model() noexcept;

@@ -1,0 +1,168 @@
+"""scikit-learn estimators on the lspbd core, for GridSearchCV, cross_val_score and pipelines.
+
+    from sklearn.model_selection import GridSearchCV
+    from lspbd.sklearn import LssvmRegressor, MotionModelEstimator
+
+LssvmRegressor is a plain regressor (X: n_samples x n_features, y: n_samples or n_samples x n_outputs), the
+LS-SVM of eq. 3-6. MotionModelEstimator learns a motion model (eq. 1, 2, 7, 8) from demonstrations; its
+samples are whole demonstrations, in tslearn's layout: X is an array (n_demos, n_steps, d) of positions (or
+(n_demos, n_steps) for one-dimensional ones), a list of (n_steps_i, d) arrays, or an lspbd.Demonstrations.
+Splitting X therefore leaves whole demonstrations out, as the paper's leave-one-demonstration-out does.
+predict(X) reproduces each demonstration from its first position toward its last and returns the
+reproduced positions at its sample times; score(X) is minus the mean RMS distance between them and the
+demonstrations (units of the positions; higher is better, 0 is perfect).
+
+Needs scikit-learn (Debian: python3-sklearn).
+"""
+import numbers
+
+import numpy as np
+from sklearn.base import BaseEstimator, RegressorMixin
+from sklearn.utils.validation import check_array, check_is_fitted
+
+from . import _lspbd
+
+__all__ = ["LssvmRegressor", "MotionModelEstimator"]
+
+
+def _check_positive(name, value):
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not np.isfinite(value) or value <= 0:
+        raise ValueError("%s must be a finite number > 0, got %r" % (name, value))
+
+
+class LssvmRegressor(RegressorMixin, BaseEstimator):
+    """LS-SVM regression with a Gaussian kernel (eq. 3-6).
+
+    sigma: kernel width (eq. 6, same units as X); C: penalty of the errors (eq. 3); bias: fit the bias term b.
+    After fit: model_ (an lspbd.Lssvm), n_features_in_, and n_outputs_ (None for a 1-D y).
+    """
+
+    def __init__(self, sigma=1.0, C=1.0, bias=True):
+        self.sigma = sigma
+        self.C = C
+        self.bias = bias
+
+    def fit(self, X, y):
+        _check_positive("sigma", self.sigma)
+        _check_positive("C", self.C)
+        X, y = self._validate_data(X, y, dtype=np.float64, multi_output=True, y_numeric=True)
+        if X.shape[0] < 2:
+            raise ValueError("LssvmRegressor needs at least 2 samples, got n_samples = 1")
+        self.n_outputs_ = None if y.ndim == 1 else y.shape[1]
+        self.model_ = _lspbd.Lssvm.fit(X, y.reshape(len(y), -1), sigma=float(self.sigma), C=float(self.C),
+                                       bias=bool(self.bias))
+        return self
+
+    def predict(self, X):
+        check_is_fitted(self, "model_")
+        X = self._validate_data(X, dtype=np.float64, reset=False)
+        out = np.asarray(self.model_.predict(X))
+        return out[:, 0] if self.n_outputs_ is None else out
+
+    def _more_tags(self):
+        return {"multioutput": True}
+
+
+def _as_demo_list(X):
+    """X (see the module's doc) -> (list of (n_steps_i, d) float arrays, names or None)."""
+    if isinstance(X, _lspbd.Demonstrations):
+        return [np.asarray(d.x, dtype=np.float64) for d in X.demos], list(X.names)
+    if isinstance(X, (list, tuple)):
+        if not X:
+            raise ValueError("X is an empty list; expected demonstrations, each an (n_steps, d) array")
+        demos = []
+        for k, x in enumerate(X):
+            x = check_array(np.reshape(x, (len(x), -1)) if np.ndim(x) == 1 else x, dtype=np.float64,
+                            input_name="X[%d]" % k)
+            demos.append(x)
+        if len({x.shape[1] for x in demos}) != 1:
+            raise ValueError("X: the demonstrations have different dimensions %s" % sorted({x.shape[1] for x in demos}))
+        return demos, None
+    # An array (or anything array-like): sklearn's own checks (sparse, complex, NaN, empty) and messages.
+    X = check_array(X, dtype=np.float64, allow_nd=True)
+    if X.ndim > 3:
+        raise ValueError("X has %d dimensions; expected (n_demos, n_steps) or (n_demos, n_steps, d)" % X.ndim)
+    return [x.reshape(len(x), -1) for x in X], None
+
+
+class MotionModelEstimator(BaseEstimator):
+    """An LS-SVM motion model learned from demonstrations (the same as `lspbd train`).
+
+    type: 'position' (eq. 1), 'ds1' (eq. 2) or 'ds2' (eq. 2, 7, 8); sigma, C: the LS-SVM's (eq. 3, 6);
+    dt: the sample period of demonstrations given as arrays, s; stride: train on every stride-th sample.
+    After fit: model_ (an lspbd.LssvmMotionModel), dim_.
+    """
+
+    def __init__(self, type="ds2", sigma=1.0, C=1.0, dt=0.01, stride=1):
+        self.type = type
+        self.sigma = sigma
+        self.C = C
+        self.dt = dt
+        self.stride = stride
+
+    def _demonstrations(self, X):
+        demos, names = _as_demo_list(X)
+        dim = demos[0].shape[1]
+        names = names or ["x%d" % (k + 1) for k in range(dim)]
+        items = [_lspbd.Demonstration(self.dt * np.arange(len(x)), x, k) for k, x in enumerate(demos)]
+        return demos, _lspbd.Demonstrations(names, items)
+
+    def fit(self, X, y=None):
+        """Learn from the demonstrations X (y is ignored: the targets come from the demonstrations)."""
+        _check_positive("sigma", self.sigma)
+        _check_positive("C", self.C)
+        _check_positive("dt", self.dt)
+        if isinstance(self.stride, bool) or not isinstance(self.stride, numbers.Integral) or self.stride < 1:
+            raise ValueError("stride must be a whole number >= 1, got %r" % (self.stride,))
+        kind = _lspbd.model_type_from_string(self.type)
+        if not isinstance(X, (list, tuple, _lspbd.Demonstrations)):
+            X = check_array(X, dtype=np.float64, allow_nd=True)
+            if X.shape[1] < 3:
+                raise ValueError("X has %d feature(s) (steps per demonstration); a demonstration needs at least 3"
+                                 % X.shape[1])
+            self.n_features_in_ = X.shape[1]
+        _, demos = self._demonstrations(X)
+        self.model_ = _lspbd.train(demos, _lspbd.TrainOptions(type=kind, sigma=float(self.sigma), C=float(self.C),
+                                                              stride=int(self.stride)))
+        self.dim_ = demos.dim
+        return self
+
+    def predict(self, X):
+        """Each demonstration reproduced from its first position toward its last, at its sample times:
+        an array like X (a list of arrays for a list or an lspbd.Demonstrations)."""
+        check_is_fitted(self, "model_")
+        demos, _ = _as_demo_list(X)
+        if demos[0].shape[1] != self.dim_:
+            raise ValueError("X has demonstrations of dimension %d; this model was fitted on dimension %d" %
+                             (demos[0].shape[1], self.dim_))
+        out = [self._reproduce(x) for x in demos]
+        if isinstance(X, np.ndarray) and X.dtype != object:
+            return np.stack(out).reshape(np.shape(X))
+        return out
+
+    def _reproduce(self, x):
+        options = _lspbd.ReproductionOptions(dt=float(self.dt), goal=x[-1])
+        generator = _lspbd.MotionGenerator(self.model_, options)
+        generator.reset(x[0])
+        out = np.empty_like(x)
+        out[0] = x[0]
+        for k in range(1, len(x)):
+            generator.step()
+            out[k] = generator.position
+        return out
+
+    def score(self, X, y=None):
+        """Minus the mean over the demonstrations of the RMS distance between each one and its reproduction."""
+        demos, _ = _as_demo_list(X)
+        predicted = self.predict(demos)
+        return -float(np.mean([np.sqrt(np.mean(np.sum((p - x) ** 2, axis=1))) for p, x in zip(predicted, demos)]))
+
+    def _more_tags(self):
+        # These checks of the suite fit arrays of shape (n, 2): demonstrations of 2 steps, which no formalism
+        # can learn from (Demonstrations.validate wants 3 samples: eq. 7 differences twice). They are
+        # reported as skipped with this reason; every other check of check_estimator passes.
+        short = "fits 2-step demonstrations; a demonstration needs at least 3 samples"
+        return {"requires_y": False, "allow_nan": False,
+                "_xfail_checks": {c: short for c in ("check_estimators_fit_returns_self",
+                                                     "check_estimators_overwrite_params", "check_fit_idempotent",
+                                                     "check_fit_check_is_fitted", "check_n_features_in")}}

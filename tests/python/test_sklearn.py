@@ -1,0 +1,100 @@
+"""lspbd.sklearn: scikit-learn's own estimator checks, results equal to the bindings', and the tutorial's
+GridSearchCV example (docs/tutorial.md, section 6) run as written."""
+import pathlib
+import re
+import warnings
+
+import numpy as np
+import pytest
+
+sklearn = pytest.importorskip("sklearn")
+from sklearn.model_selection import GridSearchCV, KFold  # noqa: E402
+from sklearn.utils.estimator_checks import check_estimator  # noqa: E402
+
+import lspbd  # noqa: E402
+from lspbd.sklearn import LssvmRegressor, MotionModelEstimator  # noqa: E402
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+
+
+def test_lssvm_regressor_passes_check_estimator():
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        check_estimator(LssvmRegressor())
+    skipped = [str(w.message) for w in caught if w.category.__name__ == "SkipTestWarning"]
+    assert all("pandas" in s for s in skipped), skipped  # only the pandas checks (no pandas here)
+
+
+@pytest.mark.parametrize("kind", ["position", "ds1", "ds2"])
+def test_motion_model_estimator_passes_check_estimator(kind):
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        check_estimator(MotionModelEstimator(type=kind))
+    skipped = [str(w.message) for w in caught if w.category.__name__ == "SkipTestWarning"]
+    # Only the checks that fit 2-step series (see MotionModelEstimator._more_tags) and the pandas ones.
+    assert all("2-step" in s or "pandas" in s for s in skipped), skipped
+    assert sum("2-step" in s for s in skipped) == 6  # 5 checks, check_estimators_fit_returns_self twice
+
+
+def test_lssvm_regressor_equals_the_bindings():
+    rng = np.random.default_rng(3)
+    X = rng.uniform(-2, 2, (40, 2))
+    y = np.sin(X[:, 0]) * X[:, 1]
+    est = LssvmRegressor(sigma=0.7, C=50.0).fit(X, y)
+    ref = lspbd.Lssvm.fit(X, y.reshape(-1, 1), sigma=0.7, C=50.0)
+    Xq = rng.uniform(-2, 2, (7, 2))
+    np.testing.assert_array_equal(est.predict(Xq), np.asarray(ref.predict(Xq))[:, 0])
+    assert est.predict(Xq).shape == (7,)
+    Y = np.c_[y, 2 * y]
+    assert LssvmRegressor(sigma=0.7, C=50.0).fit(X, Y).predict(Xq).shape == (7, 2)
+
+
+def test_lssvm_regressor_grid_search_finds_the_kernel_width():
+    # y = sin(3x): a wide kernel (sigma 10) underfits, a narrow one (0.01) cannot interpolate between samples.
+    rng = np.random.default_rng(0)
+    x = np.sort(rng.uniform(-2, 2, 80)).reshape(-1, 1)
+    y = np.sin(3 * x).ravel()
+    search = GridSearchCV(LssvmRegressor(C=1000.0), {"sigma": [0.01, 0.5, 10.0]},
+                          cv=KFold(4, shuffle=True, random_state=0)).fit(x, y)
+    assert search.best_params_ == {"sigma": 0.5}
+    assert search.best_score_ > 0.99
+
+
+def test_motion_model_estimator_equals_train_and_reproduce():
+    demos = lspbd.read_demonstrations(str(ROOT / "examples" / "demos_2d.csv"))
+    dt = demos.mean_sampling_period()
+    X = [d.x for d in demos.demos]
+    est = MotionModelEstimator(type="ds1", sigma=60, C=1000, dt=dt).fit(X)
+    # The same model as lspbd.train on demonstrations with t = dt * k.
+    same = lspbd.Demonstrations(list(demos.names), [lspbd.Demonstration(dt * np.arange(len(x)), x, k)
+                                                    for k, x in enumerate(X)])
+    ref = lspbd.train(same, type="ds1", sigma=60, C=1000)
+    probe = np.array([[-50.0, 20.0], [10.0, -5.0]])
+    np.testing.assert_array_equal(est.model_.evaluate_rows(probe), ref.evaluate_rows(probe))
+    # predict = the reproduction from each demo's start toward its end, one step per sample.
+    out = est.predict(X)
+    for x, p in zip(X, out):
+        assert p.shape == x.shape
+        g = lspbd.MotionGenerator(ref, lspbd.ReproductionOptions(dt=dt, goal=x[-1]))
+        g.reset(x[0])
+        for k in range(1, len(x)):
+            g.step()
+        np.testing.assert_array_equal(p[-1], g.position)
+    rms = [np.sqrt(np.mean(np.sum((p - x) ** 2, axis=1))) for p, x in zip(out, X)]
+    assert est.score(X) == pytest.approx(-np.mean(rms), rel=1e-12)
+
+
+def test_tutorial_grid_search_runs_as_written(monkeypatch, capsys):
+    text = (ROOT / "docs" / "tutorial.md").read_text()
+    section = text[text.index("## 6. scikit-learn"):]
+    code = re.search(r"```python\n(.*?)```", section, re.S).group(1)
+    monkeypatch.chdir(ROOT)
+    scope = {}
+    exec(compile(code, "docs/tutorial.md section 6", "exec"), scope)
+    search = scope["search"]
+    # The printed numbers in the tutorial are the real ones.
+    assert search.best_params_ == {"C": 10, "sigma": 240}
+    assert round(search.best_score_, 2) == -14.01
+    assert isinstance(scope["model"], lspbd.LssvmMotionModel)
+    assert scope["scores"].shape == (5,) and np.all(scope["scores"] > 0.9)
+    assert capsys.readouterr().out.splitlines()[-1] == "LssvmRegressor(C=100.0)"
