@@ -19,7 +19,8 @@ size_t edit_distance(const std::string& a, const std::string& b) {
     for (size_t j = 1; j <= b.size(); ++j) {
       const size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
       d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
-      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
     }
   return d[a.size()][b.size()];
 }
@@ -41,7 +42,8 @@ std::vector<std::string> nearest(const std::string& typed, const std::vector<std
 std::string did_you_mean(const std::vector<std::string>& names) {
   if (names.empty()) return "";
   std::string s = " Did you mean ";
-  for (size_t k = 0; k < names.size(); ++k) s += (k ? (k + 1 == names.size() ? " or " : ", ") : "") + ("'" + names[k] + "'");
+  for (size_t k = 0; k < names.size(); ++k)
+    s += (k ? (k + 1 == names.size() ? " or " : ", ") : "") + ("'" + names[k] + "'");
   return s + "?";
 }
 
@@ -58,7 +60,8 @@ std::vector<std::string> long_names(const CLI::App& cmd) {
 
 std::string command_path(const CLI::App* cmd) {
   std::string path;
-  for (const CLI::App* c = cmd; c; c = c->get_parent()) path = (c->get_parent() ? c->get_name() : "lspbd") + (path.empty() ? "" : " " + path);
+  for (const CLI::App* c = cmd; c; c = c->get_parent())
+    path = (c->get_parent() ? c->get_name() : "lspbd") + (path.empty() ? "" : " " + path);
   return path;
 }
 

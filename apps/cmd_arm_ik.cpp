@@ -87,7 +87,9 @@ void add_arm_commands(CLI::App& app) {
   arm->require_subcommand(1);
   auto ik = std::make_shared<IkArgs>();
   auto* c = arm->add_subcommand("ik", "Convert a reproduced Cartesian trajectory (task frame) into joints");
-  set_example(c, "lspbd arm ik --traj runs3.csv --task examples/paper_task.yaml -o joints.csv   (runs3.csv: lspbd reproduce --task examples/paper_task.yaml --model model3.json --start 0,-600,-520 -o runs3.csv)");
+  set_example(c,
+              "lspbd arm ik --traj runs3.csv --task examples/paper_task.yaml -o joints.csv   (runs3.csv: lspbd "
+              "reproduce --task examples/paper_task.yaml --model model3.json --start 0,-600,-520 -o runs3.csv)");
   c->add_option("--traj", ik->traj, "trajectory CSV (lspbd reproduce's: start,t,<axes>,...)")->required();
   c->add_option("--task", ik->task, "task file: the task frame's pose and the axes' columns")->required();
   c->add_option("-o,--out", ik->out,

@@ -38,7 +38,8 @@ void run_sim(const SimArgs& a) {
   const Task task = load_task(a.task);
   const auto model = load_motion_model(a.model);
   if (model->type() == ModelType::PositionRecursion)
-    throw InvalidArgument(a.model + ": a position-recursion model (eq. 1) steps only at its training sampling period (" +
+    throw InvalidArgument(a.model +
+                          ": a position-recursion model (eq. 1) steps only at its training sampling period (" +
                           std::to_string(model->recursion_step()) +
                           " s), so it cannot drive the arm's 1 ms control cycle; simulate needs a DS model: train "
                           "one with `lspbd train --model-type ds2` (or ds1)");
@@ -77,7 +78,9 @@ void run_sim(const SimArgs& a) {
 void add_simulate_command(CLI::App& app) {
   auto s = std::make_shared<SimArgs>();
   auto* sc = app.add_subcommand("simulate", "Run the task on the simulated 7-DOF arm (MuJoCo, 1 kHz loops)");
-  set_example(sc, "lspbd simulate --task examples/paper_task.yaml --model model3.json --out out/sim   (model3.json: lspbd train --demos examples/paper_demos.csv -o model3.json)");
+  set_example(sc,
+              "lspbd simulate --task examples/paper_task.yaml --model model3.json --out out/sim   (model3.json: lspbd "
+              "train --demos examples/paper_demos.csv -o model3.json)");
   sc->add_option("--task", s->task, "task file (YAML)")->required();
   sc->add_option("--model", s->model, "motion model file (lspbd train; a 3-D ds1 or ds2)")->required();
   sc->add_option("--start", s->start, "x',y',z' in the task frame (default: the first demonstration's start)");

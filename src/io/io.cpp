@@ -378,7 +378,8 @@ Demonstrations read_demonstrations_csv(const fs::path& path, const DemoCsvOption
     ended.insert(previous);
     if (ended.count(id))
       throw InputError(cat(file, " line ", csv.lines[r], ": the rows of demo ", id, " resume after rows of demo ",
-                           previous, ": the demonstrations' rows are interleaved or out of order; put each demo's "
+                           previous,
+                           ": the demonstrations' rows are interleaved or out of order; put each demo's "
                            "rows together, in time order (sort by demo, then t)"));
   }
   Demonstrations out;
@@ -462,9 +463,10 @@ Demonstrations read_demonstrations(const fs::path& path, const DemoCsvOptions& o
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
   if (ext == ".yaml" || ext == ".yml")
-    throw InputError(cat(path.string(), ": a YAML file (a task?) where demonstrations are expected: give a CSV "
-                                        "(demo,t,<positions>) or a LASA .mat file; a task goes to --task, and "
-                                        "`lspbd generate-demos --task FILE -o demos.csv` draws its demonstrations"));
+    throw InputError(cat(path.string(),
+                         ": a YAML file (a task?) where demonstrations are expected: give a CSV "
+                         "(demo,t,<positions>) or a LASA .mat file; a task goes to --task, and "
+                         "`lspbd generate-demos --task FILE -o demos.csv` draws its demonstrations"));
   if (ext == ".mat") {
     if (!options.columns.empty())
       throw InvalidArgument(cat(path.string(), ": column selection applies to CSV files, not .mat"));
