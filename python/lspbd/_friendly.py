@@ -190,6 +190,22 @@ def _wrap(fn, name, bound):
     return wrapper
 
 
+def _setter(fset, cls, name):
+    """A property's setter whose TypeError names the attribute and the type it takes."""
+    sigs = _signatures(fset.__doc__, "")
+
+    def setter(self, value):
+        try:
+            fset(self, value)
+        except TypeError as e:
+            if "incompatible function arguments" not in str(e):
+                raise
+            typ = _split_params(sigs[0])[0][1] if sigs and _split_params(sigs[0]) else "another type"
+            raise TypeError("%s.%s must be %s, got %s" % (cls, name, typ, _kind(value))) from None
+
+    return setter
+
+
 def install(module):
     for attr_name, obj in list(vars(module).items()):
         if attr_name.startswith("__"):
@@ -200,6 +216,10 @@ def install(module):
             if "__repr__" not in vars(obj) and not hasattr(obj, "__members__"):
                 obj.__repr__ = _repr
             for meth_name, meth in list(vars(obj).items()):
+                if isinstance(meth, property) and meth.fset is not None:
+                    setattr(obj, meth_name, property(meth.fget, _setter(meth.fset, obj.__name__, meth_name), meth.fdel,
+                                                     meth.__doc__))
+                    continue
                 if meth_name.startswith("__") and meth_name != "__init__":
                     continue
                 if type(meth).__name__ == "instancemethod":

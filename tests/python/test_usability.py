@@ -41,6 +41,11 @@ def test_type_errors_name_the_argument_and_the_expectation(ds1):
         lspbd.MotionGenerator(ds1).reset({})
     with pytest.raises(TypeError, match=r"^fit\(\): argument 'sigma' must be float, got NoneType"):
         lspbd.Lssvm.fit(np.zeros((3, 1)), np.zeros(3), sigma=None, C=1.0)
+    options = lspbd.ReproductionOptions()
+    with pytest.raises(TypeError, match=r"^ReproductionOptions\.tol must be float, got str$"):
+        options.tol = "tight"
+    options.tol = 2  # an int converts, as before
+    assert options.tol == 2.0
     # Errors that are not pybind11's overload mismatch pass through unchanged.
     with pytest.raises(lspbd.InvalidArgument):
         lspbd.Lssvm.fit(np.zeros((3, 1)), np.zeros(3), sigma=-1.0, C=1.0)
