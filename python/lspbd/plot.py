@@ -477,7 +477,6 @@ def simulate_figures(out):
     for name, r in runs:
         ax.plot(r["tool_y"], r["tool_z"], lw=1.6, label="tool, " + name)
     ax.plot(log["ref_y"], log["ref_z"], color="0.6", lw=0.8, ls="--", label="reference")
-    ax.plot(goal[1], goal[2], marker="*", color="gold", markersize=14, markeredgecolor="k", ls="", label="goal")
     if intruder:
         ax.plot([a[1], b[1]], [a[2], b[2]], color="tab:blue", ls=":", lw=1)
         ax.add_patch(plt.Circle((b[1], b[2]), rad, color="tab:blue", alpha=0.4, label="intruder (at rest)"))
