@@ -67,7 +67,7 @@ void add_view_command(CLI::App& app) {
   cmd->add_option("-o,--output", a->out, "the HTML file (default: DIR/view.html)");
   cmd->add_option("--urdf", a->urdf, "the arm's URDF of a simulation (default: models/iiwa14.urdf)");
   cmd->add_option("--task", a->task, "the task file (default: the one the run names)");
-  cmd->footer("Example: lspbd view out/sim   (then open out/sim/view.html; no network needed)");
+  set_example(cmd, "lspbd view out/sim   (then open out/sim/view.html; no network needed)");
   cmd->callback([a] { run(*a); });
 }
 
