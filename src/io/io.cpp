@@ -55,6 +55,9 @@ bool is_plain_name(std::string_view name) {
     const auto c = static_cast<unsigned char>(ch);
     if (c < 0x20 || c == 0x7f || c == '"' || c == ',') return false;
   }
+  // A byte order mark (U+FEFF) in a name: the reader skips one at the start of a file, so a written header
+  // that begins with it would be read back as another name.
+  if (name.find("\xEF\xBB\xBF") != std::string_view::npos) return false;
   return !name.empty() && name.front() != ' ' && name.back() != ' ' && name.front() != '#';
 }
 
@@ -102,7 +105,7 @@ NumericCsv parse_numeric_csv(std::string_view text, const std::string& file) {
                                lspbd::quoted(name), "); save the file as UTF-8"));
         if (!is_plain_name(name))
           throw InputError(cat(file, " line ", line_no, ": header column ", c + 1,
-                               " has a quote or a control character in its name"));
+                               " has a quote, a control character or a byte order mark in its name"));
         if (!seen.insert(std::string(name)).second)
           throw InputError(cat(file, " line ", line_no, ": column '", name, "' appears twice in the header"));
         csv.header.emplace_back(name);

@@ -150,6 +150,26 @@ TEST(MatrixCsv, RoundTripIsBitExact) {
   EXPECT_TRUE(near(r.values, m.values, 0));
 }
 
+// A byte order mark is skipped at the start of a file only; one inside a name (found by fuzz_matrix_csv: a
+// blank line, then a header of two marks) is refused, by the reader and by the writer, since a written header
+// that began with it would be read back as another name.
+TEST(MatrixCsv, AByteOrderMarkInANameIsRefused) {
+  TempDir dir;
+  const std::string bom = "\xEF\xBB\xBF";
+  const NamedMatrix m = read_matrix_csv(dir.write_text("ok.csv", bom + "a,b\n1,2\n"));
+  EXPECT_EQ(m.names, (std::vector<std::string>{"a", "b"}));
+  for (const std::string text : {"\n" + bom + bom + "\n.6\n.6\n", bom + bom + "a\n1\n", "a," + bom + "b\n1,2\n"}) {
+    try {
+      (void)read_matrix_csv(dir.write_text("m.csv", text));
+      ADD_FAILURE() << "accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("byte order mark in its name"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(write_matrix_csv(dir.path() / "w.csv", {{bom + "a"}, Eigen::MatrixXd::Zero(1, 1)}), Error);
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "w.csv"));
+}
+
 // Writers vs readers (issue 18, class 11): whatever a writer emits, its reader takes back exactly; what the
 // reader would refuse, the writer refuses first.
 TEST(MatrixCsv, ExtremeFiniteValuesRoundTripExactly) {
