@@ -56,8 +56,9 @@ void run(const Args& a) {
         if (k == 0 && a.view) draw0.emplace_back(c.config.name, std::move(table));
       }
   if (a.view)
-    stage.file(out / "view.html", view_page(view_document(nlohmann::json::array({experiment_scene(task, &r.demos[0], draw0)})),
-                                            "lspbd experiment: " + task.name));
+    stage.file(out / "view.html",
+               view_page(view_document(nlohmann::json::array({experiment_scene(task, &r.demos[0], draw0)})),
+                         "lspbd experiment: " + task.name));
   stage.file(out / "training_demos.csv", format_demonstrations_csv(r.demos[0]));
   nlohmann::json j = to_json(r, task);
   j["demonstrations_file"] = std::filesystem::absolute(task.demos.file).string();

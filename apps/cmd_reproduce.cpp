@@ -91,8 +91,11 @@ void run_reproduce(const ReproduceArgs& a) {
       scene = task_scene(*task);
     } else {  // no task: the motion and the model's goal alone
       const Eigen::VectorXd g = model->goal();
-      scene = {{"dim", model->dim()}, {"axes", model->names()}, {"unit", "the demonstrations' units"},
-               {"goal", std::vector<double>(g.data(), g.data() + g.size())}, {"reproductions", nlohmann::json::array()}};
+      scene = {{"dim", model->dim()},
+               {"axes", model->names()},
+               {"unit", "the demonstrations' units"},
+               {"goal", std::vector<double>(g.data(), g.data() + g.size())},
+               {"reproductions", nlohmann::json::array()}};
     }
     scene["title"] = "reproduce: " + std::filesystem::path(a.out).filename().string();
     add_trajectory_table(scene, table, model->names(), "reproduction");
@@ -136,7 +139,8 @@ void add_reproduce_command(CLI::App& app) {
   cmd->add_option("--workspace-min", a->workspace_min, "workspace box: lower corner a,b,... (with --workspace-max)");
   cmd->add_option("--workspace-max", a->workspace_max, "workspace box: upper corner a,b,...");
   cmd->add_option("-o,--output", a->out, "trajectories CSV: start,t,<names>,d_<names>,dd_<names>")->required();
-  cmd->add_option("--view", a->view, "also write this HTML page: the reproductions (with --task, its scene) in a browser");
+  cmd->add_option("--view", a->view,
+                  "also write this HTML page: the reproductions (with --task, its scene) in a browser");
   cmd->add_option("--summary", a->summary, "summary JSON: one record per start (with --task: min_clearance)");
   cmd->callback([a, start, starts, model, task] {
     if (start->count() == 0 && starts->count() == 0) throw CLI::RequiredError("--start or --starts");

@@ -85,7 +85,8 @@ void run_sim(const SimArgs& a) {
     const std::filesystem::path urdf = a.urdf.empty() ? default_urdf() : std::filesystem::path(a.urdf);
     add_simulation_log(scene, run.result.log, arm.limits().names, task, ViewArm{urdf});
     scene["note"] = "status " + run.result.metrics.status;
-    extra.emplace_back("view.html", view_page(view_document(nlohmann::json::array({scene})), "lspbd simulate: " + task.name));
+    extra.emplace_back("view.html",
+                       view_page(view_document(nlohmann::json::array({scene})), "lspbd simulate: " + task.name));
   }
   sim::write_run(run, arm, task, a.task, a.out, extra);
   std::cout << sim::run_summary(run, arm, a.out);

@@ -2,9 +2,9 @@
 // Each subcommand file registers itself on the root app. A subcommand's callback does the work; it throws
 // lspbd::Error for bad input (exit 3) and writes its outputs only once everything has succeeded.
 #include <CLI/CLI.hpp>
-#include <nlohmann/json_fwd.hpp>
 #include <Eigen/Core>
 #include <filesystem>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 #include <vector>

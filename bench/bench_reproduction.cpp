@@ -12,13 +12,13 @@
 #include "bench_data.hpp"
 #include "call_times.hpp"
 #include "lspbd/core/parallel.hpp"
-#include "lspbd/task/experiment.hpp"
-#include "lspbd/motion/gmr.hpp"
 #include "lspbd/evaluate/metrics.hpp"
-#include "lspbd/reproduce/reproduction.hpp"
-#include "lspbd/motion/stable_ds.hpp"
+#include "lspbd/motion/gmr.hpp"
 #include "lspbd/motion/lssvm_model.hpp"
 #include "lspbd/motion/registry.hpp"
+#include "lspbd/motion/stable_ds.hpp"
+#include "lspbd/reproduce/reproduction.hpp"
+#include "lspbd/task/experiment.hpp"
 
 namespace {
 using namespace lspbd;
