@@ -7,10 +7,10 @@
 #include <vector>
 
 #include "call_times.hpp"
+#include "lspbd/motion/lssvm_model.hpp"
 #include "lspbd/robot/controller.hpp"
 #include "lspbd/sim/simulation.hpp"
 #include "lspbd/task/task.hpp"
-#include "lspbd/motion/lssvm_model.hpp"
 
 namespace {
 using namespace lspbd;
@@ -66,7 +66,8 @@ void BM_ControlStepWithObserver(benchmark::State& state) {
   Eigen::VectorXd q = q0, qd = Eigen::VectorXd::Zero(7), tau = Eigen::VectorXd::Zero(7);
   c.reset(q0, qd);
   const Eigen::Vector3d F(12, 0, 0);
-  lspbd::bench::CallTimes times;
+  // The reaction's steps apart too: the loop's bound is on every step, the reacting ones included.
+  lspbd::bench::CallTimes times, reacting;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
     const robot::ControlStep st = c.step(q, qd, tau, F);
@@ -75,11 +76,54 @@ void BM_ControlStepWithObserver(benchmark::State& state) {
     q = c.q_ref();  // an ideal position loop; the residual stays meaningless but costs the same
     if (st.status != Status::Running) c.reset(q0, Eigen::VectorXd::Zero(7)), q = q0;
     times.add(t0, t1);
+    if (st.reacting) reacting.add(t0, t1);
   }
   times.report(state);
+  reacting.report(state, "reacting_");
+  state.counters["reacting_share"] = static_cast<double>(reacting.size()) / std::max<size_t>(times.size(), 1);
   state.SetLabel("observer + generator + force loop + IK");
 }
 BENCHMARK(BM_ControlStepWithObserver)->Unit(benchmark::kMicrosecond);
+
+// The step while a contact reaction runs (stop, reflex, compliant), the costlier path: zero motor torques
+// read as the arm's whole weight pressing on it, so the observer detects a contact at once and keeps it; no
+// wrist force, so the reaction (not the force loop) answers. Compliant also estimates the contact force at
+// the isolated link every step (its point Jacobian and the joint origins).
+void BM_ControlStepReacting(benchmark::State& state) {
+  Scene& s = scene();
+  const robot::TaskFrame frame = sim::task_frame(s.task);
+  const Eigen::VectorXd q0 = sim::start_configuration(s.arm, frame, Eigen::Vector3d(0, -600, -520));
+  ReproductionOptions ro = s.task.reproduction;
+  ro.dt = 0.001;
+  robot::ControllerParams p;
+  const robot::OnContact how[] = {robot::OnContact::Stop, robot::OnContact::Reflex, robot::OnContact::Compliant};
+  p.contact.on_contact = how[state.range(0)];
+  p.contact.confirm_time = 0;
+  robot::ArmController c(s.arm, *s.model, ro, frame, p, sim::preferred_posture(s.arm), sim::tool_down());
+  Eigen::VectorXd q = q0, qd = Eigen::VectorXd::Zero(7);
+  const Eigen::VectorXd tau = Eigen::VectorXd::Zero(7);
+  c.reset(q0, qd);
+  const Eigen::Vector3d F = Eigen::Vector3d::Zero();
+  lspbd::bench::CallTimes times, reacting;
+  size_t steps = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const robot::ControlStep st = c.step(q, qd, tau, F);
+    const auto t1 = std::chrono::steady_clock::now();
+    qd = c.qdot_ref();
+    q = c.q_ref();
+    // A fresh contact every 2000 steps: detection, the reaction's start and its steady state all counted.
+    if (st.status != Status::Running || ++steps % 2000 == 0)
+      c.reset(q0, Eigen::VectorXd::Zero(7)), q = q0, qd.setZero();
+    times.add(t0, t1);
+    if (st.reacting) reacting.add(t0, t1);
+  }
+  times.report(state);
+  reacting.report(state, "reacting_");
+  state.counters["reacting_share"] = static_cast<double>(reacting.size()) / std::max<size_t>(times.size(), 1);
+  state.SetLabel(std::string("observer + ") + robot::to_string(p.contact.on_contact) + " reaction");
+}
+BENCHMARK(BM_ControlStepReacting)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
 
 void BM_Simulate(benchmark::State& state) {
   Scene& s = scene();

@@ -10,8 +10,8 @@
 #include <functional>
 #include <kdl/chain.hpp>
 #include <kdl/chaindynparam.hpp>
-#include <kdl/chainidsolver_recursive_newton_euler.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/chainidsolver_recursive_newton_euler.hpp>
 #include <kdl/chainiksolverpos_lma.hpp>
 #include <kdl/chainjnttojacsolver.hpp>
 #include <kdl/frames.hpp>
@@ -37,6 +37,7 @@ struct Arm::Impl {
   std::unique_ptr<KDL::ChainJntToJacSolver> jac;
   mutable KDL::JntArray q;
   mutable KDL::Frame frame;
+  mutable std::vector<KDL::Frame> frames;  // every segment's tip from one forward pass (sized once: no allocation)
   mutable KDL::Jacobian J;
   std::unique_ptr<KDL::ChainDynParam> dyn;
   std::unique_ptr<KDL::ChainIdSolver_RNE> rne;  // C qd + g in one pass (qdd = 0, no external wrench)
@@ -59,6 +60,7 @@ struct Arm::Impl {
     gravity = KDL::JntArray(n);
     H = KDL::JntSpaceInertiaMatrix(n);
     J = KDL::Jacobian(n);
+    frames.resize(chain.getNrOfSegments());
     for (unsigned s = 0; s < chain.getNrOfSegments(); ++s)
       if (chain.getSegment(s).getJoint().getType() != KDL::Joint::None) joint_segment.push_back(static_cast<int>(s));
   }
@@ -400,15 +402,22 @@ void Arm::dynamics(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<
   h = view(impl_->bias);
 }
 
+// One forward pass gives every segment's frame; the frame where segment s starts is its parent's tip.
+namespace {
+KDL::Frame segment_start(const std::vector<KDL::Frame>& frames, int s) noexcept {
+  return s == 0 ? KDL::Frame::Identity() : frames[static_cast<size_t>(s - 1)];
+}
+}  // namespace
+
 void Arm::point_jacobian(const Eigen::Ref<const Eigen::VectorXd>& q, int joint, const Eigen::Vector3d& p,
                          PointJacobian& J) const noexcept {
   const int n = dof();
   J.setZero(3, n);
   view(impl_->q) = q;
+  impl_->fk->JntToCart(impl_->q, impl_->frames);
   for (int j = 0; j <= joint && j < n; ++j) {
     const int s = impl_->joint_segment[static_cast<size_t>(j)];
-    KDL::Frame parent;  // the frame where segment s starts, in which its joint's axis and origin are given
-    impl_->fk->JntToCart(impl_->q, parent, s);
+    const KDL::Frame parent = segment_start(impl_->frames, s);  // its joint's axis and origin are given in this frame
     const KDL::Joint& kj = impl_->chain.getSegment(static_cast<unsigned>(s)).getJoint();
     const KDL::Vector a = parent.M * kj.JointAxis(), o = parent * kj.JointOrigin();
     const Eigen::Vector3d axis(a.x(), a.y(), a.z()), origin(o.x(), o.y(), o.z());
@@ -424,16 +433,15 @@ void Arm::joint_origins(const Eigen::Ref<const Eigen::VectorXd>& q,
   const int n = dof();
   origins.resize(3, n + 1);
   view(impl_->q) = q;
+  impl_->fk->JntToCart(impl_->q, impl_->frames);
   for (int j = 0; j < n; ++j) {
     const int s = impl_->joint_segment[static_cast<size_t>(j)];
-    KDL::Frame parent;
-    impl_->fk->JntToCart(impl_->q, parent, s);
-    const KDL::Vector o = parent * impl_->chain.getSegment(static_cast<unsigned>(s)).getJoint().JointOrigin();
+    const KDL::Vector o =
+        segment_start(impl_->frames, s) * impl_->chain.getSegment(static_cast<unsigned>(s)).getJoint().JointOrigin();
     origins.col(j) = Eigen::Vector3d(o.x(), o.y(), o.z());
   }
-  KDL::Frame tip;
-  impl_->fk->JntToCart(impl_->q, tip);
-  origins.col(n) = Eigen::Vector3d(tip.p.x(), tip.p.y(), tip.p.z());
+  const KDL::Vector& tip = impl_->frames.back().p;
+  origins.col(n) = Eigen::Vector3d(tip.x(), tip.y(), tip.z());
 }
 
 std::vector<std::pair<std::string, Eigen::Isometry3d>> Arm::link_poses(

@@ -72,6 +72,43 @@ TEST(Arm, JacobianMatchesFiniteDifferences) {
   }
 }
 
+// The observer's contact point geometry: the joint origins' tip is the forward kinematics' tip; the point
+// Jacobian of joint j's link at joint j+1's origin (a point fixed to that link) is the finite difference of
+// that origin, and at the tip on the last link it is the full Jacobian's linear part. Allocation-free.
+TEST(Arm, PointJacobianMatchesFiniteDifferencesOfTheJointOrigins) {
+  const Arm a = iiwa();
+  std::mt19937_64 rng(11);
+  using Origins = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxJoints + 1>;
+  Origins o, op, om;
+  PointJacobian Jp;
+  Jacobian J(6, 7);
+  for (int t = 0; t < 100; ++t) {
+    const VectorXd q = random_q(a, rng);
+    {
+      const test::AllocCounter count;
+      a.joint_origins(q, o);
+      a.point_jacobian(q, 6, o.col(7), Jp);
+      if (test::alloc_counting_available()) EXPECT_EQ(count.count(), 0u);
+    }
+    EXPECT_LT((o.col(7) - a.forward(q).translation()).norm(), 1e-12);
+    a.jacobian(q, J);
+    EXPECT_LT((Jp - J.topRows<3>()).norm(), 1e-12);
+    for (int j = 0; j < 7; ++j) {
+      a.point_jacobian(q, j, o.col(j + 1), Jp);
+      for (int k = 0; k < 7; ++k) {
+        const double h = 1e-6;
+        VectorXd qp = q, qm = q;
+        qp(k) += h;
+        qm(k) -= h;
+        a.joint_origins(qp, op);
+        a.joint_origins(qm, om);
+        const Vector3d d = (op.col(j + 1) - om.col(j + 1)) / (2 * h);
+        EXPECT_LT((Jp.col(k) - d).norm(), 1e-7) << "link " << j << ", joint " << k;
+      }
+    }
+  }
+}
+
 TEST(Arm, InverseKinematicsRoundTripsOnSeededRandomPoses) {
   const Arm a = iiwa();
   std::mt19937_64 rng(11);
