@@ -12,6 +12,7 @@
 #include <map>
 
 #include "core/detail/format.hpp"
+#include "core/detail/huge_pages.hpp"
 #include "core/detail/kernel_column.hpp"
 #include "core/detail/kernel_row.hpp"
 #include "core/detail/kernel_row_directional.hpp"
@@ -70,6 +71,7 @@ MatrixXd regularised_kernel(const Eigen::Ref<const MatrixXd>& X, double sigma, d
   const Index n = X.rows();
   const double g = 1.0 / (sigma * sigma);
   MatrixXd H(n, n);
+  detail::advise_huge_pages(H.data(), sizeof(double) * static_cast<size_t>(H.size()));
   parallel_for(static_cast<int>(n), threads, [&](int jj) {
     const Index j = jj;
     H.col(j).head(j).setZero();  // never read; defined all the same
@@ -103,10 +105,15 @@ double memory_limit_bytes() {
 // and what to do, not std::bad_alloc (or the kernel's OOM killer) after minutes.
 // Inside a parallel loop (model selection's grid, experiment draws) every worker holds its own matrices at
 // once: the need is counted for all of them.
+double kernel_memory_need(Index n, double copies) {
+  return 8.0 * static_cast<double>(n) * static_cast<double>(n) * copies * parallel_workers();
+}
+bool kernel_memory_fits(Index n, double copies) { return kernel_memory_need(n, copies) <= memory_limit_bytes(); }
+
 void check_kernel_memory(Index n, int copies) {
   const auto fixed = [](double v) { return std::round(v * 10) / 10; };  // GiB to 0.1
   const int workers = parallel_workers();
-  const double gib = 1073741824.0, need = 8.0 * static_cast<double>(n) * static_cast<double>(n) * copies * workers;
+  const double gib = 1073741824.0, need = kernel_memory_need(n, copies);
   const double limit = memory_limit_bytes();
   if (need <= limit) return;
   const double nystrom = 8.0 * static_cast<double>(n) * 2000 * 2 / gib;
@@ -135,6 +142,14 @@ struct Factorised {
     lapack = detail::lapack_available() && n >= kParallelFitMin && !in_parallel_for();
     check_kernel_memory(n, 1);
     H = regularised_kernel(X, p.sigma, 1.0 / p.C, lapack ? detail::lapack_threads() : 1);
+    factorise(p);
+  }
+  // From H = K + I/C already filled (lower triangle) outside a parallel loop.
+  Factorised(MatrixXd filled, const LssvmParams& p) : H(std::move(filled)) {
+    lapack = detail::lapack_available() && H.rows() >= kParallelFitMin && !in_parallel_for();
+    factorise(p);
+  }
+  void factorise(const LssvmParams& p) {
     bool ok = false;
     if (lapack) {
       ok = detail::cholesky_lower_in_place(H, rcond);
@@ -145,12 +160,12 @@ struct Factorised {
     }
     if (!ok)
       throw NumericalError(cat("LS-SVM: K + I/C is not positive definite for sigma=", p.sigma, ", C=", p.C,
-                               " (N=", X.rows(), "); try a smaller C or a smaller sigma, or remove duplicate samples"));
+                               " (N=", H.rows(), "); try a smaller C or a smaller sigma, or remove duplicate samples"));
     // Its smallest eigenvalue is at least 1/C, so this only trips for an extreme C: then the solution would
     // be round-off, not a model.
     if (!(rcond > kMinRcond))
       throw NumericalError(cat("LS-SVM: K + I/C is numerically singular for sigma=", p.sigma, ", C=", p.C,
-                               " (N=", X.rows(), ", reciprocal condition ", rcond,
+                               " (N=", H.rows(), ", reciprocal condition ", rcond,
                                "); try a smaller C or a smaller sigma, or remove duplicate samples"));
   }
   [[nodiscard]] auto L() const { return H.triangularView<Eigen::Lower>(); }
@@ -209,17 +224,44 @@ void set_fit_threads(int threads) noexcept { detail::set_lapack_threads(threads)
 // One inside a worker: OpenBLAS's count is process-wide, so workers never call it (Eigen's one-core paths).
 int fit_threads() noexcept { return in_parallel_for() ? 1 : detail::lapack_threads(); }
 
+namespace {
+// From this N on, a fit made outside lspbd's parallel loops solves eq. 5 in mixed precision (single precision
+// factor, refined in double: detail::refined_cholesky_solve), when the float factor fits in memory beside H:
+// about half the time of the double factorisation, which is most of a large fit (7,000 pairs: dpotrf 1.3 s,
+// spotrf 0.6 s on 2 cores). The answer is the double one's to round-off; below it, or when refinement would
+// not converge (cond > 1e5, i.e. a large C), the double factorisation as before.
+constexpr Index kMixedPrecisionMin = 2000;
+
+// Eq. 5 for every output at once: Z = H^-1 [Y 1] and its reciprocal condition number.
+Dual fit_dual(const Eigen::Ref<const MatrixXd>& X, const Eigen::Ref<const MatrixXd>& Y, const LssvmParams& params,
+              double& rcond) {
+  const Index n = X.rows();
+  if (detail::lapack_available() && n >= kMixedPrecisionMin && !in_parallel_for() && kernel_memory_fits(n, 1.5)) {
+    MatrixXd H = regularised_kernel(X, params.sigma, 1.0 / params.C, detail::lapack_threads());
+    MatrixXd Z = dual_rhs(Y, params.bias);
+    if (detail::refined_cholesky_solve(H, Z, rcond)) return dual_from(std::move(Z), Y.cols(), params.bias);
+    const Factorised f(std::move(H), params);
+    rcond = f.rcond;
+    return solve_dual(f, Y, params.bias);
+  }
+  const Factorised f(X, params);
+  rcond = f.rcond;
+  return solve_dual(f, Y, params.bias);
+}
+
+}  // namespace
+
 Lssvm Lssvm::fit(const Eigen::Ref<const MatrixXd>& X, const Eigen::Ref<const MatrixXd>& Y, const LssvmParams& params) {
   check_params(params);
   check_data(X, Y);
-  const Factorised f(X, params);
-  Dual d = solve_dual(f, Y, params.bias);
+  double rcond = 0;
+  Dual d = fit_dual(X, Y, params, rcond);
   if (!d.alpha.allFinite() || !d.bias.allFinite())
     throw NumericalError(
         cat("LS-SVM: the solution overflowed for sigma=", params.sigma, ", C=", params.C, " (rescale the data)"));
   Lssvm model;
   model.params_ = params;
-  model.info_.rcond = f.rcond;
+  model.info_.rcond = rcond;
   model.support_ = X;
   model.alpha_ = std::move(d.alpha);
   model.bias_ = std::move(d.bias);

@@ -6,6 +6,7 @@
 #include <limits>
 #include <random>
 
+#include "core/detail/lapack.hpp"
 #include "lspbd/core/error.hpp"
 #include "lspbd/core/parallel.hpp"
 #include "lspbd/learn/lssvm.hpp"
@@ -395,6 +396,56 @@ TEST(Lssvm, LargeFitMatchesKktByEitherFactorisation) {
   EXPECT_LT((inner.bias() - kkt.bias).cwiseAbs().maxCoeff(), 1e-9);
   // Both estimate the same condition number (LAPACK's dpocon and Eigen's LLT::rcond: the same estimator).
   EXPECT_NEAR(top.fit_info().rcond / inner.fit_info().rcond, 1.0, 0.05);
+}
+
+// Above 2,000 pairs the top-level fit solves in single precision refined in double; inside a parallel loop
+// it takes Eigen's double LLT. Both must give the same model to round-off, at a small C (refined) and at a
+// C so large that refinement would not converge (cond(K + I/C) up to 1 + N C; the double factorisation).
+TEST(Lssvm, MixedPrecisionFitIsTheDoubleFitToRoundOff) {
+  std::mt19937 rng(23);
+  const MatrixXd X = random_matrix(rng, 2400, 3, 1.0);
+  const MatrixXd Y = random_matrix(rng, 2400, 2, 1.0);
+  for (const LssvmParams p : {LssvmParams{0.8, 1.0}, LssvmParams{0.8, 1e3}, LssvmParams{0.8, 1.0, false}}) {
+    const Lssvm top = Lssvm::fit(X, Y, p);
+    Lssvm inner;
+    lspbd::parallel_for(1, 1, [&](int) { inner = Lssvm::fit(X, Y, p); });
+    const double scale = inner.alpha().cwiseAbs().maxCoeff();
+    EXPECT_LT((top.alpha() - inner.alpha()).cwiseAbs().maxCoeff(), 1e-10 * scale) << "C " << p.C;
+    EXPECT_LT((top.bias() - inner.bias()).cwiseAbs().maxCoeff(), 1e-10 * (1 + inner.bias().norm())) << "C " << p.C;
+    EXPECT_NEAR(top.fit_info().rcond / inner.fit_info().rcond, 1.0, 0.05) << "C " << p.C;
+  }
+}
+
+// The mixed-precision solve itself: it takes a well-conditioned H (and leaves H alone), it matches the
+// double factorisation (dpotrf + dpotrs) to double round-off, and it declines an ill-conditioned one,
+// leaving B as it was.
+TEST(Lssvm, RefinedCholeskySolveMatchesDoubleAndDeclinesIllConditioned) {
+  if (!detail::lapack_available()) GTEST_SKIP() << "built without LAPACK";
+  std::mt19937 rng(5);
+  const MatrixXd X = random_matrix(rng, 600, 2, 1.0);
+  MatrixXd K(600, 600);
+  for (Eigen::Index i = 0; i < 600; ++i)
+    for (Eigen::Index j = 0; j < 600; ++j) K(i, j) = std::exp(-(X.row(i) - X.row(j)).squaredNorm());
+  const MatrixXd B0 = random_matrix(rng, 600, 3, 1.0);
+  for (const double ridge : {1.0, 1e-2}) {
+    const MatrixXd H = K + ridge * MatrixXd::Identity(600, 600);
+    MatrixXd B = B0, F = H, Bd = B0;
+    double rc = 0, rcd = 0;
+    ASSERT_TRUE(detail::refined_cholesky_solve(H, B, rc)) << "ridge " << ridge;
+    EXPECT_EQ(H, K + ridge * MatrixXd::Identity(600, 600));
+    ASSERT_TRUE(detail::cholesky_lower_in_place(F, rcd));
+    detail::cholesky_solve_in_place(F, Bd);
+    EXPECT_LT((B - Bd).cwiseAbs().maxCoeff(), 1e-12 * Bd.cwiseAbs().maxCoeff() / rcd) << "ridge " << ridge;
+    EXPECT_LT((H * B - B0).cwiseAbs().maxCoeff(),
+              1e-12 * H.cwiseAbs().colwise().sum().maxCoeff() * B.cwiseAbs().maxCoeff());
+    EXPECT_NEAR(rc / rcd, 1.0, 0.05);
+  }
+  const MatrixXd H = K + 1e-9 * MatrixXd::Identity(600, 600);  // cond about 1e11
+  MatrixXd B = B0;
+  double rc = -1;
+  EXPECT_FALSE(detail::refined_cholesky_solve(H, B, rc));
+  EXPECT_EQ(B, B0);
+  EXPECT_EQ(rc, -1);
 }
 
 // One eigendecomposition per sigma for every C: against refits (one block per demonstration) and the

@@ -20,5 +20,13 @@ void set_lapack_threads(int threads) noexcept;
 [[nodiscard]] bool symmetric_eigen_in_place(Eigen::MatrixXd& A, Eigen::VectorXd& w);
 //! B = H^-1 B with H's factor L in the lower triangle of `factor` (dpotrs).
 void cholesky_solve_in_place(const Eigen::MatrixXd& factor, Eigen::MatrixXd& B);
+//! B = H^-1 B from H's lower triangle (H itself untouched) by mixed precision: H's Cholesky factor in single
+//! precision (spotrf, twice as fast as dpotrf), then iterative refinement with residuals in double (Moler
+//! 1967; LAPACK's dsposv does the same) until each column's residual is at double precision's level,
+//! ||b - H x||_inf <= ||x||_inf ||H||_inf eps sqrt(n). rcond is the single factor's 1-norm estimate (spocon).
+//! False, with B unchanged, when it cannot be trusted to converge: H not positive definite in single
+//! precision, its condition number above 1e5 (refinement gains about log10(1 / (cond eps_single)) digits
+//! per step), or no convergence in 10 steps. The caller then factorises in double.
+[[nodiscard]] bool refined_cholesky_solve(const Eigen::MatrixXd& H, Eigen::MatrixXd& B, double& rcond);
 
 }  // namespace lspbd::detail
