@@ -14,7 +14,7 @@ namespace {
 
 struct SimArgs {
   std::string task, model, start, push, push_body = "tool", intruder, out, urdf, mjcf, figures = "auto", on_contact,
-                                        intruder_region = "lower_arm";
+                                        resume, intruder_region = "lower_arm";
   bool intruder_clamped = false;
   bool no_force_loop = false, sensor_noise = false, view = false;
   unsigned noise_seed = 1;
@@ -60,6 +60,11 @@ void run_sim(const SimArgs& a) {
     o.control.contact.on_contact = robot::on_contact_from_string(a.on_contact, "--on-contact");
   else if (!task.on_contact.empty())
     o.control.contact.on_contact = robot::on_contact_from_string(task.on_contact, a.task + ": robot.on_contact");
+  // Where the motion carries on after a reaction: --resume, else robot.resume, else auto.
+  if (!a.resume.empty())
+    o.control.contact.resume = robot::resume_from_string(a.resume, "--resume");
+  else if (!task.resume.empty())
+    o.control.contact.resume = robot::resume_from_string(task.resume, a.task + ": robot.resume");
   o.noise.on = a.sensor_noise;
   o.noise.seed = a.noise_seed;
   if (!a.start.empty()) {
@@ -129,6 +134,10 @@ void add_simulate_command(CLI::App& app) {
   sc->add_option("--on-contact", s->on_contact,
                  "stop, reflex, compliant or ignore: the reaction to a contact the joint-torque observer detects "
                  "(default: the task's robot.on_contact, else compliant)");
+  sc->add_option("--resume", s->resume,
+                 "auto, here or return: where the motion carries on after a contact reaction, from where the arm "
+                 "is (here) or back where the contact was detected (return); auto: here for a stable model, else "
+                 "return (default: the task's robot.resume, else auto)");
   sc->add_flag("--sensor-noise", s->sensor_noise, "noise on the joint sensors (position, velocity, torque)");
   sc->add_option("--noise-seed", s->noise_seed, "seed of the sensor noise")->capture_default_str();
   sc->add_option("--t-max", s->t_max, "simulated seconds at most (default: the task's reproduction t_max)");

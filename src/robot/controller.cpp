@@ -94,6 +94,25 @@ OnContact on_contact_from_string(const std::string& name, const std::string& whe
       cat(where, ": '", name, "' is not a contact reaction; expected stop, reflex, compliant or ignore"));
 }
 
+const char* to_string(ResumeFrom r) noexcept {
+  switch (r) {
+    case ResumeFrom::Auto:
+      return "auto";
+    case ResumeFrom::Here:
+      return "here";
+    case ResumeFrom::Return:
+      return "return";
+  }
+  return "?";
+}
+
+ResumeFrom resume_from_string(const std::string& name, const std::string& where) {
+  for (ResumeFrom r : {ResumeFrom::Auto, ResumeFrom::Here, ResumeFrom::Return})
+    if (name == to_string(r)) return r;
+  throw InvalidArgument(
+      cat(where, ": '", name, "' is not where a motion carries on after a contact; expected auto, here or return"));
+}
+
 void ArmController::set_goal(const Eigen::Ref<const Eigen::VectorXd>& goal_task) {
   if (goal_task.size() != 3)
     throw InvalidArgument(cat("arm controller: a goal of ", goal_task.size(), " entries, not 3"));

@@ -62,6 +62,7 @@ nlohmann::json metrics_json(const SimMetrics& m) {
           {"limit_clamp_steps", m.limit_clamps},
           {"limit_clamp_steps_per_joint", m.limit_clamps_per_joint},
           {"on_contact", m.on_contact},
+          {"resume", m.resume},
           {"contacts", contacts},
           {"false_detections", m.false_detections},
           {"observer_residual_max_nm", m.observer_residual_max},

@@ -338,11 +338,21 @@ Task read_task(const std::filesystem::path& path, TaskLoad mode) {
   if (const auto r = root["reproduction"]) t.reproduction = read_reproduction(rd, r, t);
   if (const auto e = root["experiment"]) read_experiment(rd, e, t);
   if (const auto r = root["robot"]) {
-    rd.keys(r, "robot", {"on_contact"});
-    t.on_contact = rd.string(r, "robot", "on_contact");
-    if (t.on_contact != "stop" && t.on_contact != "reflex" && t.on_contact != "compliant" && t.on_contact != "ignore")
-      rd.fail(r["on_contact"], "robot.on_contact",
-              "'" + t.on_contact + "' is not one of stop, reflex, compliant, ignore (what the arm does on a contact)");
+    rd.keys(r, "robot", {"on_contact", "resume"});
+    if (r["on_contact"]) {
+      t.on_contact = rd.string(r, "robot", "on_contact");
+      if (t.on_contact != "stop" && t.on_contact != "reflex" && t.on_contact != "compliant" && t.on_contact != "ignore")
+        rd.fail(
+            r["on_contact"], "robot.on_contact",
+            "'" + t.on_contact + "' is not one of stop, reflex, compliant, ignore (what the arm does on a contact)");
+    }
+    if (r["resume"]) {
+      t.resume = rd.string(r, "robot", "resume");
+      if (t.resume != "auto" && t.resume != "here" && t.resume != "return")
+        rd.fail(r["resume"], "robot.resume",
+                "'" + t.resume +
+                    "' is not one of auto, here, return (where the motion carries on after a contact reaction)");
+    }
   }
   check_clear(rd, root, t);
   if (t.avoid_obstacles) t.reproduction = avoiding(t, t.reproduction);

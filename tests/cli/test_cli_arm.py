@@ -122,12 +122,23 @@ with tempfile.TemporaryDirectory() as tmp:
           "the push is detected within 20 ms and left to the force loop: %s" % m3["contacts"])
     check(m3["reached_goal"] == (m3["status"] == "converged" and m3["final_error_mm"] <= m3["tolerance_mm"]),
           "reached_goal agrees with the final error")
+    # Where a motion carries on after a reaction: auto resolves to return for the paper's ds2 (no convergence
+    # guarantee); --resume here overrides it, and the report says which was in force.
+    check(m3["resume"] == "return", "auto resumes the paper's ds2 by going back: %s" % m3["resume"])
+    out4 = os.path.join(tmp, "push-here")
+    r = run("simulate", "--task", task, "--model", model, "--out", out4, "--push", "5,1,0,40,0", "--figures", "off",
+            "--resume", "here", "--t-max", "1")
+    check(r.returncode == 0 and json.load(open(os.path.join(out4, "metrics.json")))["resume"] == "here",
+          "--resume here is in force: %s" % r.stderr)
 
     # Bad inputs: exit 3, a message naming the problem, nothing written.
     bad = os.path.join(tmp, "bad")
     r = run("simulate", "--task", task, "--model", model, "--out", bad, "--on-contact", "dodge")
     check(r.returncode == 3 and "'dodge' is not a contact reaction" in r.stderr and not os.path.exists(bad),
           "unknown --on-contact: %s" % r.stderr)
+    r = run("simulate", "--task", task, "--model", model, "--out", bad, "--resume", "later")
+    check(r.returncode == 3 and "'later' is not where a motion carries on after a contact" in r.stderr and
+          not os.path.exists(bad), "unknown --resume: %s" % r.stderr)
     r = run("simulate", "--task", task, "--model", model, "--out", bad, "--start", "0,-600,2000")
     check(r.returncode == 3 and "out of the arm's reach" in r.stderr, "unreachable start: %s" % r.stderr)
     garbage = os.path.join(tmp, "arm.urdf")

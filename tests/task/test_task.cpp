@@ -4,9 +4,9 @@
 #include <nlohmann/json.hpp>
 
 #include "lspbd/core/error.hpp"
+#include "lspbd/motion/lssvm_model.hpp"
 #include "lspbd/task/experiment.hpp"
 #include "lspbd/task/task.hpp"
-#include "lspbd/motion/lssvm_model.hpp"
 #include "support/temp_dir.hpp"
 
 using namespace lspbd;
@@ -136,6 +136,10 @@ TEST(Task, ErrorsNameTheLineAndKey) {
             " line 5, key 'robot.on_contact': 'dodge' is not one of stop, reflex, compliant, ignore (what the arm "
             "does on a contact)");
   EXPECT_EQ(task_error(dir, std::string(kMinimal) + "robot: {on_contact: reflex}\n"), "no error");
+  EXPECT_EQ(task_error(dir, std::string(kMinimal) + "robot: {resume: later}\n"),
+            " line 5, key 'robot.resume': 'later' is not one of auto, here, return (where the motion carries on "
+            "after a contact reaction)");
+  EXPECT_EQ(task_error(dir, std::string(kMinimal) + "robot: {on_contact: stop, resume: return}\n"), "no error");
   EXPECT_EQ(task_error(dir, std::string(kMinimal) + "obstacles:\n  - {type: sphere, center: [0, 0, 0], radius: -5}\n"),
             " line 6, key 'obstacles[0].radius': must be > 0, got -5");
   EXPECT_EQ(task_error(dir, std::string(kMinimal) + "boundary: {min: [-10, -10, -10], max: [10, 10, 10]}\n"),
@@ -146,7 +150,9 @@ TEST(Task, ErrorsNameTheLineAndKey) {
   EXPECT_NE(task_error(dir, missing).find("nope.csv' does not exist"), std::string::npos);
   std::string badtype = kMinimal;
   badtype.replace(badtype.find("ds2"), 3, "ds9");
-  EXPECT_EQ(task_error(dir, badtype), " line 4, key 'model.type': model kind 'ds9' is not one of position, ds1, ds2, prior-ds1, stable-ds1, gmr, stable-ds2");
+  EXPECT_EQ(task_error(dir, badtype),
+            " line 4, key 'model.type': model kind 'ds9' is not one of position, ds1, ds2, prior-ds1, stable-ds1, gmr, "
+            "stable-ds2");
   // Kinds with a rule of their own (registry.hpp) take sigma and C as optional; the formalisms need them.
   std::string stable = kMinimal;
   stable.replace(stable.find("{type: ds2, sigma: 300, C: 16}"), 30, "{type: stable-ds1}");
@@ -213,16 +219,19 @@ TEST(Task, AvoidanceKeysAndStartsOrGoalInsideAnObstacleAreRefusedWithTheLine) {
   small.replace(small.find("120"), 3, "90");
   const std::string ball = "obstacles: [{name: ball, type: sphere, center: [0, -600, -170], radius: 20}]\n";
   EXPECT_EQ(task_error(dir, small + ball), "no error");
-  EXPECT_NE(task_error(dir, small + ball + "reproduction: {safety_margin: 10}\n").find("inside obstacle 'ball' inflated by 55"),
+  EXPECT_NE(task_error(dir, small + ball + "reproduction: {safety_margin: 10}\n")
+                .find("inside obstacle 'ball' inflated by 55"),
             std::string::npos);
-  EXPECT_EQ(task_error(dir, std::string(kMinimal) + "obstacles:\n  - {name: b, type: cuboid, center: [0, 0, 30], size: "
-                                                    "[10, 10, 10]}\n"),
-            " line 6, key 'obstacles[0]': the goal (the task frame's origin) is inside obstacle 'b' inflated by 60 "
-            "(the tool's radius 60 + reproduction.safety_margin 0): its distance is 25; move the obstacle or the frame");
+  EXPECT_EQ(
+      task_error(dir, std::string(kMinimal) + "obstacles:\n  - {name: b, type: cuboid, center: [0, 0, 30], size: "
+                                              "[10, 10, 10]}\n"),
+      " line 6, key 'obstacles[0]': the goal (the task frame's origin) is inside obstacle 'b' inflated by 60 "
+      "(the tool's radius 60 + reproduction.safety_margin 0): its distance is 25; move the obstacle or the frame");
   // Obstacles that touch or overlap each other are allowed (the modulation shares a reference point).
-  EXPECT_EQ(task_error(dir, std::string(kMinimal) + "obstacles:\n  - {type: sphere, center: [0, -300, -300], radius: 30}\n"
-                                                    "  - {type: sphere, center: [0, -300, -250], radius: 30}\n"),
-            "no error");
+  EXPECT_EQ(
+      task_error(dir, std::string(kMinimal) + "obstacles:\n  - {type: sphere, center: [0, -300, -300], radius: 30}\n"
+                                              "  - {type: sphere, center: [0, -300, -250], radius: 30}\n"),
+      "no error");
 }
 
 TEST(Experiment, TheStableKindsAvoidTheObstaclesBesideThePapersUnguardedConfigs) {

@@ -50,6 +50,9 @@ enum class ResumeFrom {
   //! reach the goal from the displaced state
   Return,
 };
+[[nodiscard]] const char* to_string(ResumeFrom r) noexcept;
+//! "auto", "here", "return"; throws InvalidArgument naming `where` and the choices otherwise.
+[[nodiscard]] ResumeFrom resume_from_string(const std::string& name, const std::string& where);
 
 struct ContactParams {
   bool observer = true;  //!< run the momentum observer (needs the joint velocities and torques: step(q, qd, tau, F))

@@ -132,6 +132,7 @@ struct SimMetrics {
   //! Detections with no physical contact (nor push) within 0.1 s: false alarms
   int false_detections = 0;
   std::string on_contact;            //!< the reaction in force ("ignore" also when the observer is off)
+  std::string resume;                //!< where the motion carried on after a reaction: "here" or "return"
   double observer_residual_max = 0;  //!< N m, largest |r_j| over the run outside contacts
   long accel_clamps = 0;             //!< control steps where a reaction's joint acceleration was held
   double duration = 0;               //!< simulated s

@@ -59,6 +59,10 @@ struct Task {
   //! robot.on_contact: what the simulated arm does on a contact its joint-torque observer detects (stop,
   //! reflex, compliant, ignore; empty: the default, compliant). `lspbd simulate --on-contact` overrides it.
   std::string on_contact;
+  //! robot.resume: where the motion carries on once a reaction is over: here (the DS restarts where the arm
+  //! is), return (back to where the contact was detected first), auto (here for a model with a convergence
+  //! guarantee, else return; also when empty). `lspbd simulate --resume` overrides it.
+  std::string resume;
   int draws = 10;             //!< K seeded demonstration draws per comparison
   double start_window = 2.0;  //!< s: the velocity characteristic is also reported after it
 };
