@@ -9,6 +9,7 @@
 #include "core/detail/format.hpp"
 #include "lspbd/core/error.hpp"
 #include "lspbd/motion/registry.hpp"
+#include "lspbd/motion/stable_ds2.hpp"
 
 namespace lspbd {
 using detail::cat;
@@ -28,6 +29,10 @@ const std::vector<std::pair<std::string, std::string>>& aliases() {
 // The field by default, except for the plain formalisms the benchmark reports as published (ds1,
 // position) and GMR as is; a new kind gets the field.
 bool field_by_default(const std::string& kind) { return kind != "ds1" && kind != "position" && kind != "gmr"; }
+
+// A kind built around another's whole model: stable-ds2 around stable-ds1 (learn_model("stable-ds2") learns
+// that stable-ds1 with the same settings first; the benchmark's rules give both the same).
+const char* wraps_model_of(const std::string& kind) { return kind == "stable-ds2" ? "stable-ds1" : nullptr; }
 
 // A kind whose residual's grid search is another's: only what it adds (the CLF) is new.
 const char* reuses_sigma_C_of(const std::string& kind) {
@@ -65,15 +70,24 @@ void detail::train_lasa_method(MethodResult& m, const LasaShape& s, const LasaOp
   const double R = o.field_radius_share * s.start_distance;
   const MethodResult* same = nullptr;
   const MethodResult* base = nullptr;
+  const MethodResult* inner = nullptr;
   for (const auto& d : done) {
     const std::string kind = lasa_method(d.method).kind;
     if (kind == method.kind && !same) same = &d;
     if (const char* b = reuses_sigma_C_of(method.kind); b && kind == b && !base) base = &d;
+    if (const char* w = wraps_model_of(method.kind); w && kind == w && !inner) inner = &d;
   }
   if (same) {  // the same kind trained by the same rules: the same model (ds1-vf after ds1)
     m.model = motion_model_from_json(same->model->to_json(), cat("LASA ", same->method));
     m.settings = same->settings;
     m.settings.erase("field_radius");
+  } else if (inner) {  // stable-ds2 around the stable-ds1 already trained: the model learn_model would make
+    LearnReport report;
+    m.model = stable_ds2_around(s.train, motion_model_from_json(inner->model->to_json(), cat("LASA ", inner->method)),
+                                &report);
+    m.settings = inner->settings;
+    m.settings.erase("field_radius");
+    for (const auto& [k, v] : report.chosen) m.settings[k] = v;
   } else {
     LearnSettings ls;
     ls.goal = s.goal;

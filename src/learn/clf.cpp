@@ -1,9 +1,10 @@
 #include "lspbd/learn/clf.hpp"
 
+#include <LBFGS.h>
+
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
-#include <LBFGS.h>
 #include <cassert>
 #include <cmath>
 #include <random>
@@ -13,6 +14,7 @@
 #include "learn/detail/nelder_mead.hpp"
 #include "lspbd/core/error.hpp"
 #include "lspbd/core/limits.hpp"
+#include "lspbd/core/parallel.hpp"
 
 namespace lspbd {
 using detail::cat;
@@ -182,9 +184,10 @@ ClfFit fit_clf(const Eigen::Ref<const MatrixXd>& X_G, const Eigen::Ref<const Mat
   for (int L = o.min_terms; L <= o.max_terms; ++L) {
     const detail::ClfLayout lay{k, L};
     auto objective = [&](const VectorXd& th) { return detail::clf_objective(th, lay, X, U, o.w, nullptr); };
-    double best_J = INFINITY;
-    VectorXd best_th;
-    for (int r = 0; r < (L == 0 ? 1 : o.restarts); ++r) {  // L = 0 has no random part
+    // Every start drawn first, in the order a sequential loop would draw them (L = 0 has no random part).
+    const int starts = L == 0 ? 1 : o.restarts;
+    std::vector<VectorXd> th0(static_cast<size_t>(starts));
+    for (int r = 0; r < starts; ++r) {
       VectorXd th = VectorXd::Zero(lay.size());
       Index t0 = 0;
       for (Index i = 0; i < lay.d; ++i)
@@ -198,10 +201,17 @@ ClfFit fit_clf(const Eigen::Ref<const MatrixXd>& X_G, const Eigen::Ref<const Mat
         th.segment(off, k) = X.row(pick(rng)).transpose();  // centres start on the data
         off += k;
       }
+      th0[static_cast<size_t>(r)] = std::move(th);
+    }
+    // The starts are independent searches: in parallel, each into its own slot.
+    std::vector<double> J(static_cast<size_t>(starts), INFINITY);
+    std::vector<VectorXd> found(static_cast<size_t>(starts));
+    parallel_for(starts, o.threads, [&](int r) {
+      const VectorXd& th = th0[static_cast<size_t>(r)];
       if (o.solver == ClfSolver::NelderMead) {
         const auto res = detail::nelder_mead(objective, th, 0.3, o.max_evaluations);
-        if (res.value < best_J) best_J = res.value, best_th = res.x;
-        continue;
+        J[static_cast<size_t>(r)] = res.value, found[static_cast<size_t>(r)] = res.x;
+        return;
       }
       // L-BFGS on the analytic gradient; the objective's gradient jumps where a term switches on, so the
       // line search may give up: the best point seen stands.
@@ -226,8 +236,13 @@ ClfFit fit_clf(const Eigen::Ref<const MatrixXd>& X_G, const Eigen::Ref<const Mat
         (void)solver.minimize(f, x, fx);
       } catch (const std::exception&) {  // a failed line search: keep the best point seen
       }
-      if (seen.value < best_J) best_J = seen.value, best_th = seen.x;
-    }
+      J[static_cast<size_t>(r)] = seen.value, found[static_cast<size_t>(r)] = seen.x;
+    });
+    double best_J = INFINITY;
+    VectorXd best_th;
+    for (int r = 0; r < starts; ++r)  // the first of equal values, as the sequential loop chose
+      if (J[static_cast<size_t>(r)] < best_J)
+        best_J = J[static_cast<size_t>(r)], best_th = found[static_cast<size_t>(r)];
     const Wsaqf V = decode(best_th, lay, 1.0);
     VectorXd g(k);
     int violated = 0;

@@ -219,7 +219,9 @@ std::unique_ptr<StableDsModel> train_stable_ds(const Demonstrations& demos, cons
   ClfCorrection c;
   if (o.clf) {
     t0 = std::chrono::steady_clock::now();
-    const ClfFit fit = fit_clf(p.X, p.Y, o.clf_fit);
+    ClfFitOptions cf = o.clf_fit;
+    cf.threads = o.threads;
+    const ClfFit fit = fit_clf(p.X, p.Y, cf);
     rep.clf_seconds = since(t0);
     clf = fit.clf;
     rep.violated_share = fit.violated_share;

@@ -83,10 +83,9 @@ double stable_ds2_gain(const Demonstrations& demos, const Eigen::Ref<const Vecto
   return factor * rate;
 }
 
-namespace {
-
-std::unique_ptr<MotionModel> learn(const Demonstrations& demos, const LearnSettings& s, LearnReport* report) {
-  auto f = learn_model("stable-ds1", demos, s, report);
+std::unique_ptr<StableDs2Model> stable_ds2_around(const Demonstrations& demos, std::unique_ptr<MotionModel> f,
+                                                  LearnReport* report) {
+  if (!f) throw InvalidArgument("stable-ds2: no velocity model");
   const double K = stable_ds2_gain(demos, f->goal());
   const double step = 1e-6 * std::max(f->demos().extent, 1e-300);
   if (report) report->chosen.emplace_back("gain", K);
@@ -94,6 +93,12 @@ std::unique_ptr<MotionModel> learn(const Demonstrations& demos, const LearnSetti
   VectorXd goal = f->goal();
   const DemoSummary summary = f->demos();
   return std::make_unique<StableDs2Model>(std::move(names), std::move(goal), summary, std::move(f), K, step);
+}
+
+namespace {
+
+std::unique_ptr<MotionModel> learn(const Demonstrations& demos, const LearnSettings& s, LearnReport* report) {
+  return stable_ds2_around(demos, learn_model("stable-ds1", demos, s, report), report);
 }
 
 }  // namespace

@@ -60,8 +60,9 @@ TEST(ClfObjective, AnalyticGradientMatchesACentralDifference) {
       VectorXd tp = th, tm = th;
       tp(i) += h;
       tm(i) -= h;
-      const double fd = (detail::clf_objective(tp, lay, X, U, w, nullptr) -
-                         detail::clf_objective(tm, lay, X, U, w, nullptr)) / (2 * h);
+      const double fd =
+          (detail::clf_objective(tp, lay, X, U, w, nullptr) - detail::clf_objective(tm, lay, X, U, w, nullptr)) /
+          (2 * h);
       mismatched += std::abs(fd - g(i)) > 1e-6 * (1 + std::abs(fd));
       ++checked;
     }
@@ -86,4 +87,32 @@ TEST(ClfObjective, LbfgsFitsAtLeastAsWellAsNelderMead) {
   EXPECT_GT(quad, 0);
   EXPECT_LE(lb.violated_share, nm.violated_share + 1.0 / 300);
   EXPECT_LT(lb.violated_share, static_cast<double>(quad) / 300);
+}
+
+// The restarts run in parallel: the starts are drawn in order first and ties go to the first, so one, two or
+// three threads give the same function, bit for bit, with either solver (the sequential loop's choice).
+TEST(ClfObjective, TheFitDoesNotDependOnTheThreadCount) {
+  std::mt19937 rng(8);
+  MatrixXd X, U;
+  swing(300, 2, rng, X, U);
+  for (const ClfSolver solver : {ClfSolver::NelderMead, ClfSolver::Lbfgs}) {
+    ClfFitOptions o;
+    o.max_terms = 2;
+    o.solver = solver;
+    o.threads = 1;
+    const ClfFit one = fit_clf(X, U, o);
+    ASSERT_GT(one.tried.size(), 1u) << "the data must need terms, so that the random restarts run";
+    for (const int threads : {2, 3}) {
+      o.threads = threads;
+      const ClfFit many = fit_clf(X, U, o);
+      EXPECT_EQ(many.tried, one.tried);
+      EXPECT_EQ(many.violated_share, one.violated_share);
+      ASSERT_EQ(many.clf.terms(), one.clf.terms());
+      EXPECT_EQ(many.clf.P0(), one.clf.P0());
+      for (size_t l = 0; l < one.clf.P().size(); ++l) {
+        EXPECT_EQ(many.clf.P()[l], one.clf.P()[l]);
+        EXPECT_EQ(many.clf.mu()[l], one.clf.mu()[l]);
+      }
+    }
+  }
 }

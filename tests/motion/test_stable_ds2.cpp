@@ -106,8 +106,15 @@ TEST(StableDs2, ALearnedOneConvergesFromRandomStartsAndVelocities) {
     }
     d.demos.push_back(demo);
   }
-  const auto model = learn_model("stable-ds2", d);
+  LearnReport report;
+  const auto model = learn_model("stable-ds2", d, {}, &report);
   ASSERT_EQ(model->type(), ModelType::SecondOrderDs);
+  // Built around a stable-ds1 learnt separately with the same settings (as the LASA benchmark reuses it):
+  // the same model file and the same report.
+  LearnReport around_report;
+  const auto around = stable_ds2_around(d, learn_model("stable-ds1", d, {}, &around_report), &around_report);
+  EXPECT_EQ(around->to_json(), model->to_json());
+  EXPECT_EQ(around_report.chosen, report.chosen);
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-200, 200), w(-100, 100);
   ReproductionOptions o;

@@ -65,6 +65,9 @@ struct ClfFitOptions {
   unsigned seed = 1;
   int max_samples = 600;  //!< the fit uses an evenly spaced subset of at most this many samples
   ClfSolver solver = ClfSolver::NelderMead;
+  //! The restarts of one L run on up to this many threads (0: every core). Their starts are drawn in order
+  //! before any runs and ties go to the first, so the fit does not depend on the count.
+  int threads = 0;
 };
 
 struct ClfFit {

@@ -72,7 +72,7 @@ struct StableDsOptions {
   double floor_radius = 0;              //!< r of the speed floor; 0 = 0.1 x the mean start distance from the goal
   std::optional<Eigen::VectorXd> goal;  //!< default: the mean of the demos' last positions
   int stride = 1;
-  int threads = 0;  //!< for the grid search
+  int threads = 0;  //!< for the grid search and the CLF fit's restarts (0: every core; results do not depend on it)
 };
 
 //! What training chose, for the report.

@@ -13,6 +13,8 @@
 
 namespace lspbd {
 
+struct LearnReport;
+
 class StableDs2Model final : public MotionModel {
  public:
   //! `velocity_model`: a first-order DS of the same names and goal; gain K > 0 (1/s); fd_step > 0: the
@@ -48,5 +50,12 @@ class StableDs2Model final : public MotionModel {
 //! times faster than the motion itself converges.
 [[nodiscard]] double stable_ds2_gain(const Demonstrations& demos, const Eigen::Ref<const Eigen::VectorXd>& goal,
                                      double factor = 10.0);
+
+//! The stable-ds2 model around an already learnt velocity model f (a stable-ds1 of the same demonstrations,
+//! e.g. one a benchmark also reports): what `learn_model("stable-ds2", ...)` builds around the stable-ds1 it
+//! learns with the same settings, without learning it again. `report` (may be null) gets the gain.
+[[nodiscard]] std::unique_ptr<StableDs2Model> stable_ds2_around(const Demonstrations& demos,
+                                                                std::unique_ptr<MotionModel> f,
+                                                                LearnReport* report = nullptr);
 
 }  // namespace lspbd
