@@ -75,13 +75,21 @@ inline double clf_objective(const Eigen::VectorXd& th, const ClfLayout& lay, con
   std::vector<double> q(p.P.size());
   std::vector<VectorXd> h(p.P.size());
   double J = 0;
-  VectorXd g(d);
+  // Every per-sample vector sized once: the loop allocates nothing (it is most of a CLF fit's time). The
+  // products are the same GEMV calls on the same operands as written plainly, so the value is bit for bit
+  // the plain expression's.
+  VectorXd g(d), x(d), u(d), a(d), b(d), r(d), Pr(d);
+  for (auto& v : h) v.resize(d);
   for (Eigen::Index i = 0; i < n; ++i) {
-    const VectorXd x = X.row(i).transpose(), u = U.row(i).transpose();
-    g = 2 * p.P0 * x;
+    x = X.row(i).transpose();
+    u = U.row(i).transpose();
+    g.noalias() = 2 * p.P0 * x;
     for (size_t l = 0; l < p.P.size(); ++l) {
-      h[l] = p.P[l] * (2 * x - p.mu[l]);           // grad of q_l = x^T P_l (x - mu_l)
-      q[l] = x.dot(p.P[l] * (x - p.mu[l]));
+      a = 2 * x - p.mu[l];
+      h[l].noalias() = p.P[l] * a;  // grad of q_l = x^T P_l (x - mu_l)
+      a = x - p.mu[l];
+      b.noalias() = p.P[l] * a;
+      q[l] = x.dot(b);
       if (q[l] > 0) g += 2 * q[l] * h[l];
     }
     const double gn = g.norm();
@@ -90,13 +98,18 @@ inline double clf_objective(const Eigen::VectorXd& th, const ClfLayout& lay, con
     J += psi > 0 ? psi * psi : -w * psi * psi;
     if (!grad) continue;
     const double dphi = psi > 0 ? 2 * psi : -2 * w * psi;
-    const VectorXd r = (dphi / gn) * (u - psi * g / gn);  // dJ_i / d grad V
-    G0 += 2 * r * x.transpose();
+    r = (dphi / gn) * (u - psi * g / gn);  // dJ_i / d grad V
+    G0.noalias() += 2 * r * x.transpose();
     for (size_t l = 0; l < p.P.size(); ++l) {
       if (!(q[l] > 0)) continue;
       const double rh = r.dot(h[l]);
-      GP[l] += 2 * rh * x * (x - p.mu[l]).transpose() + 2 * q[l] * r * (2 * x - p.mu[l]).transpose();
-      Gmu[l] -= 2 * rh * (p.P[l] * x) + 2 * q[l] * (p.P[l] * r);
+      a = x - p.mu[l];
+      b = 2 * x - p.mu[l];
+      GP[l].noalias() += 2 * rh * x * a.transpose();
+      GP[l].noalias() += 2 * q[l] * r * b.transpose();
+      b.noalias() = p.P[l] * x;
+      Pr.noalias() = p.P[l] * r;
+      Gmu[l] -= 2 * rh * b + 2 * q[l] * Pr;
     }
   }
   const double inv = n > 0 ? 1.0 / static_cast<double>(n) : 0.0;
