@@ -12,6 +12,7 @@
 #include "learn/detail/gaussian.hpp"
 #include "learn/detail/kmeanspp.hpp"
 #include "lspbd/core/error.hpp"
+#include "lspbd/core/parallel.hpp"
 
 namespace lspbd {
 using detail::cat;
@@ -174,17 +175,24 @@ double bic(const Gmm& gmm, const Eigen::Ref<const MatrixXd>& X) {
   return -2 * log_likelihood(gmm, X) + gmm.parameter_count() * std::log(static_cast<double>(X.rows()));
 }
 
-BicSelection select_gmm_by_bic(const Eigen::Ref<const MatrixXd>& X, int min_k, int max_k, const GmmOptions& options) {
+BicSelection select_gmm_by_bic(const Eigen::Ref<const MatrixXd>& X, int min_k, int max_k, const GmmOptions& options,
+                               int threads) {
   if (min_k < 1 || max_k < min_k || max_k > kMaxGmrComponents)
     throw InvalidArgument(
         cat("GMM: need 1 <= min components <= max components <= ", kMaxGmrComponents, ", got ", min_k, " and ", max_k));
   BicSelection s;
   s.min_k = min_k;
-  double best = std::numeric_limits<double>::infinity();
-  for (int k = min_k; k <= std::min<Index>(max_k, X.rows()); ++k) {
+  // Each K is an independent fit (its own seeds): in parallel, each into its own slot, then the choice in
+  // order of K (ties to the smaller, as a sequential loop).
+  const int count = static_cast<int>(std::min<Index>(max_k, X.rows())) - min_k + 1;
+  std::vector<Gmm> fits(static_cast<size_t>(std::max(count, 0)));
+  parallel_for(count, threads, [&](int j) {
     GmmOptions o = options;
-    o.components = k;
-    Gmm g = fit_gmm(X, o);
+    o.components = min_k + j;
+    fits[static_cast<size_t>(j)] = fit_gmm(X, o);
+  });
+  double best = std::numeric_limits<double>::infinity();
+  for (Gmm& g : fits) {
     const double b = -2 * g.log_likelihood + g.parameter_count() * std::log(static_cast<double>(X.rows()));
     s.bic.push_back(b);
     if (b < best) best = b, s.best = std::move(g);

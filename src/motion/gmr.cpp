@@ -120,7 +120,8 @@ std::unique_ptr<GmrMotionModel> train_gmr(const Demonstrations& demos, const Gmr
   const TrainingPairs p = training_pairs(demos, ModelType::FirstOrderDs, goal, options.stride);
   MatrixXd joint(p.X.rows(), 2 * p.X.cols());
   joint << p.X, p.Y;
-  BicSelection s = select_gmm_by_bic(joint, options.min_components, options.max_components, options.em);
+  BicSelection s =
+      select_gmm_by_bic(joint, options.min_components, options.max_components, options.em, options.threads);
   return std::make_unique<GmrMotionModel>(demos.names, goal, summarise_demos(demos, goal, options.stride),
                                           std::move(s.best));
 }
@@ -139,6 +140,7 @@ ModelKind detail::gmr_kind() {
     o.goal = s.goal;
     o.stride = s.stride;
     o.max_components = s.max_components;
+    o.threads = s.threads;
     auto model = train_gmr(demos, o);
     const int K = model->gmm().components();
     report->chosen = {{"components", K}, {"on_edge", K == o.max_components && o.max_components > 1}};

@@ -70,6 +70,13 @@ TEST(Gmm, BicChoosesTheTrueNumberOfComponents) {
   EXPECT_EQ(s.best.components(), 3);
   ASSERT_EQ(s.bic.size(), 6u);
   EXPECT_LT(s.bic[2], s.bic[0]);
+  // The candidates run in parallel, each with its own seeds: one or three threads choose the same, bit for bit.
+  for (const int threads : {1, 3}) {
+    const BicSelection t = select_gmm_by_bic(X, 1, 6, {}, threads);
+    EXPECT_EQ(t.bic, s.bic);
+    EXPECT_EQ(t.best.log_likelihood, s.best.log_likelihood);
+    EXPECT_EQ(t.best.means, s.best.means);
+  }
 }
 
 TEST(Gmr, OneComponentIsLinearRegression) {

@@ -50,7 +50,9 @@ struct BicSelection {
   std::vector<double> bic;  //!< bic[k - min_k]
   int min_k = 1;
 };
+//! The candidate K are fitted on up to `threads` threads (0: every core), each with its own seeds, so the
+//! choice does not depend on the count.
 [[nodiscard]] BicSelection select_gmm_by_bic(const Eigen::Ref<const Eigen::MatrixXd>& X, int min_k, int max_k,
-                                             const GmmOptions& options = {});
+                                             const GmmOptions& options = {}, int threads = 0);
 
 }  // namespace lspbd

@@ -38,6 +38,7 @@ struct GmrTrainOptions {
   GmmOptions em{};                      //!< components is ignored (BIC chooses it)
   std::optional<Eigen::VectorXd> goal;  //!< default: the mean of the demos' last positions
   int stride = 1;
+  int threads = 0;  //!< the BIC's candidate K in parallel (0: every core; the choice does not depend on it)
 };
 
 //! Fits the mixture to the ds1 training pairs of the demos (see training_pairs) and wraps it as a DS.
