@@ -59,6 +59,57 @@ inline ClfParams clf_params(const Eigen::VectorXd& th, const ClfLayout& lay) {
   return p;
 }
 
+//! The sum over the samples of the objective's terms and of its gradient in P0, P_l, mu_l (when G0 is
+//! given), with vectors and matrices of type Vec and Mat: stack types of a small maximum size for the usual
+//! 2 or 3 dimensions (Eigen then multiplies coefficient by coefficient, with no call and no allocation),
+//! dynamic ones beyond.
+template <class Vec, class Mat>
+double clf_sample_sums(const ClfParams& p, const Eigen::MatrixXd& X, const Eigen::MatrixXd& U, double w, Mat* G0,
+                       std::vector<Mat>* GP, std::vector<Vec>* Gmu) {
+  const Eigen::Index d = X.cols(), n = X.rows();
+  const size_t terms = p.P.size();
+  const Mat P0 = p.P0;
+  std::vector<Mat> P(terms);
+  std::vector<Vec> mu(terms), h(terms, Vec(d));
+  for (size_t l = 0; l < terms; ++l) P[l] = p.P[l], mu[l] = p.mu[l];
+  std::vector<double> q(terms);
+  Vec g(d), x(d), u(d), a(d), b(d), r(d);
+  double J = 0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    x = X.row(i).transpose();
+    u = U.row(i).transpose();
+    g.noalias() = 2 * P0 * x;
+    for (size_t l = 0; l < terms; ++l) {
+      a = 2 * x - mu[l];
+      h[l].noalias() = P[l] * a;  // grad of q_l = x^T P_l (x - mu_l)
+      a = x - mu[l];
+      b.noalias() = P[l] * a;
+      q[l] = x.dot(b);
+      if (q[l] > 0) g += 2 * q[l] * h[l];
+    }
+    const double gn = g.norm();
+    if (!(gn > 0)) continue;
+    const double psi = g.dot(u) / gn;
+    J += psi > 0 ? psi * psi : -w * psi * psi;
+    if (!G0) continue;
+    const double dphi = psi > 0 ? 2 * psi : -2 * w * psi;
+    r = (dphi / gn) * (u - psi * g / gn);  // dJ_i / d grad V
+    G0->noalias() += 2 * r * x.transpose();
+    for (size_t l = 0; l < terms; ++l) {
+      if (!(q[l] > 0)) continue;
+      const double rh = r.dot(h[l]);
+      a = x - mu[l];
+      b = 2 * x - mu[l];
+      (*GP)[l].noalias() += 2 * rh * x * a.transpose();
+      (*GP)[l].noalias() += 2 * q[l] * r * b.transpose();
+      a.noalias() = P[l] * x;
+      b.noalias() = P[l] * r;
+      (*Gmu)[l] -= 2 * rh * a + 2 * q[l] * b;
+    }
+  }
+  return J;
+}
+
 //! Khansari-Zadeh's objective, mean over the samples of (1 + w)/2 sign(psi) psi^2 + (1 - w)/2 psi^2 (psi^2
 //! where V increases, -w psi^2 where it decreases), psi = cos angle(grad V(x_i), u_i); X: positions (scale 1),
 //! U: unit velocities. With grad, also its gradient in theta (V is C1 and so is the objective, except where a
@@ -72,45 +123,19 @@ inline double clf_objective(const Eigen::VectorXd& th, const ClfLayout& lay, con
   MatrixXd G0 = MatrixXd::Zero(d, d);  // dJ/dP0
   std::vector<MatrixXd> GP(p.P.size(), MatrixXd::Zero(d, d));
   std::vector<VectorXd> Gmu(p.P.size(), VectorXd::Zero(d));
-  std::vector<double> q(p.P.size());
-  std::vector<VectorXd> h(p.P.size());
+  constexpr int kSmall = 4;
   double J = 0;
-  // Every per-sample vector sized once: the loop allocates nothing (it is most of a CLF fit's time). The
-  // products are the same GEMV calls on the same operands as written plainly, so the value is bit for bit
-  // the plain expression's.
-  VectorXd g(d), x(d), u(d), a(d), b(d), r(d), Pr(d);
-  for (auto& v : h) v.resize(d);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    x = X.row(i).transpose();
-    u = U.row(i).transpose();
-    g.noalias() = 2 * p.P0 * x;
-    for (size_t l = 0; l < p.P.size(); ++l) {
-      a = 2 * x - p.mu[l];
-      h[l].noalias() = p.P[l] * a;  // grad of q_l = x^T P_l (x - mu_l)
-      a = x - p.mu[l];
-      b.noalias() = p.P[l] * a;
-      q[l] = x.dot(b);
-      if (q[l] > 0) g += 2 * q[l] * h[l];
-    }
-    const double gn = g.norm();
-    if (!(gn > 0)) continue;
-    const double psi = g.dot(u) / gn;
-    J += psi > 0 ? psi * psi : -w * psi * psi;
-    if (!grad) continue;
-    const double dphi = psi > 0 ? 2 * psi : -2 * w * psi;
-    r = (dphi / gn) * (u - psi * g / gn);  // dJ_i / d grad V
-    G0.noalias() += 2 * r * x.transpose();
-    for (size_t l = 0; l < p.P.size(); ++l) {
-      if (!(q[l] > 0)) continue;
-      const double rh = r.dot(h[l]);
-      a = x - p.mu[l];
-      b = 2 * x - p.mu[l];
-      GP[l].noalias() += 2 * rh * x * a.transpose();
-      GP[l].noalias() += 2 * q[l] * r * b.transpose();
-      b.noalias() = p.P[l] * x;
-      Pr.noalias() = p.P[l] * r;
-      Gmu[l] -= 2 * rh * b + 2 * q[l] * Pr;
-    }
+  if (d <= kSmall) {
+    using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kSmall, 1>;
+    using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kSmall, kSmall>;
+    Mat g0 = Mat::Zero(d, d);
+    std::vector<Mat> gp(p.P.size(), Mat::Zero(d, d));
+    std::vector<Vec> gmu(p.P.size(), Vec::Zero(d));
+    J = clf_sample_sums<Vec, Mat>(p, X, U, w, grad ? &g0 : nullptr, &gp, &gmu);
+    G0 = g0;
+    for (size_t l = 0; l < p.P.size(); ++l) GP[l] = gp[l], Gmu[l] = gmu[l];
+  } else {
+    J = clf_sample_sums<VectorXd, MatrixXd>(p, X, U, w, grad ? &G0 : nullptr, &GP, &Gmu);
   }
   const double inv = n > 0 ? 1.0 / static_cast<double>(n) : 0.0;
   if (grad) {
