@@ -11,7 +11,10 @@ void bind_experiment(py::module_& m) {
       .def_readwrite("about", &ExperimentConfig::about)
       .def_readwrite("model", &ExperimentConfig::model)
       .def_readwrite("model_kind", &ExperimentConfig::model_kind, "a registry kind (empty: model's LS-SVM)")
-      .def_readwrite("reproduction", &ExperimentConfig::reproduction);
+      .def_readwrite("reproduction", &ExperimentConfig::reproduction)
+      .def_readwrite("model_of", &ExperimentConfig::model_of,
+                     "an earlier configuration whose model on each draw this one reuses (same kind and settings; "
+                     "stable-ds2 on stable-ds1 builds around it); empty: its own training");
   m.def("paper_configs", &paper_configs, py::arg("task"), "The paper's configurations (section 3.2) on a task.");
   m.def("task_space", &task_space, py::arg("task"));
   m.def(

@@ -2,15 +2,18 @@
 
 #include <algorithm>
 #include <atomic>
+#include <exception>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "core/detail/format.hpp"
 #include "lspbd/core/error.hpp"
-#include "lspbd/motion/lssvm_model.hpp"
 #include "lspbd/core/parallel.hpp"
+#include "lspbd/motion/lssvm_model.hpp"
+#include "lspbd/motion/stable_ds2.hpp"
 
 namespace lspbd {
 using detail::cat;
@@ -35,27 +38,62 @@ std::unique_ptr<MotionModel> learn_config(const ExperimentConfig& c, const Demon
   return train(demos, c.model);
 }
 
-DrawResult run_one(const Task& task, const TaskSpace& space, const ExperimentConfig& c, const Demonstrations& demos,
-                   int draw, bool keep) {
-  DrawResult r;
-  r.draw = draw;
-  std::unique_ptr<MotionModel> model;
+// A configuration's model on one draw: trained once and shared by the configurations that name it in
+// `model_of` (read only: queries are thread-safe).
+struct DrawModel {
+  std::shared_ptr<const MotionModel> model;
+  double lodo_rms = 0;
+  std::string error;
+};
+
+// A numerical failure is the draw's result; with `probe` (draw 0, before the run) any other error is the
+// configuration's and propagates.
+DrawModel train_draw(const ExperimentConfig& c, const Demonstrations& demos, bool probe = false) {
+  DrawModel m;
   try {
-    model = learn_config(c, demos);
+    auto model = learn_config(c, demos);
     if (c.model_kind.empty()) {
       const TrainingPairs p = training_pairs(demos, c.model.type, model->goal(), c.model.stride);
-      r.lodo_rms = rms(block_residuals(p.X, p.Y, p.block, c.model.lssvm));
+      m.lodo_rms = rms(block_residuals(p.X, p.Y, p.block, c.model.lssvm));
     }
-    r.trained = true;
-    r.goal = c.reproduction.goal.value_or(model->goal());
+    m.model = std::move(model);
+  } catch (const NumericalError& e) {
+    m.error = e.what();
   } catch (const Error& e) {
-    r.error = e.what();
+    if (probe) throw;
+    m.error = e.what();
+  }
+  return m;
+}
+
+// The model of `c` from its owner's on the same draw: the same one, or stable-ds2 built around a stable-ds1.
+DrawModel derive_draw(const ExperimentConfig& c, const ExperimentConfig& owner, const DrawModel& from,
+                      const Demonstrations& demos) {
+  if (!from.model || c.model_kind == owner.model_kind) return from;
+  DrawModel m;
+  try {
+    m.model = stable_ds2_around(demos, motion_model_from_json(from.model->to_json(), "experiment " + owner.name));
+  } catch (const Error& e) {
+    m.error = e.what();
+  }
+  return m;
+}
+
+DrawResult reproduce_draw(const Task& task, const TaskSpace& space, const ExperimentConfig& c, const DrawModel& m,
+                          int draw, bool keep) {
+  DrawResult r;
+  r.draw = draw;
+  if (!m.model) {
+    r.error = m.error;
     return r;
   }
+  r.trained = true;
+  r.lodo_rms = m.lodo_rms;
+  r.goal = c.reproduction.goal.value_or(m.model->goal());
   for (const auto& s : task.starts) {
     // Avoiding: among the task's obstacles where they are at each time; else the unguarded motion.
-    Reproduction rep = c.reproduction.modulation.enabled ? reproduce_task(task, *model, s, c.reproduction)
-                                                         : reproduce(*model, s, c.reproduction);
+    Reproduction rep = c.reproduction.modulation.enabled ? reproduce_task(task, *m.model, s, c.reproduction)
+                                                         : reproduce(*m.model, s, c.reproduction);
     r.starts.push_back(evaluate(rep, space));
     if (draw == 0 || keep) r.reproductions.push_back(std::move(rep));
   }
@@ -63,11 +101,35 @@ DrawResult run_one(const Task& task, const TaskSpace& space, const ExperimentCon
   return r;
 }
 
+// For each configuration, the index of the earlier one whose model it takes (-1: its own: also when that
+// one is not in the run, e.g. left out by --configs), checked.
+std::vector<int> model_owners(const std::vector<ExperimentConfig>& configs) {
+  std::vector<int> owner(configs.size(), -1);
+  for (size_t i = 0; i < configs.size(); ++i) {
+    const ExperimentConfig& c = configs[i];
+    if (c.model_of.empty()) continue;
+    for (size_t j = 0; j < i && owner[i] < 0; ++j)
+      if (configs[j].name == c.model_of) owner[i] = static_cast<int>(j);
+    if (owner[i] < 0) continue;
+    const ExperimentConfig& o = configs[static_cast<size_t>(owner[i])];
+    if (!o.model_of.empty())
+      throw InvalidArgument(cat("experiment: configuration '", c.name, "' takes the model of '", c.model_of,
+                                "', which itself takes another's"));
+    const bool same = c.model_kind == o.model_kind,
+               wraps = c.model_kind == "stable-ds2" && o.model_kind == "stable-ds1";
+    if (c.model_kind.empty() || !(same || wraps) || c.training_rate != o.training_rate)
+      throw InvalidArgument(cat("experiment: configuration '", c.name, "' cannot take the model of '", c.model_of,
+                                "': it needs the same model kind (or stable-ds2 on stable-ds1) and training rate"));
+  }
+  return owner;
+}
+
 }  // namespace
 
 ExperimentResult run_experiment(const Task& task, const std::vector<ExperimentConfig>& configs,
                                 const ExperimentOptions& options) {
   if (options.draws < 1) throw InvalidArgument(cat("experiment: draws must be >= 1, got ", options.draws));
+  const std::vector<int> owner = model_owners(configs);
   ExperimentResult result;
   const unsigned base = task.demos.generator ? task.demos.generator->seed : 0;
   for (int k = 0; k < options.draws; ++k) {
@@ -75,28 +137,63 @@ ExperimentResult run_experiment(const Task& task, const std::vector<ExperimentCo
                                      : recorded_demonstrations(task, base + static_cast<unsigned>(k)));
     result.demos.push_back(at_training_rate(result.recorded.back(), task.demos.training_rate));
   }
-  for (const auto& c : configs) {
-    // Every reproduction option is checked before the run (a model of draw 0 gives the defaults).
-    std::unique_ptr<MotionModel> probe;
+  const int n_configs = static_cast<int>(configs.size()), draws = options.draws;
+  auto demos_of = [&](const ExperimentConfig& c, int k) {
+    return c.training_rate ? at_training_rate(result.recorded[static_cast<size_t>(k)], *c.training_rate)
+                           : result.demos[static_cast<size_t>(k)];
+  };
+  // models[c][k]: trained once per configuration that owns its model and draw, in parallel.
+  std::vector<std::vector<DrawModel>> models(configs.size(), std::vector<DrawModel>(static_cast<size_t>(draws)));
+  // Draw 0 first: every reproduction option is checked before the run (a model of draw 0 gives the
+  // defaults); the first bad configuration, in their order, is the error.
+  std::vector<std::exception_ptr> bad(configs.size());
+  parallel_for(n_configs, options.threads, [&](int c) {
+    if (owner[static_cast<size_t>(c)] >= 0) return;
+    const ExperimentConfig& config = configs[static_cast<size_t>(c)];
     try {
-      probe = learn_config(c, c.training_rate ? at_training_rate(result.recorded[0], *c.training_rate) : result.demos[0]);
-    } catch (const NumericalError&) {
-      // reported per draw
+      DrawModel m = train_draw(config, demos_of(config, 0), true);
+      if (m.model) (void)resolve(*m.model, config.reproduction);
+      models[static_cast<size_t>(c)][0] = std::move(m);
+    } catch (...) {
+      bad[static_cast<size_t>(c)] = std::current_exception();
     }
-    if (probe) (void)resolve(*probe, c.reproduction);
-    result.configs.push_back({c, std::vector<DrawResult>(static_cast<size_t>(options.draws))});
+  });
+  for (int c = 0; c < n_configs; ++c) {
+    const int o = owner[static_cast<size_t>(c)];
+    if (o < 0 || bad[static_cast<size_t>(o)]) continue;
+    const ExperimentConfig& config = configs[static_cast<size_t>(c)];
+    try {
+      models[static_cast<size_t>(c)][0] =
+          derive_draw(config, configs[static_cast<size_t>(o)], models[static_cast<size_t>(o)][0], demos_of(config, 0));
+      if (const auto& m = models[static_cast<size_t>(c)][0].model) (void)resolve(*m, config.reproduction);
+    } catch (...) {
+      bad[static_cast<size_t>(c)] = std::current_exception();
+    }
   }
+  for (const auto& e : bad)
+    if (e) std::rethrow_exception(e);
+  parallel_for(n_configs * (draws - 1), options.threads, [&](int job) {
+    const int c = job / (draws - 1), k = 1 + job % (draws - 1);
+    if (owner[static_cast<size_t>(c)] >= 0) return;
+    const ExperimentConfig& config = configs[static_cast<size_t>(c)];
+    models[static_cast<size_t>(c)][static_cast<size_t>(k)] = train_draw(config, demos_of(config, k));
+  });
+  for (int c = 0; c < n_configs; ++c)
+    if (const int o = owner[static_cast<size_t>(c)]; o >= 0)
+      for (int k = 1; k < draws; ++k)
+        models[static_cast<size_t>(c)][static_cast<size_t>(k)] = derive_draw(
+            configs[static_cast<size_t>(c)], configs[static_cast<size_t>(o)],
+            models[static_cast<size_t>(o)][static_cast<size_t>(k)], demos_of(configs[static_cast<size_t>(c)], k));
+  for (const auto& c : configs) result.configs.push_back({c, std::vector<DrawResult>(static_cast<size_t>(draws))});
   const TaskSpace space = task_space(task);
-  const int total = static_cast<int>(configs.size()) * options.draws;
+  const int total = n_configs * draws;
   std::atomic<int> done{0};
   std::mutex progress_mutex;
   parallel_for(total, options.threads, [&](int job) {
-    const int c = job / options.draws, k = job % options.draws;
-    const ExperimentConfig& config = configs[static_cast<size_t>(c)];
-    const Demonstrations demos =
-        config.training_rate ? at_training_rate(result.recorded[static_cast<size_t>(k)], *config.training_rate)
-                             : result.demos[static_cast<size_t>(k)];
-    result.configs[static_cast<size_t>(c)].draws[static_cast<size_t>(k)] = run_one(task, space, config, demos, k, options.keep_every_draw);
+    const int c = job / draws, k = job % draws;
+    result.configs[static_cast<size_t>(c)].draws[static_cast<size_t>(k)] =
+        reproduce_draw(task, space, configs[static_cast<size_t>(c)],
+                       models[static_cast<size_t>(c)][static_cast<size_t>(k)], k, options.keep_every_draw);
     const int d = ++done;
     if (options.progress) {
       std::lock_guard<std::mutex> lock(progress_mutex);

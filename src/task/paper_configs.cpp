@@ -88,6 +88,8 @@ std::vector<ExperimentConfig> paper_configs(const Task& task) {
       c.reproduction.modulation = {};
       c.reproduction.obstacles.clear();
       if (avoid) c.reproduction = avoiding(task, c.reproduction);
+      // One stable-ds1 per draw serves all four (the same kind and settings; stable-ds2 is built around it).
+      if (kind != "stable-ds1" || avoid) c.model_of = "stable-ds1";
       out.push_back(std::move(c));
     }
   return out;

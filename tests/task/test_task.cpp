@@ -98,6 +98,29 @@ TEST(Experiment, SameResultsTwiceAndOnOneOrTwoThreads) {
   EXPECT_EQ(b, c);
 }
 
+// The stable configurations share one stable-ds1 per draw (model_of): each reports what it reports when it
+// trains its own model (run alone, without the configuration it names), draw for draw.
+TEST(Experiment, ASharedModelGivesTheResultsOfItsOwnTraining) {
+  const Task t = load_task(kTask);
+  std::vector<ExperimentConfig> stable;
+  for (const auto& c : paper_configs(t))
+    if (c.model_kind == "stable-ds1" || c.model_kind == "stable-ds2") stable.push_back(c);
+  ASSERT_EQ(stable.size(), 4u);
+  EXPECT_TRUE(stable[0].model_of.empty());
+  for (size_t i = 1; i < 4; ++i) EXPECT_EQ(stable[i].model_of, "stable-ds1") << stable[i].name;
+  const ExperimentOptions o{2, 2, {}};
+  const ExperimentResult shared = run_experiment(t, stable, o);
+  const nlohmann::json all = to_json(shared, t);
+  for (size_t i = 1; i < 4; ++i) {
+    const ExperimentResult alone = run_experiment(t, {stable[i]}, o);
+    EXPECT_EQ(to_json(alone, t)["configs"][0], all["configs"][i]) << stable[i].name;
+  }
+  // A configuration that names one of another kind is refused before anything runs.
+  std::vector<ExperimentConfig> wrong = {stable[0], stable[1]};
+  wrong[0].model_kind = "prior-ds1";
+  EXPECT_THROW((void)run_experiment(t, wrong, o), InvalidArgument);
+}
+
 TEST(Experiment, PaperConfigsCoverTheComparisons) {
   const Task t = load_task(kTask);
   std::vector<std::string> names;

@@ -19,8 +19,8 @@ struct PaperFigure {
 
 //! One configuration of a comparison.
 struct ExperimentConfig {
-  std::string name;   //!< e.g. "ds2-sigma210"
-  std::string about;  //!< what it varies, for the report
+  std::string name;    //!< e.g. "ds2-sigma210"
+  std::string about;   //!< what it varies, for the report
   TrainOptions model;  //!< the LS-SVM formalism and its sigma, C (when model_kind is empty)
   //! A registry kind (`lspbd models`) learned with `learn` instead of `model`'s LS-SVM; empty: `model`.
   std::string model_kind;
@@ -28,6 +28,11 @@ struct ExperimentConfig {
   ReproductionOptions reproduction;
   PaperFigure paper;
   std::optional<double> training_rate;  //!< Hz; default the task's (demonstrations.training_rate)
+  //! The name of an earlier configuration of the same model kind, learn settings and training rate whose
+  //! model on each draw this one reuses (it differs in its reproduction only), or, for stable-ds2, a
+  //! stable-ds1 one it builds around (stable_ds2_around): each is trained once per draw. Empty, or that
+  //! configuration not in the run: its own training.
+  std::string model_of;
 };
 
 //! The paper's configurations on `task`: formalisms, sigma in {210, 300, 1166} at C = 16, C in {0.2, 16, 50}
