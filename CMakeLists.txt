@@ -160,17 +160,35 @@ option(LSPBD_QUICK_BUILD "Unity builds and precompiled headers (for pip install)
 if(LSPBD_QUICK_BUILD)
   target_precompile_headers(lspbd PRIVATE <Eigen/Core> <Eigen/Dense> <nlohmann/json.hpp> <string> <vector>
                                           <optional> <memory>)
-  # Batches of about equal cost, at least two per target, so that both cores stay busy.
-  set_target_properties(lspbd PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 12)
+  # The library in three unity files grouped by the templates they instantiate, so that each heavy
+  # instance is compiled once: Eigen's eigen solvers and SVD (the fits), the other numerics, and the files
+  # and tasks (nlohmann/json, yaml-cpp). Each file's cost measured alone, with the precompiled header.
+  set_target_properties(lspbd PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
+  set_source_files_properties(src/core/kernel.cpp src/core/statistics.cpp src/core/parallel.cpp
+    src/core/detail/lapack.cpp src/learn/lssvm.cpp src/learn/nystrom.cpp src/learn/clf.cpp
+    src/learn/model_selection.cpp src/motion/stable_ds.cpp PROPERTIES UNITY_GROUP fits)
+  set_source_files_properties(src/core/geometry.cpp src/preprocess/preprocess.cpp src/learn/gmm.cpp
+    src/motion/gmr.cpp src/motion/motion_model.cpp src/motion/lssvm_model.cpp src/motion/stable_ds2.cpp
+    src/motion/velocity_field.cpp src/motion/registry.cpp src/reproduce/modulation.cpp src/reproduce/options.cpp
+    src/reproduce/generator.cpp src/reproduce/reproduction.cpp src/evaluate/metrics.cpp
+    src/evaluate/similarity.cpp src/evaluate/convergence_check.cpp PROPERTIES UNITY_GROUP numerics)
+  set_source_files_properties(src/core/parse.cpp src/core/detail/json.cpp src/io/cleanup.cpp
+    src/io/demonstrations.cpp src/io/io.cpp src/io/kinesthetic.cpp src/io/lasa_mat.cpp src/io/model_file.cpp
+    src/learn/lssvm_file.cpp src/task/task.cpp src/task/task_data.cpp src/task/experiment.cpp
+    src/task/paper_configs.cpp src/task/training.cpp src/task/tune.cpp src/task/view.cpp src/benchmark/lasa.cpp
+    src/benchmark/lasa_methods.cpp src/benchmark/lasa_report.cpp ${CMAKE_CURRENT_BINARY_DIR}/generated/published.cpp
+    PROPERTIES UNITY_GROUP files)
+  # One unity file each for the other targets: most of their cost is the instances shared between their
+  # files (pybind11's casters, CLI11, KDL/MuJoCo wrappers), compiled once instead of once per batch.
   if(TARGET lspbd_robot)
-    set_target_properties(lspbd_robot PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4)
+    set_target_properties(lspbd_robot PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
   endif()
   if(TARGET lspbd_cli)
     target_precompile_headers(lspbd_cli PRIVATE <CLI/CLI.hpp> <Eigen/Core> <nlohmann/json.hpp> <string> <vector>)
-    set_target_properties(lspbd_cli PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+    set_target_properties(lspbd_cli PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
   endif()
   if(TARGET lspbd_python)
-    set_target_properties(lspbd_python PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
+    set_target_properties(lspbd_python PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
   endif()
 endif()
 
