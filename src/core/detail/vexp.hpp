@@ -21,7 +21,11 @@ namespace lspbd::detail {
 
 #if LSPBD_VEXP_AVX2
 
-inline __m256d exp_poly(__m256d r) noexcept {
+// Always inlined into the kernel rows: in a large unit (the unity files of the pip build) GCC's inlining budget
+// ran out and exp4 became a call, +55% instructions per query (bench/callgrind-guard).
+#define LSPBD_VEXP_INLINE inline __attribute__((always_inline))
+
+LSPBD_VEXP_INLINE __m256d exp_poly(__m256d r) noexcept {
   // e^r ~ c0 + c1 r + ... + c11 r^11, evaluated by pairs (Estrin): ((c0 + c1 r) + (c2 + c3 r) r^2) + ...
   const __m256d r2 = _mm256_mul_pd(r, r), r4 = _mm256_mul_pd(r2, r2), r8 = _mm256_mul_pd(r4, r4);
   auto pair = [r](double a, double b) { return _mm256_fmadd_pd(_mm256_set1_pd(b), r, _mm256_set1_pd(a)); };
@@ -35,14 +39,14 @@ inline __m256d exp_poly(__m256d r) noexcept {
 }
 
 // 2^n for integer-valued doubles n in [-1022, 1023], by building the exponent bits.
-inline __m256d exp2_int(__m256d n) noexcept {
+LSPBD_VEXP_INLINE __m256d exp2_int(__m256d n) noexcept {
   const __m256d magic = _mm256_set1_pd(0x1.8p52);  // n + magic holds n in the low mantissa bits
   const __m256i bits = _mm256_sub_epi64(_mm256_castpd_si256(_mm256_add_pd(n, magic)), _mm256_castpd_si256(magic));
   return _mm256_castsi256_pd(_mm256_slli_epi64(_mm256_add_epi64(bits, _mm256_set1_epi64x(1023)), 52));
 }
 
 //! e^x for four x <= 709 (the kernel's arguments are <= 0).
-inline __m256d exp4(__m256d x) noexcept {
+LSPBD_VEXP_INLINE __m256d exp4(__m256d x) noexcept {
   const __m256d magic = _mm256_set1_pd(0x1.8p52);
   const __m256d t = _mm256_fmadd_pd(x, _mm256_set1_pd(1.4426950408889634), magic);  // round(x / ln2) + magic
   const __m256d n = _mm256_sub_pd(t, magic);
