@@ -19,21 +19,32 @@ struct Scene {
   Task task = load_task(std::filesystem::path(LSPBD_EXAMPLES_DIR) / "paper_task.yaml");
   robot::Arm arm = robot::Arm::from_urdf(sim::default_models_dir() / "iiwa14.urdf", "tool_tip");
   std::unique_ptr<MotionModel> model = train(task_demonstrations(task), task.model);
+  // What every control-step benchmark starts from: the task's frame, one start, the reproduction at 1 kHz.
+  robot::TaskFrame frame = sim::task_frame(task);
+  Eigen::VectorXd q0 = sim::start_configuration(arm, frame, Eigen::Vector3d(0, -600, -520));
+  ReproductionOptions ro = [this] {
+    ReproductionOptions o = task.reproduction;
+    o.dt = 0.001;
+    return o;
+  }();
 };
 Scene& scene() {
   static Scene s;
   return s;
 }
 
+// The reacting steps' own percentiles and their share of all steps.
+void report_reacting(benchmark::State& state, const lspbd::bench::CallTimes& all, lspbd::bench::CallTimes& reacting) {
+  reacting.report(state, "reacting_");
+  state.counters["reacting_share"] = static_cast<double>(reacting.size()) / std::max<size_t>(all.size(), 1);
+}
+
 void BM_ControlStep(benchmark::State& state) {
   Scene& s = scene();
-  const robot::TaskFrame frame = sim::task_frame(s.task);
-  const Eigen::VectorXd q0 = sim::start_configuration(s.arm, frame, Eigen::Vector3d(0, -600, -520));
-  ReproductionOptions ro = s.task.reproduction;
-  ro.dt = 0.001;
+  const Eigen::VectorXd& q0 = s.q0;
   robot::ControllerParams p;
   p.force_loop = state.range(0) != 0;
-  robot::ArmController c(s.arm, *s.model, ro, frame, p, sim::preferred_posture(s.arm), sim::tool_down());
+  robot::ArmController c(s.arm, *s.model, s.ro, s.frame, p, sim::preferred_posture(s.arm), sim::tool_down());
   c.reset(q0);
   Eigen::VectorXd q = q0;
   const Eigen::Vector3d F(12, 0, 0);  // above the threshold: the admittance works every step
@@ -55,14 +66,11 @@ BENCHMARK(BM_ControlStep)->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
 // joint velocities and torques in, no contact (the reaction does not run; the observer always does).
 void BM_ControlStepWithObserver(benchmark::State& state) {
   Scene& s = scene();
-  const robot::TaskFrame frame = sim::task_frame(s.task);
-  const Eigen::VectorXd q0 = sim::start_configuration(s.arm, frame, Eigen::Vector3d(0, -600, -520));
-  ReproductionOptions ro = s.task.reproduction;
-  ro.dt = 0.001;
+  const Eigen::VectorXd& q0 = s.q0;
   robot::ControllerParams p;
   p.contact.estimator.armature = Eigen::VectorXd::Constant(7, 0.05);
   p.contact.estimator.viscous = Eigen::VectorXd::Constant(7, 0.5);
-  robot::ArmController c(s.arm, *s.model, ro, frame, p, sim::preferred_posture(s.arm), sim::tool_down());
+  robot::ArmController c(s.arm, *s.model, s.ro, s.frame, p, sim::preferred_posture(s.arm), sim::tool_down());
   Eigen::VectorXd q = q0, qd = Eigen::VectorXd::Zero(7), tau = Eigen::VectorXd::Zero(7);
   c.reset(q0, qd);
   const Eigen::Vector3d F(12, 0, 0);
@@ -79,8 +87,7 @@ void BM_ControlStepWithObserver(benchmark::State& state) {
     if (st.reacting) reacting.add(t0, t1);
   }
   times.report(state);
-  reacting.report(state, "reacting_");
-  state.counters["reacting_share"] = static_cast<double>(reacting.size()) / std::max<size_t>(times.size(), 1);
+  report_reacting(state, times, reacting);
   state.SetLabel("observer + generator + force loop + IK");
 }
 BENCHMARK(BM_ControlStepWithObserver)->Unit(benchmark::kMicrosecond);
@@ -91,15 +98,12 @@ BENCHMARK(BM_ControlStepWithObserver)->Unit(benchmark::kMicrosecond);
 // the isolated link every step (its point Jacobian and the joint origins).
 void BM_ControlStepReacting(benchmark::State& state) {
   Scene& s = scene();
-  const robot::TaskFrame frame = sim::task_frame(s.task);
-  const Eigen::VectorXd q0 = sim::start_configuration(s.arm, frame, Eigen::Vector3d(0, -600, -520));
-  ReproductionOptions ro = s.task.reproduction;
-  ro.dt = 0.001;
+  const Eigen::VectorXd& q0 = s.q0;
   robot::ControllerParams p;
   const robot::OnContact how[] = {robot::OnContact::Stop, robot::OnContact::Reflex, robot::OnContact::Compliant};
   p.contact.on_contact = how[state.range(0)];
   p.contact.confirm_time = 0;
-  robot::ArmController c(s.arm, *s.model, ro, frame, p, sim::preferred_posture(s.arm), sim::tool_down());
+  robot::ArmController c(s.arm, *s.model, s.ro, s.frame, p, sim::preferred_posture(s.arm), sim::tool_down());
   Eigen::VectorXd q = q0, qd = Eigen::VectorXd::Zero(7);
   const Eigen::VectorXd tau = Eigen::VectorXd::Zero(7);
   c.reset(q0, qd);
@@ -119,8 +123,7 @@ void BM_ControlStepReacting(benchmark::State& state) {
     if (st.reacting) reacting.add(t0, t1);
   }
   times.report(state);
-  reacting.report(state, "reacting_");
-  state.counters["reacting_share"] = static_cast<double>(reacting.size()) / std::max<size_t>(times.size(), 1);
+  report_reacting(state, times, reacting);
   state.SetLabel(std::string("observer + ") + robot::to_string(p.contact.on_contact) + " reaction");
 }
 BENCHMARK(BM_ControlStepReacting)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
