@@ -368,12 +368,19 @@ std::string format_matrix_csv(const NamedMatrix& table, const std::string& where
   std::string out;
   for (size_t c = 0; c < table.names.size(); ++c) out += (c ? "," : "") + table.names[c];
   out += '\n';
+  // Each row straight into the string, no temporary per number: a run's trajectories are 10-200 MB of text.
+  constexpr size_t kMaxNumber = 32;  // shortest round-trip form of a double, sign and exponent included
+  const Index cols = table.values.cols();
   for (Index r = 0; r < table.values.rows(); ++r) {
-    for (Index c = 0; c < table.values.cols(); ++c) {
-      if (c) out += ',';
-      out += detail::format_double(table.values(r, c));
+    size_t at = out.size();
+    out.resize(at + static_cast<size_t>(cols) * (kMaxNumber + 1) + 1);
+    for (Index c = 0; c < cols; ++c) {
+      if (c) out[at++] = ',';
+      at = static_cast<size_t>(std::to_chars(out.data() + at, out.data() + at + kMaxNumber, table.values(r, c)).ptr -
+                               out.data());
     }
-    out += '\n';
+    out[at++] = '\n';
+    out.resize(at);
   }
   return out;
 }

@@ -183,7 +183,6 @@ ClfFit fit_clf(const Eigen::Ref<const MatrixXd>& X_G, const Eigen::Ref<const Mat
   std::mt19937_64 rng(o.seed);
   for (int L = o.min_terms; L <= o.max_terms; ++L) {
     const detail::ClfLayout lay{k, L};
-    auto objective = [&](const VectorXd& th) { return detail::clf_objective(th, lay, X, U, o.w, nullptr); };
     // Every start drawn first, in the order a sequential loop would draw them (L = 0 has no random part).
     const int starts = L == 0 ? 1 : o.restarts;
     std::vector<VectorXd> th0(static_cast<size_t>(starts));
@@ -209,7 +208,9 @@ ClfFit fit_clf(const Eigen::Ref<const MatrixXd>& X_G, const Eigen::Ref<const Mat
     parallel_for(starts, o.threads, [&](int r) {
       const VectorXd& th = th0[static_cast<size_t>(r)];
       if (o.solver == ClfSolver::NelderMead) {
-        const auto res = detail::nelder_mead(objective, th, 0.3, o.max_evaluations);
+        detail::ClfValueWork ws;
+        auto value = [&](const VectorXd& t) { return detail::clf_value(t, lay, X, U, o.w, ws); };
+        const auto res = detail::nelder_mead(value, th, 0.3, o.max_evaluations);
         J[static_cast<size_t>(r)] = res.value, found[static_cast<size_t>(r)] = res.x;
         return;
       }

@@ -71,6 +71,31 @@ TEST(ClfObjective, AnalyticGradientMatchesACentralDifference) {
   EXPECT_GT(checked, 1000);
 }
 
+// The value Nelder-Mead minimises is computed across the samples at once (clf_value); the per-sample loop
+// of clf_objective is the second method it must agree with, at random parameters, dimensions and terms.
+TEST(ClfObjective, TheVectorisedValueIsThePerSampleOne) {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> z(0.0, 1.0);
+  detail::ClfValueWork ws;  // reused across sizes, as a fit reuses it across evaluations
+  for (int trial = 0; trial < 200; ++trial) {
+    const Eigen::Index d = 1 + trial % 6;  // the stack path (<= 4) and the dynamic one
+    const detail::ClfLayout lay{d, trial % 4};
+    MatrixXd X, U;
+    if (d >= 2) {
+      swing(50 + trial, d, rng, X, U);
+    } else {
+      X = MatrixXd::Random(60, 1), U = -X.array().sign().matrix();
+    }
+    if (trial % 7 == 0) X.row(3).setZero(), U.row(3).setZero();  // grad V = 0 at the goal: no term
+    VectorXd th(lay.size());
+    for (Eigen::Index i = 0; i < th.size(); ++i) th(i) = z(rng);
+    const double w = trial % 2 ? 1e-4 : 0.3;
+    const double loop = detail::clf_objective(th, lay, X, U, w, nullptr);
+    const double vec = detail::clf_value(th, lay, X, U, w, ws);
+    EXPECT_NEAR(vec, loop, 1e-12 * (1 + std::abs(loop))) << "trial " << trial << ": d " << d << ", terms " << lay.terms;
+  }
+}
+
 TEST(ClfObjective, LbfgsFitsAtLeastAsWellAsNelderMead) {
   std::mt19937 rng(3);
   MatrixXd X, U;

@@ -4,6 +4,7 @@
 // then per term the lower triangle of L_l and mu_l. P0 = (L0 L0^T / |L0|_F^2 + floor I) / (1 + floor k),
 // P_l = L_l L_l^T.
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -157,6 +158,51 @@ inline double clf_objective(const Eigen::VectorXd& th, const ClfLayout& lay, con
     }
   }
   return J * inv;
+}
+
+//! Scratch of clf_value, kept by the caller across evaluations (no allocation after the first).
+struct ClfValueWork {
+  Eigen::ArrayXXd G, PX;  // n x k: grad V at each sample; P_l x
+  Eigen::ArrayXd q, dot, g2;
+};
+
+//! The objective's value alone (what Nelder-Mead asks for), as clf_objective(..., nullptr) computes it to
+//! round-off, evaluated across the samples at once: each operation runs down a column of n samples, which
+//! vectorises, where the per-sample loop above runs k x k products of k = 2 or 3. psi^2 = (g.u)^2 / |g|^2,
+//! so neither a square root nor a norm per sample.
+inline double clf_value(const Eigen::VectorXd& th, const ClfLayout& lay, const Eigen::MatrixXd& X,
+                        const Eigen::MatrixXd& U, double w, ClfValueWork& ws) {
+  const Eigen::Index k = lay.d, n = X.rows();
+  const ClfParams p = clf_params(th, lay);
+  ws.G.resize(n, k);
+  ws.PX.resize(n, k);
+  const auto Xa = X.array();
+  for (Eigen::Index j = 0; j < k; ++j) {  // G = 2 X P0 (P0 symmetric)
+    ws.G.col(j) = Xa.col(0) * (2 * p.P0(0, j));
+    for (Eigen::Index i = 1; i < k; ++i) ws.G.col(j) += Xa.col(i) * (2 * p.P0(i, j));
+  }
+  for (size_t l = 0; l < p.P.size(); ++l) {
+    const Eigen::MatrixXd& P = p.P[l];
+    const Eigen::VectorXd pm = P * p.mu[l];
+    for (Eigen::Index j = 0; j < k; ++j) {  // PX = X P_l
+      ws.PX.col(j) = Xa.col(0) * P(0, j);
+      for (Eigen::Index i = 1; i < k; ++i) ws.PX.col(j) += Xa.col(i) * P(i, j);
+    }
+    ws.q = Xa.col(0) * (ws.PX.col(0) - pm(0));  // q_l = x^T P_l (x - mu_l)
+    for (Eigen::Index j = 1; j < k; ++j) ws.q += Xa.col(j) * (ws.PX.col(j) - pm(j));
+    ws.q = 2 * ws.q.max(0.0);  // the term counts where q_l > 0: grad q_l^2 = 2 q_l P_l (2 x - mu_l)
+    for (Eigen::Index j = 0; j < k; ++j) ws.G.col(j) += ws.q * (2 * ws.PX.col(j) - pm(j));
+  }
+  ws.dot = ws.G.col(0) * U.array().col(0);
+  ws.g2 = ws.G.col(0).square();
+  for (Eigen::Index j = 1; j < k; ++j) {
+    ws.dot += ws.G.col(j) * U.array().col(j);
+    ws.g2 += ws.G.col(j).square();
+  }
+  // psi > 0 where V increases along u (weight 1), < 0 where it decreases (-w); no term where grad V = 0.
+  ws.q = (ws.g2 > 0).select(ws.dot.square() / ws.g2, 0.0);  // psi^2
+  const double J = (ws.dot > 0).select(ws.q, -w * ws.q).sum();
+  return n > 0 ? J / static_cast<double>(n) : 0.0;
 }
 
 }  // namespace lspbd::detail
