@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "lspbd/core/error.hpp"
+#include "lspbd/core/parallel.hpp"
 #include "lspbd/io/io.hpp"
 #include "lspbd/task/experiment.hpp"
 #include "lspbd/task/view.hpp"
@@ -45,16 +46,20 @@ void run_experiment_command(const ExperimentArgs& a) {
   const ExperimentResult r = run_experiment(task, configs, opt);
 
   const std::filesystem::path out(a.out);
-  OutputStage stage;  // the folder's files all at once, or none (and no folder) on an error
-  std::vector<std::pair<std::string, NamedMatrix>> draw0;  // the page shows draw 0
-  for (const auto& c : r.configs)
-    for (size_t k = 0; k < c.draws.size(); ++k)  // draw 0 as <config>.csv; the others with --trajectories all
-      if (k == 0 || opt.keep_every_draw) {
-        const auto path = out / "trajectories" / (c.config.name + (k ? ".draw" + std::to_string(k) : "") + ".csv");
-        NamedMatrix table = trajectory_table(c.draws[k].reproductions, r.demos[0].names);
-        stage.file(path, format_matrix_csv(table, path.string()));
-        if (k == 0 && a.view) draw0.emplace_back(c.config.name, std::move(table));
-      }
+  OutputStage stage;                              // the folder's files all at once, or none (and no folder) on an error
+  std::vector<std::pair<size_t, size_t>> tables;  // (config, draw): draw 0 as <config>.csv; all with --trajectories all
+  for (size_t c = 0; c < r.configs.size(); ++c)
+    for (size_t k = 0; k < r.configs[c].draws.size(); ++k)
+      if (k == 0 || opt.keep_every_draw) tables.emplace_back(c, k);
+  std::vector<std::pair<std::string, NamedMatrix>> draw0(a.view ? r.configs.size() : 0);  // the page shows draw 0
+  parallel_for(static_cast<int>(tables.size()), a.threads, [&](int j) {  // 10-200 MB of text: formatted in parallel
+    const auto [c, k] = tables[static_cast<size_t>(j)];
+    const auto& config = r.configs[c];
+    const auto path = out / "trajectories" / (config.config.name + (k ? ".draw" + std::to_string(k) : "") + ".csv");
+    NamedMatrix table = trajectory_table(config.draws[k].reproductions, r.demos[0].names);
+    stage.file(path, format_matrix_csv(table, path.string()));
+    if (k == 0 && a.view) draw0[c] = {config.config.name, std::move(table)};
+  });
   if (a.view)
     stage.file(out / "view.html",
                view_page(view_document(nlohmann::json::array({experiment_scene(task, &r.demos[0], draw0)})),

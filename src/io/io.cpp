@@ -263,7 +263,8 @@ OutputStage::~OutputStage() {
   std::error_code ec;
   const detail::StagingSignalsBlocked blocked;
   if (!committed_) {
-    for (const auto& [tmp, target] : staged_) remove_staged(tmp);
+    for (const auto& [tmp, target] : staged_)
+      if (!tmp.empty()) remove_staged(tmp);  // empty: its writing failed, and removed what it had made
     for (auto it = made_.rbegin(); it != made_.rend(); ++it) fs::remove(*it, ec);  // only when empty
   }
   for (const auto& dir : made_) detail::unregister_made_folder(fs::absolute(dir, ec).string());
@@ -302,9 +303,30 @@ void OutputStage::check_file(const fs::path& path, const std::vector<fs::path>& 
 void OutputStage::file(const fs::path& path, std::string_view contents) {
   std::error_code ec;
   const fs::path me = same_file_key(path);
-  for (const auto& [tmp, target] : staged_)
-    if (same_file_key(target) == me)
-      throw InvalidArgument(cat(path.string(), ": named for two outputs of this command (each needs its own file)"));
+  size_t slot = 0;
+  {  // the target claimed and its folders made under the lock; the writing, the long part, outside it
+    const std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& [tmp, target] : staged_)
+      if (!target.empty() && same_file_key(target) == me)
+        throw InvalidArgument(cat(path.string(), ": named for two outputs of this command (each needs its own file)"));
+    make_folders_for(path);
+    slot = staged_.size();
+    staged_.emplace_back(std::string(), path);
+  }
+  std::string tmp;
+  try {
+    tmp = stage_file(path, contents);
+  } catch (...) {  // nothing staged (stage_file removed its temporary): the target is free again
+    const std::lock_guard<std::mutex> lock(mutex_);
+    staged_[slot].second.clear();
+    throw;
+  }
+  const std::lock_guard<std::mutex> lock(mutex_);
+  staged_[slot].first = std::move(tmp);
+}
+
+void OutputStage::make_folders_for(const fs::path& path) {
+  std::error_code ec;
   if (path.has_parent_path()) {
     std::vector<fs::path> missing;  // innermost first
     for (fs::path p = path.parent_path(); !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
@@ -319,15 +341,16 @@ void OutputStage::file(const fs::path& path, std::string_view contents) {
       detail::register_made_folder(fs::absolute(*it, ec).string());
     }
   }
-  staged_.emplace_back(stage_file(path, contents), path);
 }
 
 void OutputStage::commit() {
   // Every file into place before a signal is taken: an interrupted command leaves all its outputs or none.
   const detail::StagingSignalsBlocked blocked;
-  for (const auto& [tmp, target] : staged_)
+  for (const auto& [tmp, target] : staged_) {
+    if (tmp.empty()) continue;  // a file() that failed
     if (const int err = rename_staged(tmp, target); err != 0)
       throw InputError(cat(target.string(), ": cannot replace the file (", std::strerror(err), ")"));
+  }
   committed_ = true;
 }
 
@@ -371,6 +394,7 @@ std::string format_matrix_csv(const NamedMatrix& table, const std::string& where
   // Each row straight into the string, no temporary per number: a run's trajectories are 10-200 MB of text.
   constexpr size_t kMaxNumber = 32;  // shortest round-trip form of a double, sign and exponent included
   const Index cols = table.values.cols();
+  out.reserve(out.size() + static_cast<size_t>(table.values.size()) * 20);  // ~18 characters a number, and a comma
   for (Index r = 0; r < table.values.rows(); ++r) {
     size_t at = out.size();
     out.resize(at + static_cast<size_t>(cols) * (kMaxNumber + 1) + 1);

@@ -1,5 +1,6 @@
 #include "lspbd/reproduce/reproduction.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <vector>
@@ -30,6 +31,12 @@ Reproduction run(const MotionModel& model, const Eigen::Ref<const VectorXd>& sta
   gen.reset(start);
   const Index n = model.dim();
   std::vector<double> t, x, v, a;
+  {  // room for a run to t_max (capped): growing a record by doubling copied it and faulted its pages anew
+    const double steps = std::ceil(gen.options().t_max / gen.options().dt) + 2;
+    const auto rows = static_cast<size_t>(std::clamp(steps, 1.0, 1e5));
+    t.reserve(rows);
+    for (auto* c : {&x, &v, &a}) c->reserve(rows * static_cast<size_t>(n));
+  }
   Reproduction r;
   auto record = [&] {
     t.push_back(gen.time());

@@ -95,7 +95,7 @@ DrawResult reproduce_draw(const Task& task, const TaskSpace& space, const Experi
     Reproduction rep = c.reproduction.modulation.enabled ? reproduce_task(task, *m.model, s, c.reproduction)
                                                          : reproduce(*m.model, s, c.reproduction);
     r.starts.push_back(evaluate(rep, space));
-    if (draw == 0 || keep) r.reproductions.push_back(std::move(rep));
+    if (keep) r.reproductions.push_back(std::move(rep));
   }
   r.aggregate = aggregate(r.starts);
   return r;
@@ -191,9 +191,9 @@ ExperimentResult run_experiment(const Task& task, const std::vector<ExperimentCo
   std::mutex progress_mutex;
   parallel_for(total, options.threads, [&](int job) {
     const int c = job / draws, k = job % draws;
-    result.configs[static_cast<size_t>(c)].draws[static_cast<size_t>(k)] =
-        reproduce_draw(task, space, configs[static_cast<size_t>(c)],
-                       models[static_cast<size_t>(c)][static_cast<size_t>(k)], k, options.keep_every_draw);
+    result.configs[static_cast<size_t>(c)].draws[static_cast<size_t>(k)] = reproduce_draw(
+        task, space, configs[static_cast<size_t>(c)], models[static_cast<size_t>(c)][static_cast<size_t>(k)], k,
+        options.keep_every_draw || (k == 0 && options.keep_draw0));
     const int d = ++done;
     if (options.progress) {
       std::lock_guard<std::mutex> lock(progress_mutex);

@@ -37,6 +37,7 @@ TuneResult run_tune(const Task& task, const TuneOptions& options) {
   opt.draws = options.draws;
   opt.threads = options.threads;
   opt.progress = options.progress;
+  opt.keep_draw0 = false;  // the grid's scores need the metrics only
   const ExperimentResult r = run_experiment(task, grid, opt);
 
   TuneResult out{task.name, task.model.type, options.draws, options.avoid || task.avoid_obstacles,

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
@@ -16,6 +17,7 @@
 #include <random>
 
 #include "lspbd/core/error.hpp"
+#include "lspbd/core/parallel.hpp"
 #include "lspbd/io/cleanup.hpp"
 #include "lspbd/io/io.hpp"
 #include "lspbd/io/model_file.hpp"
@@ -462,5 +464,54 @@ TEST(OutputStage, ASignalRemovesTheStagedFilesAndFolders) {
       EXPECT_EQ(left, (std::vector<std::string>{"b.csv", "new", "new/deeper", "new/deeper/a.csv"}));
     else
       EXPECT_TRUE(left.empty()) << left.front();
+  }
+}
+
+// Files staged from parallel jobs (the experiment's trajectories): after commit() each holds what its job
+// wrote, in the folders the jobs named; when one job fails, the stage left uncommitted removes every file
+// and folder the others staged; one target named by two jobs is refused.
+TEST(OutputStage, FilesStagedFromParallelJobsAreAllInPlaceOrNone) {
+  constexpr int kFiles = 64;
+  auto contents = [](int i) {
+    return std::string(static_cast<size_t>(1000 + 37 * i), static_cast<char>('a' + i % 26));
+  };
+  auto name = [](int i) { return std::filesystem::path("sub" + std::to_string(i % 3)) / (std::to_string(i) + ".txt"); };
+  {
+    TempDir dir;
+    OutputStage stage;
+    parallel_for(kFiles, 4, [&](int i) { stage.file(dir.path() / "out" / name(i), contents(i)); });
+    stage.commit();
+    for (int i = 0; i < kFiles; ++i) EXPECT_EQ(file_bytes((dir.path() / "out" / name(i)).string()), contents(i)) << i;
+    int entries = 0;
+    for (const auto& e : std::filesystem::recursive_directory_iterator(dir.path())) entries += e.is_regular_file();
+    EXPECT_EQ(entries, kFiles);  // no temporary left beside them
+  }
+  {
+    TempDir dir;
+    {
+      OutputStage stage;
+      EXPECT_THROW(parallel_for(kFiles, 4,
+                                [&](int i) {
+                                  if (i == 40) throw InputError("job 40 failed");
+                                  stage.file(dir.path() / "out" / name(i), contents(i));
+                                }),
+                   InputError);
+    }
+    EXPECT_FALSE(std::filesystem::exists(dir.path() / "out"));
+  }
+  {
+    TempDir dir;
+    OutputStage stage;
+    std::atomic<int> refused{0};
+    parallel_for(8, 4, [&](int) {
+      try {
+        stage.file(dir.path() / "same.txt", "x");
+      } catch (const InvalidArgument&) {
+        ++refused;
+      }
+    });
+    EXPECT_EQ(refused.load(), 7);
+    stage.commit();
+    EXPECT_EQ(file_bytes((dir.path() / "same.txt").string()), "x");
   }
 }

@@ -96,6 +96,18 @@ TEST(Experiment, SameResultsTwiceAndOnOneOrTwoThreads) {
   const auto c = to_json(run_experiment(t, configs, two), t).dump();
   EXPECT_EQ(a, b);
   EXPECT_EQ(b, c);
+  // Draw 0's trajectories are kept by default, every draw's on request, none for tune: the metrics alike.
+  ExperimentOptions none = two, all = two;
+  none.keep_draw0 = false;
+  all.keep_every_draw = true;
+  const ExperimentResult rn = run_experiment(t, configs, none), ra = run_experiment(t, configs, all);
+  EXPECT_EQ(to_json(rn, t).dump(), b);
+  EXPECT_EQ(to_json(ra, t).dump(), b);
+  for (size_t i = 0; i < configs.size(); ++i)
+    for (size_t k = 0; k < 2; ++k) {
+      EXPECT_TRUE(rn.configs[i].draws[k].reproductions.empty());
+      EXPECT_EQ(ra.configs[i].draws[k].reproductions.size(), t.starts.size());
+    }
 }
 
 // The stable configurations share one stable-ds1 per draw (model_of): each reports what it reports when it

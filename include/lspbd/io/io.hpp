@@ -3,6 +3,7 @@
 // Every reader throws InputError with the file, line, column and reason.
 #include <Eigen/Core>
 #include <filesystem>
+#include <mutex>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -71,15 +72,18 @@ class OutputStage {
   //! Checks that `path` can be a file output (absent or a regular file) and is not already named by
   //! `others`; call it before the work, so that a bad target costs nothing.
   static void check_file(const std::filesystem::path& path, const std::vector<std::filesystem::path>& others = {});
-  //! Stages `contents` for `path` (InputError when the folder cannot be written).
+  //! Stages `contents` for `path` (InputError when the folder cannot be written). Safe to call from several
+  //! threads at once (parallel_for's jobs): the files are then written in parallel.
   void file(const std::filesystem::path& path, std::string_view contents);
   //! Renames every staged file into place.
   void commit();
 
  private:
+  void make_folders_for(const std::filesystem::path& path);            // with mutex_ held
   std::vector<std::pair<std::string, std::filesystem::path>> staged_;  // temporary, target
   std::vector<std::filesystem::path> made_;                            // folders made, outermost first
   bool committed_ = false;
+  std::mutex mutex_;  // guards staged_ and made_ while file() runs on several threads
 };
 
 //! Whole contents of a file. Throws InputError when it is missing, a directory or unreadable.

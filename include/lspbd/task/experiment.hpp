@@ -49,7 +49,7 @@ struct DrawResult {
   double lodo_rms = 0;  //!< leave-one-demonstration-out RMS error of the LS-SVM fit (0 for a model_kind config)
   AggregateMetrics aggregate;
   std::vector<TrajectoryMetrics> starts;
-  std::vector<Reproduction> reproductions;  //!< kept for draw 0 (trajectory files, figures), or every draw
+  std::vector<Reproduction> reproductions;  //!< kept for draw 0 (trajectory files, figures), every draw or none
   Eigen::VectorXd goal;                     //!< the model's goal: where the reproductions converge
 };
 
@@ -76,6 +76,7 @@ struct ExperimentOptions {
   int threads = 0;                                    //!< 0 = every core
   std::function<void(int done, int total)> progress;  //!< called from worker threads, serialised
   bool keep_every_draw = false;                       //!< keep the reproductions of every draw, not only draw 0's
+  bool keep_draw0 = true;  //!< keep draw 0's reproductions (false: the metrics alone, as tune needs)
 };
 
 //! Runs every configuration on every draw. Deterministic whatever the thread count.
