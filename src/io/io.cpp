@@ -391,20 +391,20 @@ std::string format_matrix_csv(const NamedMatrix& table, const std::string& where
   std::string out;
   for (size_t c = 0; c < table.names.size(); ++c) out += (c ? "," : "") + table.names[c];
   out += '\n';
-  // Each row straight into the string, no temporary per number: a run's trajectories are 10-200 MB of text.
+  // Each row into one buffer, then appended: no temporary string per number (a run's trajectories are
+  // 10-200 MB of text), and nothing zero-filled.
   constexpr size_t kMaxNumber = 32;  // shortest round-trip form of a double, sign and exponent included
   const Index cols = table.values.cols();
   out.reserve(out.size() + static_cast<size_t>(table.values.size()) * 20);  // ~18 characters a number, and a comma
+  std::vector<char> row(static_cast<size_t>(cols) * (kMaxNumber + 1) + 1);
   for (Index r = 0; r < table.values.rows(); ++r) {
-    size_t at = out.size();
-    out.resize(at + static_cast<size_t>(cols) * (kMaxNumber + 1) + 1);
+    char* at = row.data();
     for (Index c = 0; c < cols; ++c) {
-      if (c) out[at++] = ',';
-      at = static_cast<size_t>(std::to_chars(out.data() + at, out.data() + at + kMaxNumber, table.values(r, c)).ptr -
-                               out.data());
+      if (c) *at++ = ',';
+      at = std::to_chars(at, at + kMaxNumber, table.values(r, c)).ptr;
     }
-    out[at++] = '\n';
-    out.resize(at);
+    *at++ = '\n';
+    out.append(row.data(), at);
   }
   return out;
 }
