@@ -33,7 +33,7 @@ Reproduction run(const MotionModel& model, const Eigen::Ref<const VectorXd>& sta
   std::vector<double> t, x, v, a;
   {  // room for a run to t_max (capped): growing a record by doubling copied it and faulted its pages anew
     const double steps = std::ceil(gen.options().t_max / gen.options().dt) + 2;
-    const auto rows = static_cast<size_t>(std::clamp(steps, 1.0, 1e5));
+    const auto rows = static_cast<size_t>(steps < 1e5 ? std::max(steps, 1.0) : 1e5);  // NaN, inf: the cap
     t.reserve(rows);
     for (auto* c : {&x, &v, &a}) c->reserve(rows * static_cast<size_t>(n));
   }
