@@ -6,7 +6,6 @@
 
 #include "commands.hpp"
 #include "lspbd/core/error.hpp"
-#include "lspbd/core/parallel.hpp"
 #include "lspbd/io/io.hpp"
 #include "lspbd/task/experiment.hpp"
 #include "lspbd/task/view.hpp"
@@ -52,7 +51,7 @@ void run_experiment_command(const ExperimentArgs& a) {
     for (size_t k = 0; k < r.configs[c].draws.size(); ++k)
       if (k == 0 || opt.keep_every_draw) tables.emplace_back(c, k);
   std::vector<std::pair<std::string, NamedMatrix>> draw0(a.view ? r.configs.size() : 0);  // the page shows draw 0
-  parallel_for(static_cast<int>(tables.size()), a.threads, [&](int j) {  // 10-200 MB of text: formatted in parallel
+  stage.in_parallel(static_cast<int>(tables.size()), a.threads, [&](int j) {  // 10-200 MB of text, in parallel
     const auto [c, k] = tables[static_cast<size_t>(j)];
     const auto& config = r.configs[c];
     const auto path = out / "trajectories" / (config.config.name + (k ? ".draw" + std::to_string(k) : "") + ".csv");

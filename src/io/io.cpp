@@ -20,6 +20,7 @@
 #include "core/detail/format.hpp"
 #include "io/detail/cleanup.hpp"
 #include "lspbd/core/error.hpp"
+#include "lspbd/core/parallel.hpp"
 #include "lspbd/core/parse.hpp"
 
 namespace lspbd {
@@ -323,6 +324,13 @@ void OutputStage::file(const fs::path& path, std::string_view contents) {
   }
   const std::lock_guard<std::mutex> lock(mutex_);
   staged_[slot].first = std::move(tmp);
+}
+
+void OutputStage::in_parallel(int count, int threads, const std::function<void(int)>& job) {
+  // Blocked here, the signals are blocked in the workers too (they inherit this thread's mask), so no thread
+  // takes one between a file's creation and its registration; it is delivered when this scope ends.
+  const detail::StagingSignalsBlocked blocked;
+  parallel_for(count, threads, job);
 }
 
 void OutputStage::make_folders_for(const fs::path& path) {

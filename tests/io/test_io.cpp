@@ -17,7 +17,6 @@
 #include <random>
 
 #include "lspbd/core/error.hpp"
-#include "lspbd/core/parallel.hpp"
 #include "lspbd/io/cleanup.hpp"
 #include "lspbd/io/io.hpp"
 #include "lspbd/io/model_file.hpp"
@@ -479,7 +478,7 @@ TEST(OutputStage, FilesStagedFromParallelJobsAreAllInPlaceOrNone) {
   {
     TempDir dir;
     OutputStage stage;
-    parallel_for(kFiles, 4, [&](int i) { stage.file(dir.path() / "out" / name(i), contents(i)); });
+    stage.in_parallel(kFiles, 4, [&](int i) { stage.file(dir.path() / "out" / name(i), contents(i)); });
     stage.commit();
     for (int i = 0; i < kFiles; ++i) EXPECT_EQ(file_bytes((dir.path() / "out" / name(i)).string()), contents(i)) << i;
     int entries = 0;
@@ -490,11 +489,11 @@ TEST(OutputStage, FilesStagedFromParallelJobsAreAllInPlaceOrNone) {
     TempDir dir;
     {
       OutputStage stage;
-      EXPECT_THROW(parallel_for(kFiles, 4,
-                                [&](int i) {
-                                  if (i == 40) throw InputError("job 40 failed");
-                                  stage.file(dir.path() / "out" / name(i), contents(i));
-                                }),
+      EXPECT_THROW(stage.in_parallel(kFiles, 4,
+                                     [&](int i) {
+                                       if (i == 40) throw InputError("job 40 failed");
+                                       stage.file(dir.path() / "out" / name(i), contents(i));
+                                     }),
                    InputError);
     }
     EXPECT_FALSE(std::filesystem::exists(dir.path() / "out"));
@@ -503,7 +502,7 @@ TEST(OutputStage, FilesStagedFromParallelJobsAreAllInPlaceOrNone) {
     TempDir dir;
     OutputStage stage;
     std::atomic<int> refused{0};
-    parallel_for(8, 4, [&](int) {
+    stage.in_parallel(8, 4, [&](int) {
       try {
         stage.file(dir.path() / "same.txt", "x");
       } catch (const InvalidArgument&) {
@@ -514,4 +513,26 @@ TEST(OutputStage, FilesStagedFromParallelJobsAreAllInPlaceOrNone) {
     stage.commit();
     EXPECT_EQ(file_bytes((dir.path() / "same.txt").string()), "x");
   }
+}
+
+// SIGTERM sent while jobs stage files in parallel waits until they have all ended (each file registered),
+// then removes every temporary and folder, and the process ends by the signal.
+TEST(OutputStage, ASignalDuringParallelStagingLeavesNothing) {
+  TempDir dir;
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    remove_staged_outputs_on_signals();
+    OutputStage stage;
+    stage.in_parallel(200, 4, [&](int i) {
+      if (i == 100) ::kill(::getpid(), SIGTERM);  // to the process: held back in every worker
+      stage.file(dir.path() / "out" / (std::to_string(i) + ".csv"), std::string(5000, 'x'));
+    });
+    _exit(7);  // not reached: the signal is delivered as in_parallel returns
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM) << status;
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "out"));
+  EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
 }

@@ -3,6 +3,7 @@
 // Every reader throws InputError with the file, line, column and reason.
 #include <Eigen/Core>
 #include <filesystem>
+#include <functional>
 #include <mutex>
 #include <string>
 #include <string_view>
@@ -73,8 +74,12 @@ class OutputStage {
   //! `others`; call it before the work, so that a bad target costs nothing.
   static void check_file(const std::filesystem::path& path, const std::vector<std::filesystem::path>& others = {});
   //! Stages `contents` for `path` (InputError when the folder cannot be written). Safe to call from several
-  //! threads at once (parallel_for's jobs): the files are then written in parallel.
+  //! threads at once, from the jobs of in_parallel().
   void file(const std::filesystem::path& path, std::string_view contents);
+  //! Runs job(i) for i in [0, count) on up to `threads` threads (parallel_for), for jobs that stage files:
+  //! they are then written in parallel. SIGINT, SIGTERM and SIGHUP wait until every job has ended, so that
+  //! a signal finds each file either not made yet or registered for removal (lspbd/io/cleanup.hpp).
+  void in_parallel(int count, int threads, const std::function<void(int)>& job);
   //! Renames every staged file into place.
   void commit();
 
