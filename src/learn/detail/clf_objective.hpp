@@ -125,10 +125,13 @@ inline double clf_objective(const Eigen::VectorXd& th, const ClfLayout& lay, con
   std::vector<MatrixXd> GP(p.P.size(), MatrixXd::Zero(d, d));
   std::vector<VectorXd> Gmu(p.P.size(), VectorXd::Zero(d));
   constexpr int kSmall = 4;
+  // Stack capacity 8 for at most 4 dimensions: with capacity 4, GCC 12 warns (-Warray-bounds) of the second
+  // AVX packet of Eigen's reductions, code that never runs for 4 entries.
+  constexpr int kCapacity = 8;
   double J = 0;
   if (d <= kSmall) {
-    using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kSmall, 1>;
-    using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kSmall, kSmall>;
+    using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kCapacity, 1>;
+    using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kCapacity, kCapacity>;
     Mat g0 = Mat::Zero(d, d);
     std::vector<Mat> gp(p.P.size(), Mat::Zero(d, d));
     std::vector<Vec> gmu(p.P.size(), Vec::Zero(d));
