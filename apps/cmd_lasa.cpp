@@ -48,7 +48,8 @@ void run_lasa(const LasaArgs& a) {
 
   const std::filesystem::path out(a.out);
   OutputStage stage;  // every file of the run, or none (and no folder) on an error or a signal
-  for (const auto& r : results) write_lasa_rollouts(stage, out, r);
+  stage.in_parallel(static_cast<int>(results.size()), a.threads,  // 50 MB of text a shape: in parallel
+                    [&](int i) { write_lasa_rollouts(stage, out, results[static_cast<size_t>(i)]); });
   nlohmann::json j = to_json(results, opt);
   j["data"] = std::filesystem::absolute(dir).string();
   stage.file(out / "results.json", j.dump(1) + "\n");
