@@ -72,10 +72,9 @@ bool is_skipped(std::string_view line) {
 
 namespace detail {
 
-std::string format_double(double v) {
+void append_double(std::string& out, double v) {
   char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
+  out.append(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
 }
 
 NumericCsv parse_numeric_csv(std::string_view text, const std::string& file) {
@@ -302,7 +301,6 @@ void OutputStage::check_file(const fs::path& path, const std::vector<fs::path>& 
 }
 
 void OutputStage::file(const fs::path& path, std::string_view contents) {
-  std::error_code ec;
   const fs::path me = same_file_key(path);
   size_t slot = 0;
   {  // the target claimed and its folders made under the lock; the writing, the long part, outside it
@@ -399,20 +397,13 @@ std::string format_matrix_csv(const NamedMatrix& table, const std::string& where
   std::string out;
   for (size_t c = 0; c < table.names.size(); ++c) out += (c ? "," : "") + table.names[c];
   out += '\n';
-  // Each row into one buffer, then appended: no temporary string per number (a run's trajectories are
-  // 10-200 MB of text), and nothing zero-filled.
-  constexpr size_t kMaxNumber = 32;  // shortest round-trip form of a double, sign and exponent included
-  const Index cols = table.values.cols();
   out.reserve(out.size() + static_cast<size_t>(table.values.size()) * 20);  // ~18 characters a number, and a comma
-  std::vector<char> row(static_cast<size_t>(cols) * (kMaxNumber + 1) + 1);
   for (Index r = 0; r < table.values.rows(); ++r) {
-    char* at = row.data();
-    for (Index c = 0; c < cols; ++c) {
-      if (c) *at++ = ',';
-      at = std::to_chars(at, at + kMaxNumber, table.values(r, c)).ptr;
+    for (Index c = 0; c < table.values.cols(); ++c) {
+      if (c) out += ',';
+      detail::append_double(out, table.values(r, c));
     }
-    *at++ = '\n';
-    out.append(row.data(), at);
+    out += '\n';
   }
   return out;
 }
@@ -531,12 +522,18 @@ std::string format_demonstrations_csv(const Demonstrations& demos) {
   out += '\n';
   for (const auto& d : demos.demos) {
     for (Index i = 0; i < d.samples(); ++i) {
-      out += std::to_string(d.id) + "," + detail::format_double(d.t(i));
-      for (Index c = 0; c < d.x.cols(); ++c) out += "," + detail::format_double(d.x(i, c));
-      if (vel)
-        for (Index c = 0; c < d.x.cols(); ++c) out += "," + detail::format_double(d.xdot(i, c));
-      if (acc)
-        for (Index c = 0; c < d.x.cols(); ++c) out += "," + detail::format_double(d.xddot(i, c));
+      auto put = [&](const Eigen::MatrixXd& m) {
+        for (Index c = 0; c < m.cols(); ++c) {
+          out += ',';
+          detail::append_double(out, m(i, c));
+        }
+      };
+      out += std::to_string(d.id);
+      out += ',';
+      detail::append_double(out, d.t(i));
+      put(d.x);
+      if (vel) put(d.xdot);
+      if (acc) put(d.xddot);
       out += '\n';
     }
   }

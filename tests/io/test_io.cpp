@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -436,24 +437,34 @@ TEST(LasaMat, ACompressedFileIsCheckedInsideToo) {
   EXPECT_NE(read_error(bad).find("its compressed data are damaged or cut short"), std::string::npos) << read_error(bad);
 }
 
+namespace {
+// Runs `body` in a child process that removes its staged outputs on a signal; its wait status (-1: no child).
+int status_of_child(const std::function<void()>& body) {
+  const pid_t pid = fork();
+  if (pid < 0) return -1;
+  if (pid == 0) {
+    remove_staged_outputs_on_signals();
+    body();
+    _exit(7);  // reached only when no signal ended the child
+  }
+  int status = 0;
+  return waitpid(pid, &status, 0) == pid ? status : -1;
+}
+}  // namespace
+
 // SIGTERM while outputs are staged: the handler removes the temporaries and the folders made for them,
 // then the process ends by the signal. After commit() the outputs are all in place, none half.
 TEST(OutputStage, ASignalRemovesTheStagedFilesAndFolders) {
   for (const bool commit : {false, true}) {
     TempDir dir;
-    const pid_t pid = fork();
-    ASSERT_GE(pid, 0);
-    if (pid == 0) {
-      remove_staged_outputs_on_signals();
+    const int status = status_of_child([&] {
       OutputStage stage;
       stage.file(dir.path() / "new" / "deeper" / "a.csv", "a\n1\n");
       stage.file(dir.path() / "b.csv", "b\n2\n");
       if (commit) stage.commit();
-      raise(SIGTERM);
-      _exit(0);  // not reached: the handler re-raises with the default action
-    }
-    int status = 0;
-    ASSERT_EQ(waitpid(pid, &status, 0), pid);
+      raise(SIGTERM);  // the handler re-raises with the default action: the child ends here
+    });
+    ASSERT_NE(status, -1);
     EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM) << status;
     std::vector<std::string> left;
     for (const auto& e : std::filesystem::recursive_directory_iterator(dir.path()))
@@ -519,19 +530,14 @@ TEST(OutputStage, FilesStagedFromParallelJobsAreAllInPlaceOrNone) {
 // then removes every temporary and folder, and the process ends by the signal.
 TEST(OutputStage, ASignalDuringParallelStagingLeavesNothing) {
   TempDir dir;
-  const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    remove_staged_outputs_on_signals();
+  const int status = status_of_child([&] {
     OutputStage stage;
     stage.in_parallel(200, 4, [&](int i) {
       if (i == 100) ::kill(::getpid(), SIGTERM);  // to the process: held back in every worker
       stage.file(dir.path() / "out" / (std::to_string(i) + ".csv"), std::string(5000, 'x'));
-    });
-    _exit(7);  // not reached: the signal is delivered as in_parallel returns
-  }
-  int status = 0;
-  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+    });  // the signal is delivered as in_parallel returns: the child ends here
+  });
+  ASSERT_NE(status, -1);
   EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM) << status;
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "out"));
   EXPECT_TRUE(std::filesystem::is_empty(dir.path()));

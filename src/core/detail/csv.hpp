@@ -17,7 +17,8 @@ struct NumericCsv {
 // Throws InputError "<file> line L: column 'c' ..." on anything else.
 NumericCsv parse_numeric_csv(std::string_view text, const std::string& file);
 
-// Shortest text that reads back as exactly v.
-std::string format_double(double v);
+// Appends the shortest text that reads back as exactly v (no temporary string: the CSV writers call it once
+// per number of files of 10-200 MB).
+void append_double(std::string& out, double v);
 
 }  // namespace lspbd::detail
