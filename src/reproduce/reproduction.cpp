@@ -43,7 +43,8 @@ Reproduction run(const MotionModel& model, const Eigen::Ref<const VectorXd>& sta
     x.insert(x.end(), gen.position().data(), gen.position().data() + n);
     v.insert(v.end(), gen.velocity().data(), gen.velocity().data() + n);
     a.insert(a.end(), gen.acceleration().data(), gen.acceleration().data() + n);
-    if (moving) obstacles_at(*moving, gen.time(), in.obstacles);  // where they are now, for this record and the next step
+    if (moving)
+      obstacles_at(*moving, gen.time(), in.obstacles);  // where they are now, for this record and the next step
     r.clearance = std::min(r.clearance, nearest_distance(gen.position(), moving ? in.obstacles : fixed));
   };
   record();

@@ -18,8 +18,9 @@ TuneResult run_tune(const Task& task, const TuneOptions& options) {
   if (options.sigmas.empty() || options.Cs.empty())
     throw InvalidArgument("tune: the sigma and C grids need at least one value each");
   if (model_kind(task.model_kind).learner != "lssvm")
-    throw InvalidArgument("tune searches the LS-SVM's sigma x C: the task's model.type must be position, ds1 or ds2, not " +
-                          task.model_kind);
+    throw InvalidArgument(
+        "tune searches the LS-SVM's sigma x C: the task's model.type must be position, ds1 or ds2, not " +
+        task.model_kind);
   std::vector<ExperimentConfig> grid;
   for (double s : options.sigmas)
     for (double C : options.Cs) {
@@ -40,8 +41,9 @@ TuneResult run_tune(const Task& task, const TuneOptions& options) {
   opt.keep_draw0 = false;  // the grid's scores need the metrics only
   const ExperimentResult r = run_experiment(task, grid, opt);
 
-  TuneResult out{task.name, task.model.type, options.draws, options.avoid || task.avoid_obstacles,
-                 options.sigmas, options.Cs, {}, 0};
+  TuneResult out{
+      task.name, task.model.type, options.draws, options.avoid || task.avoid_obstacles, options.sigmas, options.Cs, {},
+      0};
   int best = -1;
   std::tuple<double, double, double> best_key{-1, -1, 0};
   for (size_t i = 0; i < r.configs.size(); ++i) {
@@ -70,7 +72,7 @@ TuneResult run_tune(const Task& task, const TuneOptions& options) {
 
 namespace {
 nlohmann::json cell_json(const TuneCell& c) {
-  return {{"sigma", c.sigma}, {"C", c.C},           {"trained", c.trained},
+  return {{"sigma", c.sigma},     {"C", c.C},         {"trained", c.trained},
           {"con", c.convergence}, {"suc", c.success}, {"lodo_rms", c.lodo_rms}};
 }
 }  // namespace
@@ -78,16 +80,19 @@ nlohmann::json cell_json(const TuneCell& c) {
 nlohmann::json tune_json(const TuneResult& r) {
   nlohmann::json cells = nlohmann::json::array();
   for (const auto& c : r.cells) cells.push_back(cell_json(c));
-  return {{"format", "lspbd-tune"}, {"version", 1},   {"task", r.task},   {"model_type", to_string(r.model_type)},
-          {"draws", r.draws},       {"avoid_obstacles", r.avoid}, {"sigmas", r.sigmas}, {"Cs", r.Cs}, {"cells", cells},
-          {"best", cell_json(r.cells.at(r.best))}};
+  return {{"format", "lspbd-tune"}, {"version", 1},
+          {"task", r.task},         {"model_type", to_string(r.model_type)},
+          {"draws", r.draws},       {"avoid_obstacles", r.avoid},
+          {"sigmas", r.sigmas},     {"Cs", r.Cs},
+          {"cells", cells},         {"best", cell_json(r.cells.at(r.best))}};
 }
 
 std::string tune_markdown(const TuneResult& r) {
   const auto& Cs = r.Cs;
   std::ostringstream md;
   md << "# Tuning sigma and C on " << r.task << " (" << to_string(r.model_type) << ", " << r.draws << " draw(s)"
-     << (r.avoid ? ", avoiding the obstacles" : "") << ")\n\nSuccess rate (convergence rate) [leave-one-demonstration-out RMS]:\n\n| sigma \\ C |";
+     << (r.avoid ? ", avoiding the obstacles" : "")
+     << ")\n\nSuccess rate (convergence rate) [leave-one-demonstration-out RMS]:\n\n| sigma \\ C |";
   for (double C : Cs) md << " " << C << " |";
   md << "\n|---|";
   for (size_t k = 0; k < Cs.size(); ++k) md << "---|";
