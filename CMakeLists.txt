@@ -5,6 +5,8 @@ option(LSPBD_BUILD_APPS "Build the lspbd command-line tool" ON)
 option(LSPBD_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
 option(LSPBD_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
 # The exact fit's Cholesky factorisation on every core through OpenBLAS's LAPACK (OFF: Eigen, one core).
+# Unity builds and precompiled headers, for pip install (see where it is used, below).
+option(LSPBD_QUICK_BUILD "Unity builds and precompiled headers (for pip install)" OFF)
 option(LSPBD_USE_OPENBLAS "Factorise large LS-SVM systems with OpenBLAS's threaded LAPACK" ON)
 # Portable by default: x86-64-v3 (AVX2, FMA) runs on this project's machines and under their valgrind,
 # which lacks AVX-512 (so not -march=native). Override with -DLSPBD_ARCH_FLAGS=... (empty for none).
@@ -133,9 +135,15 @@ if(LSPBD_BUILD_ROBOT)
   # -Wno-array-bounds: g++ 12 false positive on Eigen fixed-size vectors under AVX (GCC bug 106247).
   target_compile_options(lspbd_robot PRIVATE ${LSPBD_ARCH_FLAGS} -Wall -Wextra -Wno-restrict -Wno-array-bounds)
   # Only where it is read (src/sim/simulation.cpp, the robot tests): an absolute path in every target's flags
-  # would defeat ccache between clones (pip install from a fresh clone).
-  set_source_files_properties(src/sim/simulation.cpp PROPERTIES COMPILE_DEFINITIONS
-                              LSPBD_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+  # would defeat ccache between clones (pip install from a fresh clone). In the quick build the one unity
+  # file holds simulation.cpp anyway, and a source with definitions of its own is left out of it (CMake's
+  # rule; its headers parsed twice: robot 33 + 14 s apart, 38 s together).
+  if(LSPBD_QUICK_BUILD)
+    target_compile_definitions(lspbd_robot PRIVATE LSPBD_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+  else()
+    set_source_files_properties(src/sim/simulation.cpp PROPERTIES COMPILE_DEFINITIONS
+                                LSPBD_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+  endif()
   set_target_properties(lspbd_robot PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endif()
 
@@ -155,8 +163,7 @@ endif()
 # and template instances again), and the heavy headers of each target precompiled once. Off by default:
 # ccache does not cache compilations that use a precompiled header unless configured for it (sloppiness
 # pch_defines,time_macros), and the developer builds here live on ccache.
-# Code generation is the same (same flags, same optimisation level).
-option(LSPBD_QUICK_BUILD "Unity builds and precompiled headers (for pip install)" OFF)
+# Code generation is the same (same flags, same optimisation level). The option itself is declared at the top.
 if(LSPBD_QUICK_BUILD)
   target_precompile_headers(lspbd PRIVATE <Eigen/Core> <Eigen/Dense> <nlohmann/json.hpp> <string> <vector>
                                           <optional> <memory>)
@@ -183,8 +190,9 @@ if(LSPBD_QUICK_BUILD)
   if(TARGET lspbd_robot)
     set_target_properties(lspbd_robot PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
   endif()
+  # No precompiled header for the CLI: its one unity file took as long with one as without (26 s), so the
+  # header's own 10 s were lost.
   if(TARGET lspbd_cli)
-    target_precompile_headers(lspbd_cli PRIVATE <CLI/CLI.hpp> <Eigen/Core> <nlohmann/json.hpp> <string> <vector>)
     set_target_properties(lspbd_cli PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
   endif()
   if(TARGET lspbd_python)

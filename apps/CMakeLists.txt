@@ -30,8 +30,14 @@ else()
   set(lspbd_python_exe /usr/bin/python3)
 endif()
 # Only on the file that reads them: absolute paths in every file's flags would defeat ccache between clones.
-set_source_files_properties(figures.cpp PROPERTIES COMPILE_DEFINITIONS
-  "LSPBD_BUILD_PYTHON_PATH=\"${PROJECT_BINARY_DIR}/python\";LSPBD_PYTHON=\"${lspbd_python_exe}\"")
+# In the quick build (one unity file) on the target: a source with definitions of its own would be left out
+# of the unity file and parse its headers again (26 + 7 s apart, 23 s together).
+set(lspbd_figures_definitions LSPBD_BUILD_PYTHON_PATH="${PROJECT_BINARY_DIR}/python" LSPBD_PYTHON="${lspbd_python_exe}")
+if(LSPBD_QUICK_BUILD)
+  target_compile_definitions(lspbd_cli PRIVATE ${lspbd_figures_definitions})
+else()
+  set_source_files_properties(figures.cpp PROPERTIES COMPILE_DEFINITIONS "${lspbd_figures_definitions}")
+endif()
 install(TARGETS lspbd_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # `lspbd view`: the viewer's script of this build (viewer/), or the installed one.
 target_compile_definitions(lspbd_cli PRIVATE LSPBD_VIEWER_BUNDLE_BUILD="${LSPBD_VIEWER_BUNDLE}"
