@@ -4,9 +4,9 @@ project(lspbd VERSION 0.1.0 DESCRIPTION "Programming by demonstration with LS-SV
 option(LSPBD_BUILD_APPS "Build the lspbd command-line tool" ON)
 option(LSPBD_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
 option(LSPBD_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
-# The exact fit's Cholesky factorisation on every core through OpenBLAS's LAPACK (OFF: Eigen, one core).
 # Unity builds and precompiled headers, for pip install (see where it is used, below).
 option(LSPBD_QUICK_BUILD "Unity builds and precompiled headers (for pip install)" OFF)
+# The exact fit's Cholesky factorisation on every core through OpenBLAS's LAPACK (OFF: Eigen, one core).
 option(LSPBD_USE_OPENBLAS "Factorise large LS-SVM systems with OpenBLAS's threaded LAPACK" ON)
 # Portable by default: x86-64-v3 (AVX2, FMA) runs on this project's machines and under their valgrind,
 # which lacks AVX-512 (so not -march=native). Override with -DLSPBD_ARCH_FLAGS=... (empty for none).
