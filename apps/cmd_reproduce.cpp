@@ -19,7 +19,7 @@ struct ReproduceArgs {
   std::string model, task, start, starts, out, summary, field_mode, integrator, ds2_integration, goal;
   std::optional<double> dt, t_max, tol, field_radius, time_scale, max_speed, max_acceleration;
   std::string workspace_min, workspace_max, view;
-  bool avoid = false;
+  bool avoid = false, no_pace = false;
 };
 
 // The task's starts, one per row (goal frame, as the task's model is learnt).
@@ -33,7 +33,7 @@ Eigen::MatrixXd task_starts(const Task& task) {
 
 ReproductionOptions options_from(const ReproduceArgs& a, ReproductionOptions opt) {
   opt.dt = a.dt ? a.dt : opt.dt, opt.t_max = a.t_max ? a.t_max : opt.t_max;
-  opt.tol = a.tol.value_or(opt.tol);
+  if (a.tol) opt.tol = a.tol;
   opt.velocity_field.radius = a.field_radius.value_or(opt.velocity_field.radius);
   if (!a.field_mode.empty()) opt.velocity_field.mode = velocity_field_mode_from_string(a.field_mode.c_str());
   opt.time_scale = a.time_scale.value_or(opt.time_scale);
@@ -43,6 +43,7 @@ ReproductionOptions options_from(const ReproduceArgs& a, ReproductionOptions opt
   if (!a.goal.empty()) opt.goal = parse_vector(a.goal, "--goal");
   opt.max_speed = a.max_speed.value_or(opt.max_speed);
   opt.max_acceleration = a.max_acceleration.value_or(opt.max_acceleration);
+  if (a.no_pace) opt.pace.enabled = false;
   if (a.workspace_min.empty() != a.workspace_max.empty())
     throw InvalidArgument("--workspace-min and --workspace-max go together");
   if (!a.workspace_min.empty()) {
@@ -136,7 +137,9 @@ void add_reproduce_command(CLI::App& app) {
   cmd->add_option("--t-max", a->t_max,
                   "time limit, s (default: 3 x the longest demo, or for a stable model the time its guaranteed rate "
                   "takes from twice the demos' reach, if longer)");
-  cmd->add_option("--tol", a->tol, "convergence tolerance, position units (default 1)");
+  cmd->add_option("--tol", a->tol,
+                  "convergence tolerance, position units (default: 0.001 x the demos' reach, their largest "
+                  "distance from the goal)");
   cmd->add_option("--velocity-field", a->field_radius,
                   "velocity field radius R at the goal (0 = off; default: the task's, or a tenth of the demos' reach)");
   cmd->add_option("--velocity-field-mode", a->field_mode, "radial | per-axis (default radial)")
@@ -148,8 +151,13 @@ void add_reproduce_command(CLI::App& app) {
                   "model-velocity (eq. 8 with f_xdot, default) | state-velocity")
       ->check(CLI::IsMember({"model-velocity", "state-velocity"}));
   cmd->add_option("--goal", a->goal, "goal g1,g2,... (default: the model's)");
-  cmd->add_option("--max-speed", a->max_speed, "speed limit, units/s (0 = off)");
-  cmd->add_option("--max-acceleration", a->max_acceleration, "acceleration limit, units/s^2 (0 = off)");
+  cmd->add_option("--max-speed", a->max_speed,
+                  "speed limit, units/s (default: the demos' peak speed, unless --no-pace; 0 = that default)");
+  cmd->add_option("--max-acceleration", a->max_acceleration,
+                  "acceleration limit, units/s^2 (default: the demos' 99th-percentile acceleration, from rest at the "
+                  "start, unless --no-pace; 0 = that default)");
+  cmd->add_flag("--no-pace", a->no_pace,
+                "no default speed and acceleration limits from the demos' pace (the model's own speed)");
   cmd->add_option("--workspace-min", a->workspace_min, "workspace box: lower corner a,b,... (with --workspace-max)");
   cmd->add_option("--workspace-max", a->workspace_max, "workspace box: upper corner a,b,...");
   cmd->add_option("-o,--output", a->out, "trajectories CSV: start,t,<names>,d_<names>,dd_<names>")->required();

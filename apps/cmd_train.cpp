@@ -17,7 +17,7 @@ namespace lspbd::cli {
 namespace {
 
 struct TrainArgs {
-  std::string demos, columns, model_type = kDefaultModelKind, goal, out, approx;
+  std::string demos, columns, model_type = kDefaultModelKind, goal, out, approx, units;
   std::optional<double> sigma, C, training_rate;
   int stride = 1;
   bool cv = false, no_preprocess = false, no_smooth = false, no_trim = false, no_align = false, no_check = false,
@@ -27,7 +27,13 @@ struct TrainArgs {
 void run_train(const TrainArgs& a) {
   DemoCsvOptions csv;
   if (!a.columns.empty()) csv.columns = split_names(a.columns);
-  const Demonstrations recorded = read_demonstrations(a.demos, csv);
+  Demonstrations recorded = read_demonstrations(a.demos, csv);
+  if (!a.units.empty()) {
+    if (!is_unit_name(a.units))
+      throw InvalidArgument("--units: a length unit is 1-16 letters, digits or '_' (mm, m, in), got '" +
+                            a.units.substr(0, 32) + "'");
+    recorded.unit = a.units;
+  }
   TrainingOptions o;
   o.kind = a.model_type;
   const ModelKind& kind = model_kind(o.kind);
@@ -61,7 +67,8 @@ void run_train(const TrainArgs& a) {
               << rms(block_residuals(p.X, p.Y, p.block, LssvmParams{*a.sigma, *a.C})) << "\n";
   }
   const auto t0 = std::chrono::steady_clock::now();
-  save_motion_model(a.out, *r.model);
+  const nlohmann::json training = training_json(r);
+  save_motion_model(a.out, *r.model, &training);
   if (a.timings) {
     std::cerr << "train: seconds:";
     for (const auto& [step, s] : r.seconds) std::cerr << " " << step << " " << s << ",";
@@ -76,6 +83,9 @@ void add_train_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("train", "Learn a motion model from demonstrations (LS-SVM, eq. 1-7)");
   set_example(cmd, "lspbd train --demos examples/demos_2d.csv -o model.json");
   cmd->add_option("--demos", a->demos, "demonstrations: CSV (demo,t,<positions>) or a LASA .mat file")->required();
+  cmd->add_option("--units", a->units,
+                  "the positions' length unit, stored in the model (default: the CSV's '# units: <u>' line, else "
+                  "none); no default depends on it: tolerances, radii, speeds are relative to the demos");
   cmd->add_option("--columns", a->columns, "position columns of a CSV, e.g. x,y,z (default: all but demo, t)");
   std::vector<std::string> kinds;
   for (const auto& k : model_kinds()) kinds.push_back(k.name);

@@ -52,6 +52,7 @@ reproduction:
   dt: 0.05                  # s; the position recursion steps at the training period instead
   t_max: 120
   tol: 1.0
+  pace: false               # the paper's unguarded motion (its velocity characteristic is an explicit limit)
   velocity_field: {radius: 40, mode: radial}
 
 experiment:

@@ -17,12 +17,14 @@ add_executable(lspbd_tests
   motion/test_registry.cpp
   reproduce/test_reproduction.cpp
   reproduce/test_generator.cpp
+  reproduce/test_step_guarantee.cpp
   reproduce/test_modulation.cpp
   motion/test_velocity_field.cpp
   core/test_geometry.cpp
   evaluate/test_metrics.cpp
   evaluate/test_convergence_check.cpp
   task/test_task.cpp
+  task/test_training.cpp
   task/test_tune.cpp
   task/test_view.cpp
   reproduce/test_safety.cpp

@@ -29,7 +29,10 @@ void bind_motion_model(py::module_& m) {
       .def_readonly("stride", &DemoSummary::stride)
       .def_readonly("longest_duration", &DemoSummary::longest_duration)
       .def_readonly("mean_speed", &DemoSummary::mean_speed)
-      .def_readonly("extent", &DemoSummary::extent);
+      .def_readonly("extent", &DemoSummary::extent)
+      .def_readonly("peak_speed", &DemoSummary::peak_speed)
+      .def_readonly("acceleration_p99", &DemoSummary::acceleration_p99)
+      .def_readonly("unit", &DemoSummary::unit);
 
   py::class_<MotionModel, std::shared_ptr<MotionModel>>(m, "MotionModel",
                                                         "A trained motion model in a goal frame (immutable).")

@@ -49,8 +49,17 @@ void bind_reproduction(py::module_& m) {
   m.def("modulation_matrix", &modulation_matrix, py::arg("x"), py::arg("obstacle"), py::arg("params"),
         py::arg("reference"), "M = E D E^-1 of one obstacle at x, built explicitly.");
 
+  py::class_<PaceLimits>(m, "PaceLimits",
+                         "The demonstrator's pace as default limits: speed_factor x the demos' peak speed, "
+                         "acceleration_factor x their 99th-percentile acceleration (where max_speed / "
+                         "max_acceleration are 0), the model's direction kept.")
+      .def(py::init<>())
+      .def_readwrite("enabled", &PaceLimits::enabled)
+      .def_readwrite("speed_factor", &PaceLimits::speed_factor)
+      .def_readwrite("acceleration_factor", &PaceLimits::acceleration_factor);
+
   py::class_<ReproductionOptions>(m, "ReproductionOptions", "Unset values take defaults from the model's demos.")
-      .def(py::init([](std::optional<double> dt, std::optional<double> t_max, double tol, double velocity_field,
+      .def(py::init([](std::optional<double> dt, std::optional<double> t_max, std::optional<double> tol, double velocity_field,
                        VelocityFieldMode mode, double time_scale, std::optional<Eigen::VectorXd> goal,
                        Integrator integrator, Ds2Integration ds2, double max_acceleration) {
              ReproductionOptions o;
@@ -66,7 +75,7 @@ void bind_reproduction(py::module_& m) {
              o.max_acceleration = max_acceleration;
              return o;
            }),
-           py::arg("dt") = py::none(), py::arg("t_max") = py::none(), py::arg("tol") = 1.0,
+           py::arg("dt") = py::none(), py::arg("t_max") = py::none(), py::arg("tol") = py::none(),
            py::arg("velocity_field") = 0.0, py::arg("velocity_field_mode") = VelocityFieldMode::Radial,
            py::arg("time_scale") = 1.0, py::arg("goal") = py::none(), py::arg("integrator") = Integrator::Euler,
            py::arg("ds2_integration") = Ds2Integration::ModelVelocity, py::arg("max_acceleration") = 0.0)
@@ -84,6 +93,7 @@ void bind_reproduction(py::module_& m) {
       .def_readwrite("stall_time", &ReproductionOptions::stall_time)
       .def_readwrite("divergence_radius", &ReproductionOptions::divergence_radius)
       .def_readwrite("max_speed", &ReproductionOptions::max_speed)
+      .def_readwrite("pace", &ReproductionOptions::pace)
       .def_readwrite("workspace_min", &ReproductionOptions::workspace_min)
       .def_readwrite("workspace_max", &ReproductionOptions::workspace_max)
       .def_readwrite("modulation", &ReproductionOptions::modulation)

@@ -91,7 +91,9 @@ class MotionModelEstimator(BaseEstimator):
     """An LS-SVM motion model learned from demonstrations (the same as `lspbd train`).
 
     type: 'position' (eq. 1), 'ds1' (eq. 2) or 'ds2' (eq. 2, 7, 8); sigma, C: the LS-SVM's (eq. 3, 6);
-    dt: the sample period of demonstrations given as arrays, s; stride: train on every stride-th sample.
+    dt: the sample period of demonstrations given as arrays, s; stride: train on every stride-th sample;
+    tol: the reproductions' convergence tolerance, position units (default: 0.001 x the demos' reach, as
+    `lspbd reproduce`).
     After fit: model_ (an lspbd.LssvmMotionModel), dim_ and n_features_in_ (both d).
 
     X, in fit, reproduce and score, is like lspbd.Demonstration's x: a 2-D array (n_steps, d) is ONE
@@ -106,12 +108,13 @@ class MotionModelEstimator(BaseEstimator):
     reproduce(X) gives the reproductions; score(X) measures them.
     """
 
-    def __init__(self, type="ds2", sigma=1.0, C=1.0, dt=0.01, stride=1):
+    def __init__(self, type="ds2", sigma=1.0, C=1.0, dt=0.01, stride=1, tol=None):
         self.type = type
         self.sigma = sigma
         self.C = C
         self.dt = dt
         self.stride = stride
+        self.tol = tol
 
     def _demonstrations(self, demos, names):
         dim = demos[0].shape[1]
@@ -156,7 +159,8 @@ class MotionModelEstimator(BaseEstimator):
         return out
 
     def _reproduce(self, x):
-        options = _lspbd.ReproductionOptions(dt=float(self.dt), goal=x[-1])
+        options = _lspbd.ReproductionOptions(dt=float(self.dt), goal=x[-1],
+                                             tol=None if self.tol is None else float(self.tol))
         generator = _lspbd.MotionGenerator(self.model_, options)
         generator.reset(x[0])
         out = np.empty_like(x)
@@ -167,10 +171,16 @@ class MotionModelEstimator(BaseEstimator):
         return out
 
     def score(self, X, y=None):
-        """Minus the mean over the demonstrations of the RMS distance between each one and its reproduction
-        (position units; higher is better, 0 is perfect)."""
+        """Minus the mean over the demonstrations of the RMS distance between each one and its reproduction,
+        as a share of the demonstration's reach (its largest distance from its end): the same score for the
+        same motion in millimetres or in metres. Higher is better, 0 is perfect."""
         demos = self._checked(X)
-        return -float(np.mean([np.sqrt(np.mean(np.sum((self._reproduce(x) - x) ** 2, axis=1))) for x in demos]))
+        scores = []
+        for x in demos:
+            reach = float(np.max(np.linalg.norm(x - x[-1], axis=1)))
+            rms = np.sqrt(np.mean(np.sum((self._reproduce(x) - x) ** 2, axis=1)))
+            scores.append(rms / reach if reach > 0 else rms)
+        return -float(np.mean(scores))
 
     def _more_tags(self):
         return {"requires_y": False, "allow_nan": False}

@@ -78,6 +78,7 @@ Rollout lasa_rollout(const MotionModel& model, const Eigen::Ref<const VectorXd>&
   o.dt = fixed_steps > 0 && dt > 0 ? dt : p.dt;
   o.t_max = (steps + 1) * *o.dt;
   o.tol = 1e-12;  // the protocol's stop rule decides, not a tolerance
+  o.pace.enabled = false;  // the protocol integrates the model as it is
   o.velocity_field = field;
   o.stall_speed = 1e-300;
   o.stall_time = 1e9;

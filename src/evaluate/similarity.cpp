@@ -85,4 +85,22 @@ double swept_error_area(const Eigen::Ref<const MatrixXd>& a, const Eigen::Ref<co
   return area;
 }
 
+double mean_closest_point_distance(const Eigen::Ref<const MatrixXd>& path, const Eigen::Ref<const MatrixXd>& reference) {
+  if (path.rows() == 0 || reference.rows() == 0 || path.cols() != reference.cols())
+    throw InvalidArgument(cat("closest-point distance: need non-empty paths of the same dimension, got ", path.rows(),
+                              "x", path.cols(), " and ", reference.rows(), "x", reference.cols()));
+  double sum = 0;
+  for (Eigen::Index i = 0; i < path.rows(); ++i) {
+    double best = (path.row(i) - reference.row(0)).squaredNorm();
+    for (Eigen::Index j = 0; j + 1 < reference.rows(); ++j) {
+      const auto seg = reference.row(j + 1) - reference.row(j);  // an expression: nothing allocated
+      const double len2 = seg.squaredNorm();
+      const double u = len2 > 0 ? std::clamp((path.row(i) - reference.row(j)).dot(seg) / len2, 0.0, 1.0) : 0.0;
+      best = std::min(best, (path.row(i) - reference.row(j) - u * seg).squaredNorm());
+    }
+    sum += std::sqrt(best);
+  }
+  return sum / static_cast<double>(path.rows());
+}
+
 }  // namespace lspbd

@@ -1,10 +1,12 @@
 #include "lspbd/io/demonstrations.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 
 #include "core/detail/format.hpp"
 #include "lspbd/core/error.hpp"
+#include "lspbd/core/statistics.hpp"
 
 namespace lspbd {
 using detail::cat;
@@ -109,10 +111,48 @@ Demonstration downsample(const Demonstration& d, int factor) {
   return s;
 }
 
+RecordedPace measure_pace(const Demonstrations& demos) {
+  // Central differences over about kPaceSpan: a human motion's content is below a few Hz, while differences
+  // over one 10 ms period turn 0.1 mm of residual noise into metres per second squared.
+  constexpr double kPaceSpan = 0.05;  // s
+  RecordedPace p;
+  std::vector<double> accelerations, periods;
+  for (const auto& d : demos.demos) {
+    const Index n = d.samples();
+    for (Index i = 1; i < n; ++i) periods.push_back(d.t(i) - d.t(i - 1));
+  }
+  p.sample_period = median(periods);
+  const Index k = std::max<Index>(1, std::lround(0.5 * kPaceSpan / p.sample_period));
+  for (const auto& d : demos.demos) {
+    const Index n = d.samples();
+    if (n < 2 * k + 1) continue;
+    // v at the midpoints i = k .. n-1-k, then a between velocities k samples apart on each side.
+    Eigen::MatrixXd v(n, d.x.cols());
+    v.setZero();
+    for (Index i = k; i + k < n; ++i) {
+      v.row(i) = (d.x.row(i + k) - d.x.row(i - k)) / (d.t(i + k) - d.t(i - k));
+      p.peak_speed = std::max(p.peak_speed, v.row(i).norm());
+    }
+    for (Index i = 2 * k; i + 2 * k < n; ++i)
+      accelerations.push_back((v.row(i + k) - v.row(i - k)).norm() / (d.t(i + k) - d.t(i - k)));
+  }
+  p.acceleration_p99 = quantile(accelerations, 0.99);
+  return p;
+}
+
+bool is_unit_name(std::string_view name) noexcept {
+  if (name.empty() || name.size() > 16) return false;
+  for (const char c : name)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') return false;
+  return true;
+}
+
 Demonstrations downsample(const Demonstrations& demos, int factor) {
   if (factor < 1) throw InvalidArgument(cat("downsample: factor must be >= 1, got ", factor));
   Demonstrations out;
   out.names = demos.names;
+  out.unit = demos.unit;
+  out.recorded_pace = demos.recorded_pace;
   for (const auto& d : demos.demos) {
     Demonstration s = downsample(d, factor);
     s.xdot.resize(0, 0);  // differenced again at the new rate

@@ -68,6 +68,18 @@ bool is_skipped(std::string_view line) {
   return line.empty() || line.front() == '#';
 }
 
+// "# units: mm" (or "# unit: m"): the length unit of the file's positions, a short plain word.
+void read_unit_comment(std::string_view line, std::string& unit) {
+  line = trim(line);
+  line.remove_prefix(1);
+  line = trim(line);
+  for (std::string_view key : {"units:", "unit:"}) {
+    if (line.substr(0, key.size()) != key) continue;
+    const std::string_view value = trim(line.substr(key.size()));
+    if (is_unit_name(value)) unit = std::string(value);
+  }
+}
+
 }  // namespace
 
 namespace detail {
@@ -90,7 +102,10 @@ NumericCsv parse_numeric_csv(std::string_view text, const std::string& file) {
     const std::string_view line = text.substr(pos, nl == std::string_view::npos ? std::string_view::npos : nl - pos);
     pos = nl == std::string_view::npos ? text.size() + 1 : nl + 1;
     ++line_no;
-    if (is_skipped(line)) continue;
+    if (is_skipped(line)) {
+      if (!have_header) read_unit_comment(line, csv.unit);
+      continue;
+    }
     const auto fields = split(line);
     if (!have_header) {
       std::set<std::string> seen;
@@ -459,6 +474,7 @@ Demonstrations read_demonstrations_csv(const fs::path& path, const DemoCsvOption
   }
   Demonstrations out;
   out.names = names;
+  out.unit = csv.unit;
   Index r = 0;
   const Index rows = csv.values.rows();
   while (r < rows) {
@@ -501,7 +517,8 @@ void write_demonstrations_csv(const fs::path& path, const Demonstrations& demos)
 
 std::string format_demonstrations_csv(const Demonstrations& demos) {
   demos.validate();
-  std::string out = "demo,t";
+  std::string out = demos.unit.empty() ? "" : "# units: " + demos.unit + "\n";
+  out += "demo,t";
   const bool vel = demos.demos.front().xdot.size() != 0;
   const bool acc = demos.demos.front().xddot.size() != 0;
   std::vector<std::string> header{"demo", "t"};

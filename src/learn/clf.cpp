@@ -144,7 +144,14 @@ ClfFit fit_clf(const Eigen::Ref<const MatrixXd>& X_G, const Eigen::Ref<const Mat
   // V = x_k^2 scores as well as any: its gradient is orthogonal to every demonstrated velocity, which the
   // objective barely penalises, and such a V gives the correction no grip on the motion (the paper task's
   // held height took 96% of P0 and the reproductions stalled). There V gets a plain quadratic instead.
-  const MatrixXd X_all = X_G(used, Eigen::all) / scale;
+  // On a grid of 2^-32 of the reach: the same recording in millimetres and in metres differs by rounding
+  // (x / 1000 is not exact), which the simplex's many comparisons can turn into another minimum; on the grid
+  // both are the same numbers (the grid is far below any recording's precision).
+  auto on_grid = [](MatrixXd m) {
+    constexpr double kGrid = 4294967296.0;  // 2^32
+    return MatrixXd((m.array() * kGrid).round() / kGrid);
+  };
+  const MatrixXd X_all = on_grid(X_G(used, Eigen::all) / scale);
   Eigen::JacobiSVD<MatrixXd> svd(X_all, Eigen::ComputeThinV);
   const VectorXd& sv = svd.singularValues();
   Index k = 0;
@@ -157,6 +164,7 @@ ClfFit fit_clf(const Eigen::Ref<const MatrixXd>& X_G, const Eigen::Ref<const Mat
     const double un = U.row(i).norm();
     if (un > 0) U.row(i) /= un;
   }
+  U = on_grid(U);
   const Index n = X.rows();
   // The fitted k-dimensional function, as a d-dimensional one: P -> B P B^T, mu -> B mu, and P0 the mean of
   // its eigenvalues on the directions left out.

@@ -2,11 +2,13 @@
 
 #include <cassert>
 #include <cmath>
+#include <vector>
 #include <nlohmann/json.hpp>
 
 #include "core/detail/format.hpp"
 #include "core/detail/json.hpp"
 #include "lspbd/core/error.hpp"
+#include "lspbd/core/statistics.hpp"
 #include "lspbd/io/io.hpp"
 #include "lspbd/io/model_file.hpp"
 #include "lspbd/motion/registry.hpp"
@@ -107,6 +109,24 @@ bool MotionModel::step(const Eigen::Ref<const VectorXd>& state, const Eigen::Ref
   return true;
 }
 
+double MotionModel::lyapunov(const Eigen::Ref<const VectorXd>& position, const Eigen::Ref<const VectorXd>& goal,
+                             Eigen::Ref<VectorXd> grad) const noexcept {
+  assert(position.size() == dim() && goal.size() == dim() && grad.size() == dim());
+  if (!has_lyapunov()) {
+    grad.setZero();
+    return 0.0;
+  }
+  alignas(64) double buffer[kMaxStateDim];
+  Eigen::Map<VectorXd> x_G(buffer, dim());
+  x_G = position - goal;
+  return compute_lyapunov(x_G, grad);
+}
+
+double MotionModel::compute_lyapunov(const Eigen::Ref<const VectorXd>&, Eigen::Ref<VectorXd> grad) const noexcept {
+  grad.setZero();
+  return 0.0;
+}
+
 void MotionModel::compute_step(const Eigen::Ref<const VectorXd>&, double, Eigen::Ref<VectorXd>, Eigen::Ref<VectorXd>,
                                bool) const noexcept {}
 
@@ -152,7 +172,11 @@ json MotionModel::to_json() const {
                 {"stride", summary_.stride},
                 {"longest_duration", summary_.longest_duration},
                 {"mean_speed", summary_.mean_speed},
-                {"extent", summary_.extent}}}};
+                {"extent", summary_.extent},
+                {"peak_speed", summary_.peak_speed},
+                {"acceleration_p99", summary_.acceleration_p99},
+                {"recorded_period", summary_.recorded_period},
+                {"unit", summary_.unit}}}};
 }
 
 TrainingPairs training_pairs(const Demonstrations& demos, ModelType type, const Eigen::Ref<const VectorXd>& goal,
@@ -214,6 +238,12 @@ DemoSummary summarise_demos(const Demonstrations& demos, const Eigen::Ref<const 
     for (Index i = 0; i < d.samples(); ++i) s.extent = std::max(s.extent, (d.x.row(i) - goal.transpose()).norm());
   }
   s.mean_speed = time > 0 ? length / time : 0;
+  // The pace: the recording's, when training measured it before downsampling; else these samples'.
+  const RecordedPace pace = demos.recorded_pace ? *demos.recorded_pace : measure_pace(demos);
+  s.peak_speed = pace.peak_speed;
+  s.acceleration_p99 = pace.acceleration_p99;
+  if (demos.recorded_pace) s.recorded_period = pace.sample_period;
+  s.unit = demos.unit;
   return s;
 }
 
@@ -228,8 +258,9 @@ VectorXd checked_training_goal(const Demonstrations& demos, const std::optional<
   return g;
 }
 
-void save_motion_model(const std::filesystem::path& path, const MotionModel& model) {
+void save_motion_model(const std::filesystem::path& path, const MotionModel& model, const json* training) {
   json j{{"format", kMotionModelFormat}, {"version", kMotionModelVersion}, {"model", model.to_json()}};
+  if (training && !training->is_null()) j["training"] = *training;
   write_versioned_json(path, j);  // atomic, and refuses what load_motion_model would not read back
 }
 
@@ -259,6 +290,18 @@ std::unique_ptr<MotionModel> motion_model_from_json(const json& m, const std::st
   s.longest_duration = detail::get_number(d, "longest_duration", dwhere);
   s.mean_speed = detail::get_number(d, "mean_speed", dwhere);
   s.extent = detail::get_number(d, "extent", dwhere);
+  // The pace and the unit came later: a file without them has no default pace limits and no stated unit.
+  if (d.contains("peak_speed")) s.peak_speed = detail::get_number(d, "peak_speed", dwhere);
+  if (d.contains("acceleration_p99")) s.acceleration_p99 = detail::get_number(d, "acceleration_p99", dwhere);
+  if (d.contains("recorded_period")) s.recorded_period = detail::get_number(d, "recorded_period", dwhere);
+  if (!(s.recorded_period >= 0) || !std::isfinite(s.recorded_period))
+    throw InputError(cat(dwhere, ": recorded_period must be a finite number >= 0"));
+  if (d.contains("unit")) s.unit = detail::get_string(d, "unit", dwhere);
+  if (!(s.peak_speed >= 0) || !(s.acceleration_p99 >= 0) || !std::isfinite(s.peak_speed) ||
+      !std::isfinite(s.acceleration_p99))
+    throw InputError(cat(dwhere, ": peak_speed and acceleration_p99 must be finite numbers >= 0"));
+  if (!s.unit.empty() && !is_unit_name(s.unit))
+    throw InputError(cat(dwhere, ": unit must be 1-16 letters, digits or '_'"));
   if (!(s.sample_period > 0) || s.stride < 1 || !(s.longest_duration > 0))
     throw InputError(cat(dwhere, ": sample_period and longest_duration must be > 0 and stride >= 1"));
   const std::string learner = detail::get_string(m, "learner", where);

@@ -1,5 +1,6 @@
 #include "lspbd/reproduce/generator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -13,13 +14,26 @@ using detail::require;
 using Eigen::Index;
 using Eigen::VectorXd;
 
+namespace {
+// Step control (docs/design.md, "The guarantee at every executed step"): a sub-step h is taken when
+// V(x + h f) <= V(x) + kArmijo h grad V . f (sufficient decrease); otherwise h is halved. At most
+// kMaxEvaluations model evaluations per cycle: a cycle that runs out ends short of dt (slower, never uphill).
+constexpr double kArmijo = 1e-4;
+constexpr int kMaxEvaluations = 64;
+constexpr int kMaxHalvings = 30;
+}  // namespace
+
 MotionGenerator::MotionGenerator(const MotionModel& model, const ReproductionOptions& options)
     : model_(&model),
       opt_(resolve(model, options)),
       field_(opt_.velocity_field, model.dim()),
       closing_rate_(model.guaranteed_rate() * opt_.time_scale) {
   const Index n = model.dim();
-  for (VectorXd* v : {&x_, &v_, &a_, &xp_, &vs_, &k1_, &k2_, &k3_, &k4_, &tmp_}) v->setZero(n);
+  for (VectorXd* v : {&x_, &v_, &a_, &xp_, &vs_, &k1_, &k2_, &k3_, &k4_, &tmp_, &f0_, &grad_, &grad2_, &trial_})
+    v->setZero(n);
+  trial_state_.setZero(model.state_dim());
+  trial_next_.setZero(model.state_dim());
+  guarded_ = model.has_lyapunov() && model.type() != ModelType::PositionRecursion;
   state_.setZero(model.state_dim());
   f_.setZero(model.output_dim());
   memo_.setZero(model.state_dim());
@@ -82,8 +96,11 @@ void MotionGenerator::advance_model() noexcept {
     case ModelType::FirstOrderDs: {
       m.evaluate(x_, g, k1_);  // eq. 2
       k1_ *= s;
+      f0_ = k1_;
       if (field_.update(x_, k1_, g)) {
         field_.advance(x_, tmp_, g, dt);
+      } else if (guarded_) {
+        advance_ds1_guarded();
       } else if (opt_.integrator == Integrator::Euler) {
         x_ += dt * k1_;
       } else {
@@ -107,6 +124,8 @@ void MotionGenerator::advance_model() noexcept {
       if (m.has_step()) {  // the model's own exact step (stable-ds2), over the model's time s dt
         if (field_.update(x_, vs_, g)) {
           field_.advance(x_, vs_, g, dt);
+        } else if (guarded_) {
+          advance_ds2_guarded();
         } else {
           // The model's memo holds f at the last step's next position: reusable if the arm is still there.
           const bool memo_valid = memo_valid_ && x_ == memo_x_ && g == memo_goal_;
@@ -135,6 +154,89 @@ void MotionGenerator::advance_model() noexcept {
       break;
     }
   }
+}
+
+void MotionGenerator::advance_ds1_guarded() noexcept {
+  // k1_ holds s f(x_). Sub-steps of h cover dt, each accepted on sufficient decrease of V; after an accepted
+  // one h may grow back (doubling, at most to what is left of dt).
+  const MotionModel& m = *model_;
+  const VectorXd& g = opt_.goal;
+  const double dt = opt_.dt, s = opt_.time_scale;
+  double left = dt, h = dt, V = m.lyapunov(x_, g, grad_);
+  int evaluations = 1, halvings = 0;
+  while (left > 1e-12 * dt && evaluations < kMaxEvaluations && halvings <= kMaxHalvings) {
+    h = std::min(h, left);
+    if (opt_.integrator == Integrator::Euler) {
+      trial_ = x_ + h * k1_;
+    } else {  // RK4 from x_ over h
+      tmp_ = x_ + 0.5 * h * k1_;
+      m.evaluate(tmp_, g, k2_);
+      k2_ *= s;
+      tmp_ = x_ + 0.5 * h * k2_;
+      m.evaluate(tmp_, g, k3_);
+      k3_ *= s;
+      tmp_ = x_ + h * k3_;
+      m.evaluate(tmp_, g, k4_);
+      k4_ *= s;
+      evaluations += 3;
+      trial_ = x_ + (h / 6.0) * (k1_ + 2.0 * k2_ + 2.0 * k3_ + k4_);
+    }
+    const double slope = grad_.dot(k1_);
+    const double V1 = m.lyapunov(trial_, g, grad2_);
+    if (!(V1 <= V + kArmijo * h * std::min(slope, 0.0)) && V > 0) {
+      h *= 0.5;
+      ++halvings;
+      continue;
+    }
+    x_ = trial_;
+    V = V1;
+    grad_ = grad2_;
+    left -= h;
+    if (left <= 1e-12 * dt) break;
+    m.evaluate(x_, g, k1_);
+    k1_ *= s;
+    ++evaluations;
+    h = std::min(2.0 * h, dt);
+  }
+}
+
+void MotionGenerator::advance_ds2_guarded() noexcept {
+  // The model's own exact step (stable-ds2), split where its position step would climb V while the velocity
+  // points down V: the continuous motion decreases V there, so must the executed one. Where the velocity
+  // points up V (its error to f's flow not yet decayed), the continuous motion climbs too and the step stands.
+  const MotionModel& m = *model_;
+  const VectorXd& g = opt_.goal;
+  const Index n = m.dim();
+  const double dt = opt_.dt, s = opt_.time_scale;
+  double left = dt, h = dt, V = m.lyapunov(x_, g, grad_);
+  int evaluations = 0, halvings = 0;
+  bool memo_valid = memo_valid_ && x_ == memo_x_ && g == memo_goal_;
+  while (left > 1e-12 * dt && evaluations < kMaxEvaluations && halvings <= kMaxHalvings) {
+    h = std::min(h, left);
+    trial_state_.head(n) = x_;
+    trial_state_.tail(n) = vs_ / s;
+    (void)m.step(trial_state_, g, s * h, trial_next_, memo_, memo_valid);
+    ++evaluations;
+    const double slope = grad_.dot(vs_);
+    trial_ = trial_next_.head(n);
+    const double V1 = m.lyapunov(trial_, g, grad2_);
+    if (slope < 0 && V > 0 && !(V1 <= V + kArmijo * h * slope)) {
+      h *= 0.5;
+      ++halvings;
+      memo_valid = false;  // the trial overwrote the memo with f at a position not taken
+      continue;
+    }
+    x_ = trial_;
+    vs_ = s * trial_next_.tail(n);
+    V = V1;
+    grad_ = grad2_;
+    left -= h;
+    memo_valid = true;
+    h = std::min(2.0 * h, dt);
+  }
+  memo_x_ = x_;
+  memo_goal_ = g;
+  memo_valid_ = memo_valid;
 }
 
 void MotionGenerator::classify() noexcept {
@@ -231,6 +333,60 @@ bool MotionGenerator::limit_motion() noexcept {
   return true;
 }
 
+bool MotionGenerator::limit_pace(Eigen::Ref<VectorXd> u, const Eigen::Ref<const VectorXd>& v) noexcept {
+  // u: the velocity asked for, v: the one executed before it. The executed one becomes s u, s in [0, 1] as large
+  // as the pace allows: |s u| <= the pace's speed, |s u - v| <= its acceleration x dt. Scaling keeps the model's
+  // direction (its path; and V's decrease, docs/design.md). Where no s keeps the acceleration (the path turns
+  // faster than the demonstrator turned), the velocity turns toward u at the acceleration limit instead;
+  // keep_descent() then makes sure that step still goes down V.
+  const double uu = u.squaredNorm();
+  if (!(uu > 0)) return false;
+  double s_max = 1.0;
+  if (opt_.pace_speed > 0) s_max = std::min(1.0, opt_.pace_speed / std::sqrt(uu));
+  double s = s_max;
+  if (opt_.pace_acceleration > 0) {
+    // |s u - v|^2 <= r^2: s^2 uu - 2 s uv + vv - r^2 <= 0, an interval [lo, hi] of s when it has a root.
+    const double r = opt_.pace_acceleration * opt_.dt, uv = u.dot(v), vv = v.squaredNorm();
+    const double disc = uv * uv - uu * (vv - r * r);
+    const double root = disc >= 0 ? std::sqrt(disc) : 0.0, lo = (uv - root) / uu, hi = (uv + root) / uu;
+    if (!(disc >= 0 && hi >= 0 && lo <= s_max)) {
+      k4_ = s_max * u - v;  // the change wanted, at most r of it
+      u = v + (r / k4_.norm()) * k4_;
+      if (opt_.pace_speed > 0 && u.norm() > opt_.pace_speed) u *= opt_.pace_speed / u.norm();
+      return true;
+    }
+    s = std::clamp(s_max, std::max(lo, 0.0), hi);
+  }
+  if (s == 1.0) return false;
+  u *= s;
+  return true;
+}
+
+bool MotionGenerator::keep_descent() noexcept {
+  // The executed step x_ (from xp_) after the limits: if it climbs V, it is replaced by a step along f at the
+  // step's start (f0_, down V: grad V . f <= -rho), as long as the limits allow, then halved until V decreases.
+  const MotionModel& m = *model_;
+  const VectorXd& g = opt_.goal;
+  const double V0 = m.lyapunov(xp_, g, grad_);
+  if (!(V0 > 0) || m.lyapunov(x_, g, grad2_) < V0) return false;
+  const double dt = opt_.dt, ff = f0_.squaredNorm();
+  if (!(ff > 0)) {
+    x_ = xp_;
+    return true;
+  }
+  // The largest share of f0 within the pace's speed, nearest the current velocity otherwise.
+  double s = 1.0;
+  if (opt_.pace_speed > 0) s = std::min(s, opt_.pace_speed / std::sqrt(ff));
+  if (opt_.max_speed > 0) s = std::min(s, opt_.max_speed / std::sqrt(ff));
+  if (opt_.pace_acceleration > 0) s = std::min(s, std::max(v_.dot(f0_) / ff, 0.0) + opt_.pace_acceleration * dt / std::sqrt(ff));
+  for (int k = 0; k <= kMaxHalvings; ++k, s *= 0.5) {
+    x_ = xp_ + (dt * s) * f0_;
+    if (m.lyapunov(x_, g, grad2_) < V0) return true;
+  }
+  x_ = xp_;  // V cannot rise: hold for this cycle (the next starts from rest along f)
+  return true;
+}
+
 Status MotionGenerator::step() noexcept { return advance(opt_.obstacles); }
 
 Status MotionGenerator::advance(const std::vector<Obstacle>& obstacles) noexcept {
@@ -269,6 +425,19 @@ Status MotionGenerator::advance(const std::vector<Obstacle>& obstacles) noexcept
   }
   const bool limited = opt_.max_speed > 0 || opt_.workspace || opt_.max_acceleration > 0;
   if (limited && limit_motion()) changed = true;
+  const bool paced = opt_.pace_speed > 0 || opt_.pace_acceleration > 0;
+  // A model with its own step (stable-ds2) moves this cycle by the velocity it ended the last with: the pace
+  // limits the velocity it ends this one with (the next cycle's motion) against this cycle's.
+  const bool own_step = model_->has_step() && model_->type() == ModelType::SecondOrderDs;
+  if (paced && own_step && !modulated) {
+    (void)limit_pace(vs_, tmp_);
+  } else if (paced && limit_pace(tmp_, v_)) {
+    x_ = xp_ + dt * tmp_;
+    changed = true;
+  }
+  if (changed && guarded_ && !modulated && !opt_.workspace && !field_.active() &&
+      model_->type() == ModelType::FirstOrderDs && keep_descent())
+    changed = true;
   if (changed) {
     tmp_ = (x_ - xp_) / dt;
     // The DS state follows the executed motion under the limits. Not under the modulation: fed back, its

@@ -36,6 +36,10 @@ const char* to_string(Status status) noexcept {
 
 double suggested_field_radius(const MotionModel& model) noexcept { return 0.1 * model.demos().extent; }
 
+double default_tol(const MotionModel& model, const ReproductionOptions& o) noexcept {
+  return o.tol ? *o.tol : kDefaultTolShare * model.demos().extent;
+}
+
 double default_t_max(const MotionModel& model, const ReproductionOptions& o) noexcept {
   const DemoSummary& d = model.demos();
   const double s = o.time_scale > 0 ? o.time_scale : 1.0;  // the motion runs s times faster
@@ -45,7 +49,8 @@ double default_t_max(const MotionModel& model, const ReproductionOptions& o) noe
   double rate = model.guaranteed_rate();
   if (o.velocity_field.radius > 0 && o.velocity_field.min_rate > 0) rate = std::min(rate, o.velocity_field.min_rate);
   const double reach = 2.0 * d.extent;
-  if (rate > 0 && o.tol > 0 && reach > o.tol) t = std::max(t, std::log(reach / o.tol) / (rate * s));
+  const double tol = default_tol(model, o);
+  if (rate > 0 && tol > 0 && reach > tol) t = std::max(t, std::log(reach / tol) / (rate * s));
   return t;
 }
 
@@ -71,7 +76,8 @@ ResolvedOptions resolve(const MotionModel& model, const ReproductionOptions& o) 
   } else {
     // Time scaling runs the motion s times faster: the defaults follow t -> t / s, so that the default
     // reproduction takes the same steps along the same path, each dt / s long (s f(x) dt / s = f(x) dt).
-    r.dt = o.dt.value_or(d.sample_period / o.time_scale);
+    const double period = d.recorded_period > 0 ? d.recorded_period : d.sample_period;
+    r.dt = o.dt.value_or(period / o.time_scale);
   }
   require(std::isfinite(r.dt) && r.dt > 0, cat("dt must be a finite number > 0, got ", r.dt));
   r.t_max = o.t_max.value_or(default_t_max(model, o));
@@ -80,8 +86,10 @@ ResolvedOptions resolve(const MotionModel& model, const ReproductionOptions& o) 
                                " s): the reproduction would take no step; lower dt or raise t_max"));
   require(r.t_max / r.dt <= kMaxSteps, cat("t_max / dt = ", r.t_max / r.dt, " steps, more than the limit of ",
                                            kMaxSteps, "; raise dt or lower t_max"));
-  r.tol = o.tol;
-  require(std::isfinite(r.tol) && r.tol > 0, cat("tol must be a finite number > 0, got ", r.tol));
+  r.tol = default_tol(model, o);
+  require(std::isfinite(r.tol) && r.tol > 0,
+          o.tol ? cat("tol must be a finite number > 0, got ", r.tol)
+                : cat("the model's demonstrations have no reach (extent ", d.extent, "): give a tolerance"));
   r.time_scale = o.time_scale;
   r.goal = o.goal ? *o.goal : model.goal();
   require(r.goal.size() == model.dim(),
@@ -103,6 +111,15 @@ ResolvedOptions resolve(const MotionModel& model, const ReproductionOptions& o) 
   r.max_speed = o.max_speed;
   require(std::isfinite(r.max_speed) && r.max_speed >= 0,
           cat("max speed must be a finite number >= 0, got ", r.max_speed));
+  const PaceLimits& p = o.pace;
+  require(std::isfinite(p.speed_factor) && p.speed_factor > 0 && std::isfinite(p.acceleration_factor) &&
+              p.acceleration_factor > 0,
+          cat("pace: the speed and acceleration factors must be finite numbers > 0, got ", p.speed_factor, " and ",
+              p.acceleration_factor));
+  if (p.enabled && !position) {  // the position recursion steps by its fixed period (eq. 1): no pace to keep
+    if (r.max_speed == 0) r.pace_speed = p.speed_factor * d.peak_speed * o.time_scale;
+    if (r.max_acceleration == 0) r.pace_acceleration = p.acceleration_factor * d.acceleration_p99 * o.time_scale * o.time_scale;
+  }
   require(o.workspace_min.has_value() == o.workspace_max.has_value(), "workspace: give both its min and its max");
   if (o.workspace_min) {
     r.workspace = true;

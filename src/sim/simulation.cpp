@@ -373,7 +373,7 @@ static SimResult simulate_unchecked(const robot::Arm& arm, const MotionModel& mo
   // The DS converges 10% inside the task's tolerance: the tool trails its reference by the tracking error
   // (under 0.1 mm, test), and the run has reached the goal only when the tool is within the task's tolerance.
   ReproductionOptions ro_ctrl = ro;
-  ro_ctrl.tol = 0.9 * ro.tol;
+  ro_ctrl.tol = 0.9 * default_tol(model, ro);
   robot::ArmController ctrl(arm, model, ro_ctrl, frame, cp, preferred_posture(arm), tool_down());
   const bool observing = cp.contact.observer;
   std::mt19937_64 rng(o.noise.seed);

@@ -20,6 +20,7 @@ std::vector<ExperimentConfig> paper_configs(const Task& task) {
     c.reproduction = task.reproduction;
     c.reproduction.modulation = {};  // the paper's motion, unguarded, even when the task avoids its obstacles
     c.reproduction.obstacles.clear();
+    c.reproduction.pace.enabled = false;  // the replica's published figures were run without the pace limits
     if (type == ModelType::PositionRecursion) c.reproduction.dt.reset();  // it steps at its training period
     c.paper = paper;
     out.push_back(std::move(c));
@@ -87,6 +88,7 @@ std::vector<ExperimentConfig> paper_configs(const Task& task) {
       c.reproduction = task.reproduction;
       c.reproduction.modulation = {};
       c.reproduction.obstacles.clear();
+      c.reproduction.pace.enabled = false;
       if (avoid) c.reproduction = avoiding(task, c.reproduction);
       // One stable-ds1 per draw serves all four (the same kind and settings; stable-ds2 is built around it).
       if (kind != "stable-ds1" || avoid) c.model_of = "stable-ds1";

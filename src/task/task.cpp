@@ -235,7 +235,7 @@ void read_model(const Reader& rd, const YAML::Node& root, Task& t) {
 ReproductionOptions read_reproduction(const Reader& rd, const YAML::Node& r, Task& t) {
   ReproductionOptions o;
   rd.keys(r, "reproduction",
-          {"dt", "t_max", "tol", "velocity_field", "time_scale", "max_acceleration", "acceleration_limit_duration",
+          {"dt", "t_max", "tol", "pace", "velocity_field", "time_scale", "max_acceleration", "acceleration_limit_duration",
            "max_speed", "stall_speed", "stall_time", "avoid_obstacles", "safety_margin"});
   if (const auto a = r["avoid_obstacles"]) {
     bool on = false;
@@ -249,7 +249,12 @@ ReproductionOptions read_reproduction(const Reader& rd, const YAML::Node& r, Tas
   if (r["t_max"]) o.t_max = rd.positive(r, "reproduction", "t_max");
   if (o.dt && o.t_max && *o.dt > *o.t_max)
     rd.fail(r["dt"], "reproduction.dt", cat("is longer than reproduction.t_max (", *o.dt, " > ", *o.t_max, " s)"));
-  o.tol = rd.positive(r, "reproduction", "tol", o.tol);
+  if (r["tol"]) o.tol = rd.positive(r, "reproduction", "tol");
+  if (const auto a = r["pace"]) {
+    bool on = true;
+    if (!a.IsScalar() || !YAML::convert<bool>::decode(a, on)) rd.fail(a, "reproduction.pace", "expected true or false");
+    o.pace.enabled = on;
+  }
   o.time_scale = rd.positive(r, "reproduction", "time_scale", 1.0);
   o.max_acceleration = rd.non_negative(r, "reproduction", "max_acceleration", 0.0);
   o.acceleration_limit_duration =

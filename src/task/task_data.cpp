@@ -54,7 +54,7 @@ nlohmann::json geometry_json(const Task& task) {
                                                                     task.reproduction.goal->data() +
                                                                         task.reproduction.goal->size())
                                               : std::vector<double>(task.demos.columns.size(), 0.0)},
-              {"tol", task.reproduction.tol},
+              {"tol", task.reproduction.tol ? json(*task.reproduction.tol) : json(nullptr)},
               {"velocity_field_radius", task.reproduction.velocity_field.radius}};
 }
 

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "core/detail/format.hpp"
@@ -15,6 +16,55 @@ using detail::cat;
 namespace {
 double since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::optional<double> chosen(const LearnReport& r, const char* key) {
+  for (const auto& [k, v] : r.chosen)
+    if (k == key) return v;
+  return std::nullopt;
+}
+
+// Step 4c: the candidate (sigma, C) whose held-out reproductions follow their demonstrations best. Returns the
+// index of the best candidate and its score; `scores` gets every candidate's.
+struct FidelityChoice {
+  double sigma = 0, C = 0;
+  FidelityScore score;
+  std::vector<std::pair<std::pair<double, double>, double>> tried;  // (sigma, C) -> ratio
+};
+
+FidelityChoice choose_for_fidelity(const ModelKind& kind, const Demonstrations& demos, const LearnSettings& s,
+                                   double sigma, double C, const FidelitySelection& f,
+                                   const ReproductionOptions& reproduction) {
+  FidelityOptions fo;
+  fo.reproduction = reproduction;
+  fo.threads = s.threads;
+  fo.max_folds = f.max_folds;
+  FidelityChoice best;
+  double best_ratio = std::numeric_limits<double>::infinity();
+  for (const auto& [fs, fc] : f.candidates) {
+    LearnSettings c = s;
+    c.sigma = sigma * fs;
+    c.C = C * fc;
+    c.sigma_factors.clear();
+    c.Cs.clear();
+    c.threads = 1;  // the folds run in parallel
+    FidelityScore score;
+    try {
+      score = lodo_fidelity([&](const Demonstrations& rest) { return kind.learn(rest, c, nullptr); }, demos, fo);
+    } catch (const NumericalError&) {
+      continue;  // a candidate that cannot be fitted is no candidate
+    }
+    // A candidate whose held-out reproductions do not all converge is worse than any that do.
+    const double ratio = score.all_converged() ? score.ratio() : std::numeric_limits<double>::infinity();
+    best.tried.push_back({{*c.sigma, *c.C}, score.ratio()});
+    if (ratio < best_ratio || best.tried.size() == 1) {
+      best_ratio = ratio;
+      best.sigma = *c.sigma;
+      best.C = *c.C;
+      best.score = std::move(score);
+    }
+  }
+  return best;
 }
 }  // namespace
 
@@ -32,6 +82,7 @@ TrainingResult train_from_recording(const Demonstrations& recorded, const Traini
   const double recorded_rate = 1.0 / recorded.mean_sampling_period();
   if (o.training_rate && !(*o.training_rate >= 0 && std::isfinite(*o.training_rate)))
     throw InvalidArgument(cat("training rate must be a finite number >= 0 Hz, got ", *o.training_rate));
+  demos.recorded_pace = measure_pace(demos);  // at the recorded rate, before downsampling
   const double rate = o.training_rate ? *o.training_rate : suggest_training_rate(demos);
   r.rate_by_rule = !o.training_rate;
   demos = at_training_rate(demos, rate);
@@ -51,10 +102,40 @@ TrainingResult train_from_recording(const Demonstrations& recorded, const Traini
   r.model = kind.learn(demos, s, &r.learning);
   for (const auto& step : r.learning.seconds) r.seconds.push_back(step);
   r.seconds.emplace_back("learn", since(t0));
+  const std::string unit = recorded.unit.empty() ? std::string("units") : recorded.unit;
+  const auto sigma = chosen(r.learning, "sigma"), C = chosen(r.learning, "C");
+  if (o.fidelity.enabled && !o.learn.sigma && sigma && C && kind.type != ModelType::PositionRecursion &&
+      demos.demos.size() >= 3 && !o.fidelity.candidates.empty()) {
+    t0 = std::chrono::steady_clock::now();
+    ReproductionOptions ro = o.checking.reproduction;
+    FidelityChoice f = choose_for_fidelity(kind, demos, s, *sigma, *C, o.fidelity, ro);
+    if (f.sigma != *sigma || f.C != *C) {
+      LearnSettings fixed = s;
+      fixed.sigma = f.sigma;
+      fixed.C = f.C;
+      fixed.sigma_factors.clear();
+      fixed.Cs.clear();
+      LearnReport report;
+      r.model = kind.learn(demos, fixed, &report);
+      report.chosen.insert(report.chosen.end(), {{"velocity_lodo_sigma", *sigma}, {"velocity_lodo_C", *C}});
+      r.learning = std::move(report);
+    }
+    std::ostringstream tried;
+    for (const auto& [sc, ratio] : f.tried) tried << (tried.tellp() ? "; " : "") << sc.first << ", " << sc.second << ": " << ratio;
+    r.lines.push_back(cat("fidelity (", f.score.demos.size(), " demos left out, each reproduced from its start by a ",
+                          "model learnt without it): ", f.score.distance(), " ", unit, " from its demo on average, ",
+                          f.score.ratio(), " x the demos' distance to their nearest sibling (sigma, C: ratio ", tried.str(), ")"));
+    r.fidelity = std::move(f.score);
+    r.seconds.emplace_back("fidelity", since(t0));
+  }
   std::ostringstream chosen;
   for (const auto& [key, value] : r.learning.chosen) chosen << (chosen.tellp() ? ", " : "") << key << " = " << value;
   r.lines.push_back(cat(kind.name, " (", order_name(kind.type), kind.stable ? ", stable" : "", ") from ",
                         demos.demos.size(), " demos", chosen.tellp() ? "; chose " : "", chosen.str()));
+  const DemoSummary& pace = r.model->demos();
+  r.lines.push_back(cat("pace of the demos: peak speed ", pace.peak_speed, " ", unit, "/s, 99th-percentile acceleration ",
+                        pace.acceleration_p99, " ", unit, "/s^2 (a reproduction's default limits); reach ", pace.extent,
+                        " ", unit, recorded.unit.empty() ? " (length unit not stated)" : ""));
   if (o.check) {
     ConvergenceCheckOptions c = o.checking;
     c.threads = c.threads ? c.threads : s.threads;
@@ -70,6 +151,21 @@ TrainingResult train_from_recording(const Demonstrations& recorded, const Traini
   }
   r.demos = std::move(demos);
   return r;
+}
+
+nlohmann::json training_json(const TrainingResult& r) {
+  auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  nlohmann::json j{{"lines", r.lines}, {"warnings", r.warnings}, {"training_rate", number(r.training_rate)},
+                   {"unit", r.model ? r.model->demos().unit : std::string()}};
+  if (r.fidelity) {
+    nlohmann::json demos = nlohmann::json::array();
+    for (const auto& d : r.fidelity->demos)
+      demos.push_back(
+          {{"demo", d.demo}, {"distance", number(d.distance)}, {"sibling", number(d.sibling)}, {"converged", d.converged}});
+    j["fidelity"] = {{"ratio", number(r.fidelity->ratio())}, {"distance", number(r.fidelity->distance())},
+                     {"left_out", demos}};
+  }
+  return j;
 }
 
 }  // namespace lspbd

@@ -104,6 +104,7 @@ TEST(FirstOrderDs, LinearDsFromItsOwnSamplesReproducesTheAnalyticSolution) {
   ro.integrator = Integrator::Rk4;
   ro.tol = 0.05;
   ro.t_max = 8.0;
+  ro.pace.enabled = false;  // the ODE's own solution, which starts at full speed
   const Reproduction r = reproduce(*model, x0, ro);
   EXPECT_EQ(r.status, Status::Converged);
   double worst = 0;

@@ -91,7 +91,7 @@ TEST(GeneratorStep, AConvergedMotionRestartsTowardAMovedGoal) {
   while (gen.step(in, out) == Status::Running) {
   }
   EXPECT_EQ(out.status, Status::Converged);
-  EXPECT_LT((out.position - in.goal).norm(), o.tol);
+  EXPECT_LT((out.position - in.goal).norm(), *o.tol);
 }
 
 TEST(GeneratorStep, BadInputIsIgnoredAndNamed) {

@@ -110,6 +110,7 @@ TEST(Reproduction, StatusesAreClassified) {
   const Reproduction r = reproduce(slowly, Vector2d(5, 0), ot);
   EXPECT_EQ(r.status, Status::Timeout);
   EXPECT_NEAR(r.trajectory.t(r.trajectory.t.size() - 1), 5.0, 1e-9);
+  ot.tol = 1.0;
   EXPECT_EQ(reproduce(slowly, Vector2d(0.5, 0), ot).status, Status::Converged);  // starts within tol
 }
 

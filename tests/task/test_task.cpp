@@ -80,9 +80,9 @@ TEST(Task, TheTrembleIsRealAndTheVelocityFieldRemovesIt) {
     const Reproduction a = reproduce(*model, start, with);
     const Reproduction b = reproduce(*model, start, without);
     EXPECT_EQ(a.status, Status::Converged);
-    EXPECT_LT(a.final_error, t.reproduction.tol);
+    EXPECT_LT(a.final_error, *t.reproduction.tol);
     EXPECT_NE(b.status, Status::Converged);
-    EXPECT_GT(b.final_error, t.reproduction.tol) << "no tremble: the field would not be needed";
+    EXPECT_GT(b.final_error, *t.reproduction.tol) << "no tremble: the field would not be needed";
   }
 }
 

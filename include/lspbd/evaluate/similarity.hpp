@@ -22,4 +22,10 @@ namespace lspbd {
 [[nodiscard]] double swept_error_area(const Eigen::Ref<const Eigen::MatrixXd>& a,
                                       const Eigen::Ref<const Eigen::MatrixXd>& b);
 
+//! Mean over the rows of `path` of the distance to the polyline through the rows of `reference` (its nearest
+//! point on any segment): how far a reproduction strays from a demonstration, whatever their timing. Both
+//! non-empty, same columns; O(n m).
+[[nodiscard]] double mean_closest_point_distance(const Eigen::Ref<const Eigen::MatrixXd>& path,
+                                                 const Eigen::Ref<const Eigen::MatrixXd>& reference);
+
 }  // namespace lspbd

@@ -46,6 +46,15 @@ struct DemoSummary {
   double longest_duration = 0;  //!< longest demo, s
   double mean_speed = 0;        //!< mean speed along the demos, units/s
   double extent = 0;            //!< largest distance of a demo sample from the goal, units
+  //! The demonstrator's pace, from the positions differenced at the training samples (0: unknown, a model file
+  //! written without them): the largest speed, units/s, and the 99th percentile of |acceleration|, units/s^2.
+  //! A reproduction's default limits are set from these (ReproductionOptions::pace).
+  double peak_speed = 0;
+  double acceleration_p99 = 0;
+  //! The recording's sampling period when training downsampled it (0: the demos were learnt as recorded):
+  //! a DS reproduction's default step, so that it runs at the rate the demonstrator was recorded at.
+  double recorded_period = 0;
+  std::string unit;  //!< the demonstrations' length unit ("" when not stated); reported, never a rule's input
 };
 
 //! A trained motion model. Immutable; const members are thread-safe.
@@ -92,6 +101,14 @@ class MotionModel {
   //! The rate (1/s) at which the model guarantees |x - goal| to shrink at least, from every start: 0 when it
   //! guarantees none. The reproduction's default time limit covers the time this rate takes.
   [[nodiscard]] virtual double guaranteed_rate() const noexcept { return 0.0; }
+  //! Whether the model has a Lyapunov function V of the position (V(goal) = 0, V > 0 elsewhere, radially
+  //! unbounded) that its flow decreases: the stable kinds' learned CLF. The generator then checks every executed
+  //! step against it (docs/design.md, "The guarantee at every executed step").
+  [[nodiscard]] virtual bool has_lyapunov() const noexcept { return false; }
+  //! V at `position` (absolute, size dim()) towards `goal`, and its gradient into `grad` (size dim()); 0 with a
+  //! zero gradient when has_lyapunov() is false. Allocates nothing, throws nothing.
+  double lyapunov(const Eigen::Ref<const Eigen::VectorXd>& position, const Eigen::Ref<const Eigen::VectorXd>& goal,
+                  Eigen::Ref<Eigen::VectorXd> grad) const noexcept;
   //! Whether the model has its own discrete step (step()); the generator then uses it instead of eq. 8.
   [[nodiscard]] virtual bool has_step() const noexcept { return false; }
   //! The model's own step of dt > 0 from `state` [x, xdot] (absolute coordinates) towards `goal`, into `next`
@@ -121,6 +138,9 @@ class MotionModel {
                                        const Eigen::Ref<const Eigen::VectorXd>& direction, double fd_step,
                                        Eigen::Ref<Eigen::VectorXd> out,
                                        Eigen::Ref<Eigen::VectorXd> dout) const noexcept;
+  //! V and its gradient in the goal frame (called only when has_lyapunov()).
+  virtual double compute_lyapunov(const Eigen::Ref<const Eigen::VectorXd>& x_G,
+                                  Eigen::Ref<Eigen::VectorXd> grad) const noexcept;
   //! step() in the goal frame: s_G and next_G have the goal subtracted from their positions. Called only when
   //! has_step(); the default (never called) leaves next_G untouched.
   virtual void compute_step(const Eigen::Ref<const Eigen::VectorXd>& s_G, double dt, Eigen::Ref<Eigen::VectorXd> next_G,
@@ -156,8 +176,11 @@ struct TrainingPairs {
 inline constexpr const char* kMotionModelFormat = "lspbd-motion-model";
 inline constexpr int kMotionModelVersion = 1;
 
-//! Saves atomically as a versioned JSON file.
-void save_motion_model(const std::filesystem::path& path, const MotionModel& model);
+//! Saves atomically as a versioned JSON file; `training` (an object, or null for none) is kept beside the model
+//! as the file's "training" key: how the model was made (what the recording's repair found, what was chosen),
+//! for the user, never read back into the model.
+void save_motion_model(const std::filesystem::path& path, const MotionModel& model,
+                       const nlohmann::json* training = nullptr);
 //! Loads a file written by save_motion_model (the kind from its "kind" key, or for older files from
 //! "learner" and "model_type"; see registry.hpp); throws InputError naming the file and key.
 [[nodiscard]] std::unique_ptr<MotionModel> load_motion_model(const std::filesystem::path& path);

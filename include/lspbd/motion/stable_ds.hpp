@@ -33,12 +33,18 @@ class StableDsModel final : public MotionModel {
   //! With the CLF: V decays at least like exp(-gamma t) and V grows quadratically, so |x| like exp(-gamma t / 2).
   [[nodiscard]] double guaranteed_rate() const noexcept override { return clf_ ? 0.5 * correction_.gamma : 0.0; }
   [[nodiscard]] nlohmann::json to_json() const override;
+  //! The CLF, when the model has one.
+  [[nodiscard]] bool has_lyapunov() const noexcept override { return clf_.has_value(); }
 
   //! f without the CLF correction (A x + residual), goal frame; for diagnostics.
   void uncorrected(const Eigen::Ref<const Eigen::VectorXd>& x_G, Eigen::Ref<Eigen::VectorXd> out) const noexcept;
 
  protected:
   void compute(const Eigen::Ref<const Eigen::VectorXd>& s_G, Eigen::Ref<Eigen::VectorXd> out) const noexcept override;
+  double compute_lyapunov(const Eigen::Ref<const Eigen::VectorXd>& x_G,
+                          Eigen::Ref<Eigen::VectorXd> grad) const noexcept override {
+    return clf_->value_gradient(x_G, grad);
+  }
   //! Analytic (fd_step unused): A d + the residual's derivative in the LS-SVM's one pass, then the CLF
   //! correction's derivative by the chain rule (correct_velocity_with_derivative).
   void compute_with_derivative(const Eigen::Ref<const Eigen::VectorXd>& s_G,

@@ -27,10 +27,16 @@ class StableDs2Model final : public MotionModel {
   [[nodiscard]] double fd_step() const noexcept { return fd_step_; }
   [[nodiscard]] nlohmann::json to_json() const override;
   [[nodiscard]] bool has_step() const noexcept override { return true; }
+  //! f's, of the position: the motion converges as f's does once its velocity has joined f's flow.
+  [[nodiscard]] bool has_lyapunov() const noexcept override { return f_->has_lyapunov(); }
   //! f's, once the velocity has joined f's flow (its error decays at K, much faster).
   [[nodiscard]] double guaranteed_rate() const noexcept override { return f_->guaranteed_rate(); }
 
  protected:
+  double compute_lyapunov(const Eigen::Ref<const Eigen::VectorXd>& x_G,
+                          Eigen::Ref<Eigen::VectorXd> grad) const noexcept override {
+    return f_->lyapunov(x_G, zero_, grad);
+  }
   void compute(const Eigen::Ref<const Eigen::VectorXd>& s_G, Eigen::Ref<Eigen::VectorXd> out) const noexcept override;
   //! The exact discretisation of e = xdot - f(x), edot = -K e: x' = x + dt xdot, xdot' = f(x') + exp(-K dt)
   //! (xdot - f(x)). The feed-forward is f's change over the step, not J_f xdot dt: where f turns sharply (the

@@ -103,8 +103,13 @@ class MotionGenerator {
   void fill(GeneratorOutput& out, const std::vector<Obstacle>& obstacles) const noexcept;
   Status advance(const std::vector<Obstacle>& obstacles) noexcept;  // one step, avoiding these obstacles
   void advance_model() noexcept;
+  void advance_ds1_guarded() noexcept;  // step control: every sub-step decreases the model's V (Armijo)
+  void advance_ds2_guarded() noexcept;  // the same on the model's own step
   void classify() noexcept;
   bool limit_motion() noexcept;  // true when it changed the step
+  //! The demonstrator's pace (PaceLimits) on the velocity u asked after v; true when it changed u.
+  bool limit_pace(Eigen::Ref<Eigen::VectorXd> u, const Eigen::Ref<const Eigen::VectorXd>& v) noexcept;
+  bool keep_descent() noexcept;  // the executed step does not raise V (ds1 with a Lyapunov function)
 
   const MotionModel* model_;
   ResolvedOptions opt_;
@@ -122,6 +127,9 @@ class MotionGenerator {
   Eigen::VectorXd memo_, memo_x_, memo_goal_;  // MotionModel::step's memo, and where and toward what it was made
   bool memo_valid_ = false;
   Eigen::VectorXd k1_, k2_, k3_, k4_, tmp_;  // RK4 stages
+  Eigen::VectorXd f0_, grad_, grad2_, trial_;  // f at the step's start (scaled); V's gradients; a trial position
+  Eigen::VectorXd trial_state_, trial_next_;   // ds2's sub-step state
+  bool guarded_ = false;                       // the model has V and the generator checks its steps against it
 };
 
 }  // namespace lspbd

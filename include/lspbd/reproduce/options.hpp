@@ -35,11 +35,28 @@ enum class Ds2Integration {
   StateVelocity,  //!< x += xdot dt + f_xddot dt^2 / 2, xdot += f_xddot dt (the state's own velocity)
 };
 
+//! The share of the demonstrations' reach (DemoSummary::extent) that the default convergence tolerance is:
+//! 0.5 mm on a 500 mm reach, 0.0005 m on the same reach in metres.
+inline constexpr double kDefaultTolShare = 1e-3;
+
+//! The demonstrator's pace as the default limits of a reproduction (DS models whose file records the pace,
+//! DemoSummary::peak_speed and acceleration_p99): where max_speed or max_acceleration is 0, the executed speed
+//! stays within speed_factor x the demonstrations' peak speed and its change within acceleration_factor x their
+//! 99th-percentile acceleration, from rest at the start. The limit scales the model's step, keeping its
+//! direction, so the reproduction follows the model's own path, only slower where the model would outrun the
+//! demonstrator (docs/design.md, "Moving like the demonstrator").
+struct PaceLimits {
+  bool enabled = true;
+  double speed_factor = 1.0;
+  double acceleration_factor = 1.0;
+};
+
 //! Options of a reproduction. Unset optionals take defaults from the model's demonstrations.
 struct ReproductionOptions {
   std::optional<double> dt;     //!< step, s; default the demos' mean sampling period (position: its fixed step)
   std::optional<double> t_max;  //!< s; default: default_t_max()
-  double tol = 1.0;             //!< convergence tolerance, position units
+  //! Convergence tolerance, position units; default kDefaultTolShare x the demonstrations' reach.
+  std::optional<double> tol;
   VelocityFieldParams velocity_field{};  //!< eq. 9-10; radius 0 = off
   //! > 1 runs faster, < 1 slower (DS models only): ds1 integrates s f(x); ds2 integrates eq. 8 (or the model's own
   //! step, MotionModel::step) with s dt and feeds the model the unscaled velocity xdot / s. The defaults of dt and
@@ -55,6 +72,8 @@ struct ReproductionOptions {
   double acceleration_limit_duration = 1e300;  //!< s
   //! Speed limit, units/s (0 = off): the executed velocity is shortened to it.
   double max_speed = 0.0;
+  //! Limits from the demonstrator's pace where max_speed / max_acceleration are 0 (on by default).
+  PaceLimits pace{};
   //! Workspace box (both or neither, dim() entries): the reference never leaves it. The speed toward a wall
   //! is capped so that, with max_acceleration set, the motion can brake to rest before it; a start outside
   //! is moved onto the box.
@@ -74,6 +93,8 @@ struct ReproductionOptions {
 struct ResolvedOptions {
   double dt, t_max, tol, time_scale, stall_speed, stall_time, divergence_radius, max_acceleration,
       acceleration_limit_duration, max_speed;
+  //! The pace's limits (0: none), applied after the explicit ones by scaling the step (PaceLimits).
+  double pace_speed = 0, pace_acceleration = 0;
   bool workspace = false;
   Eigen::VectorXd workspace_min, workspace_max;
   Eigen::VectorXd goal;
@@ -89,6 +110,8 @@ struct ResolvedOptions {
 //! (|k| >= min_rate: bounded time) instead of creeping toward the goal where the learned speed fades.
 [[nodiscard]] double suggested_field_radius(const MotionModel& model) noexcept;
 
+//! The tolerance a reproduction uses: the given one, or kDefaultTolShare x the demonstrations' reach.
+[[nodiscard]] double default_tol(const MotionModel& model, const ReproductionOptions& options) noexcept;
 //! Resolves defaults against the model and validates (InvalidArgument naming the option).
 //! The default time limit, s: 3 x the longest demo, or, when longer, the time the model's guaranteed rate
 //! (MotionModel::guaranteed_rate; with the velocity field's min_rate where that is slower) takes to bring a

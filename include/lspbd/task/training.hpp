@@ -10,17 +10,30 @@
 //       benchmark, lets the learned field creep near the goal: stalls 2-8 mm short on noisy 3-D reaches);
 //   5. a check that reproduces from every demo's start and a ring around it (convergence_check.hpp).
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "lspbd/evaluate/convergence_check.hpp"
+#include "lspbd/evaluate/fidelity.hpp"
 #include "lspbd/motion/registry.hpp"
 #include "lspbd/preprocess/preprocess.hpp"
 
 namespace lspbd {
 
 inline constexpr const char* kDefaultModelKind = "stable-ds1";
+
+//! Step 4c: among a few (sigma, C) around the leave-one-demonstration-out choice of step 4 (which scores
+//! velocities), the one whose reproductions follow held-out demonstrations best (lodo_fidelity: learnt
+//! without a demonstration, reproduced from its start, measured against it). Only when sigma and C are chosen
+//! (not given) and the kind reports them.
+struct FidelitySelection {
+  bool enabled = true;
+  //! Candidates as (sigma factor, C factor) of step 4's choice; the first is that choice itself.
+  std::vector<std::pair<double, double>> candidates{{1, 1}, {0.5, 1}, {0.5, 10}, {1, 10}};
+  int max_folds = 5;  //!< demonstrations left out per candidate, spread evenly (0: every one)
+};
 
 struct TrainingOptions {
   std::string kind = kDefaultModelKind;  //!< a registry name (`lspbd models`)
@@ -30,6 +43,7 @@ struct TrainingOptions {
   PreprocessOptions preprocessing{};  //!< each step switchable
   //! Hz; unset: suggest_training_rate; 0: as recorded.
   std::optional<double> training_rate;
+  FidelitySelection fidelity{};
   bool check = true;  //!< reproduce from the demos' starts and rings after training
   //! The check's settings; a velocity field radius of 0 takes suggested_field_radius, as `lspbd reproduce` does.
   ConvergenceCheckOptions checking{};
@@ -43,6 +57,8 @@ struct TrainingResult {
   PreprocessReport preprocessing;
   LearnReport learning;
   std::optional<ConvergenceCheck> check;
+  //! The held-out fidelity of the chosen settings (step 4c; empty when not run), position units.
+  std::optional<FidelityScore> fidelity;
   //! What was done and chosen, one line each, for the user (what a command prints on stderr).
   std::vector<std::string> lines;
   //! One line per failed start of the check (empty when every start converged, or no check).
@@ -50,6 +66,10 @@ struct TrainingResult {
   //! Wall time of each step, seconds: "preprocess", the kind's own (LearnReport::seconds), "learn" in all, "check".
   std::vector<std::pair<std::string, double>> seconds;
 };
+
+//! What the model file keeps of a training (save_motion_model's `training`): the lines, the warnings, the
+//! preprocessing's repairs and trims, the held-out fidelity per demonstration, and the unit.
+[[nodiscard]] nlohmann::json training_json(const TrainingResult& result);
 
 //! Runs the steps above on `recorded`. Throws InvalidArgument / NumericalError (bad demos or options).
 [[nodiscard]] TrainingResult train_from_recording(const Demonstrations& recorded, const TrainingOptions& options = {});

@@ -11,9 +11,11 @@ struct NumericCsv {
   std::vector<std::string> header;
   Eigen::MatrixXd values;   // rows x header.size()
   std::vector<long> lines;  // 1-based line number of each row, for messages
+  std::string unit;         // from a comment line "# units: mm" before the header ("" when none)
 };
 
-// Header row of names, then rows of numbers. Blank lines and lines starting with '#' are skipped.
+// Header row of names, then rows of numbers. Blank lines and lines starting with '#' are skipped; a comment
+// "# units: <unit>" (or "# unit: <unit>") before the header states the length unit.
 // Throws InputError "<file> line L: column 'c' ..." on anything else.
 NumericCsv parse_numeric_csv(std::string_view text, const std::string& file);
 
