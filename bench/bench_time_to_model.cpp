@@ -8,8 +8,10 @@
 #include <string>
 
 #include "bench_data.hpp"
+#include "lspbd/io/kinesthetic.hpp"
 #include "lspbd/learn/model_selection.hpp"
 #include "lspbd/motion/registry.hpp"
+#include "lspbd/task/training.hpp"
 
 namespace {
 
@@ -56,6 +58,38 @@ BENCHMARK(BM_TimeToModel)
     ->Unit(benchmark::kSecond)
     ->Iterations(1)
     ->UseRealTime();
+
+// `lspbd train` as a user runs it (train_from_recording, every default: preprocessing, the training-rate rule,
+// stable-ds1, sigma and C by leave-one-demonstration-out then by held-out fidelity, the check) on 15 recorded
+// demonstrations of 600 samples each (100 Hz, a reach over two via points in mm, noise, re-aims at the target).
+void BM_TrainFromRecording(benchmark::State& state) {
+  lspbd::KinestheticGenerator g;
+  g.rate = 100;
+  g.ramp = 1.0;
+  g.hold = 0.4;
+  g.noise = 0.2;
+  g.tremble = {6.0, 3.0};
+  g.tremble_duration = 0.5;
+  for (int k = 0; k < 15; ++k) {
+    const double d = 6.0 * (k - 7);
+    g.paths.push_back({Eigen::Vector3d(480, -140 + d, 40), Eigen::Vector3d(400, -60 + d, 250),
+                       Eigen::Vector3d(160, 30, 260), Eigen::Vector3d(0, 0, 150), Eigen::Vector3d(0, 0, 0)});
+  }
+  g.speed = 260;  // 600 samples a demonstration: about 1.2 m of path in 4.2 s of motion, ramps and re-aims
+  const lspbd::Demonstrations demos = lspbd::generate_demonstrations(g, 3, {"x", "y", "z"});
+  double samples = 0;
+  for (const auto& d : demos.demos) samples += static_cast<double>(d.samples());
+  lspbd::TrainingResult r;
+  for (auto _ : state) {
+    r = lspbd::train_from_recording(demos);
+    benchmark::DoNotOptimize(r.model.get());
+  }
+  state.counters["samples_per_demo"] = samples / static_cast<double>(demos.demos.size());
+  state.counters["fidelity_ratio"] = r.fidelity ? r.fidelity->ratio() : 0.0;
+  state.counters["check_failed"] = r.check ? r.check->failed() : 0;
+  for (const auto& [step, seconds] : r.seconds) state.counters["s_" + step] = seconds;
+}
+BENCHMARK(BM_TrainFromRecording)->Unit(benchmark::kSecond)->Iterations(1)->Repetitions(3)->UseRealTime();
 
 // The search alone on the ds1 pairs (with bias), range(0): 0 = Grid, 1 = Refine with exact descents
 // (descent_samples 0), 2 = Refine as by default (descents on at most 1,000 samples), 3 = Refine with

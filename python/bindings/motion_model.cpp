@@ -87,7 +87,10 @@ void bind_motion_model(py::module_& m) {
       .def_readonly("Y", &TrainingPairs::Y)
       .def_readonly("block", &TrainingPairs::block);
   m.def("training_pairs", &training_pairs, py::arg("demos"), py::arg("type"), py::arg("goal"), py::arg("stride") = 1);
-  m.def("save_motion_model", &save_motion_model, py::arg("path"), py::arg("model"));
+  m.def(
+      "save_motion_model",
+      [](const std::filesystem::path& path, const MotionModel& model) { save_motion_model(path, model); },
+      py::arg("path"), py::arg("model"));
   m.def(
       "load_motion_model",
       [](const std::filesystem::path& p) { return std::shared_ptr<MotionModel>(load_motion_model(p)); },

@@ -117,6 +117,34 @@ struct BestSeen {
   }
 };
 
+// V increases along every ray from the goal (grad V(r u) . u > 0) on the rays through the samples and 64 random
+// ones, at radii from 1% to 150% of the data's reach (X is normalised by it): then V has no stationary point
+// but the goal there. A WSAQF's asymmetric terms can make a second minimum; this check finds it where the
+// motion will pass.
+bool radially_increasing(const Wsaqf& V, const MatrixXd& X, unsigned seed) {
+  const Index k = X.cols();
+  VectorXd g(k), u(k), p(k);
+  std::normal_distribution<double> nd(0.0, 1.0);
+  auto ray = [&](const VectorXd& dir) {
+    for (int j = 1; j <= 150; ++j) {
+      p = (0.01 * j) * dir;
+      (void)V.value_gradient(p, g);
+      if (!(g.dot(dir) > 0)) return false;
+    }
+    return true;
+  };
+  for (Index i = 0; i < X.rows(); ++i) {
+    const double r = X.row(i).norm();
+    if (r > 0 && !ray(X.row(i).transpose() / r)) return false;
+  }
+  std::mt19937_64 own(seed);  // a stream of its own: the fit's draws do not depend on this check's
+  for (int t = 0; t < 64; ++t) {
+    for (Index j = 0; j < k; ++j) u(j) = nd(own);
+    if (u.norm() > 0 && !ray(u / u.norm())) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 ClfFit fit_clf(const Eigen::Ref<const MatrixXd>& X_G, const Eigen::Ref<const MatrixXd>& Xdot, const ClfFitOptions& o) {
@@ -259,6 +287,11 @@ ClfFit fit_clf(const Eigen::Ref<const MatrixXd>& X_G, const Eigen::Ref<const Mat
       if (psi_of(V, i, g) > 0) ++violated;
     const double share = static_cast<double>(violated) / static_cast<double>(n);
     best.tried.push_back(share);
+    // A V with a minimum of its own away from the goal traps every motion that goes down it there, whatever the
+    // correction does (it asks for a descent V has none of): such an L is no candidate (L = 0, a positive
+    // definite quadratic, always is).
+    if (L > 0 && (have || L < o.max_terms) && !radially_increasing(V, X, o.seed * 7919u + static_cast<unsigned>(L)))
+      continue;
     if (!have || share < best.violated_share) {
       have = true;
       best.violated_share = share;

@@ -21,6 +21,7 @@ namespace {
 constexpr double kArmijo = 1e-4;
 constexpr int kMaxEvaluations = 64;
 constexpr int kMaxHalvings = 30;
+constexpr int kMaxProjections = 8;  // Newton steps onto V's sublevel set (V only: no model evaluation)
 }  // namespace
 
 MotionGenerator::MotionGenerator(const MotionModel& model, const ReproductionOptions& options)
@@ -182,8 +183,9 @@ void MotionGenerator::advance_ds1_guarded() noexcept {
       trial_ = x_ + (h / 6.0) * (k1_ + 2.0 * k2_ + 2.0 * k3_ + k4_);
     }
     const double slope = grad_.dot(k1_);
-    const double V1 = m.lyapunov(trial_, g, grad2_);
-    if (!(V1 <= V + kArmijo * h * std::min(slope, 0.0)) && V > 0) {
+    const double target = V + kArmijo * h * std::min(slope, 0.0);
+    double V1 = m.lyapunov(trial_, g, grad2_);
+    if (!(V1 <= target) && V > 0 && !(V1 = project_below(target, h * k1_.norm()), V1 <= target)) {
       h *= 0.5;
       ++halvings;
       continue;
@@ -198,6 +200,51 @@ void MotionGenerator::advance_ds1_guarded() noexcept {
     ++evaluations;
     h = std::min(2.0 * h, dt);
   }
+  // The budget ran out before dt was covered: the field is stiff here (it chatters across a crease of V, which the
+  // ODE slides along). The rest of the cycle goes down V's gradient at the model's speed instead.
+  if (left > 1e-3 * dt) (void)descend_gradient(left);
+}
+
+double MotionGenerator::project_below(double target, double length) noexcept {
+  // trial_ (its V's gradient in grad2_) onto the sublevel set {V <= target}: Newton steps along grad V,
+  // y -= (V(y) - target) grad V / |grad V|^2. Where the step ran into a steep wall of V (an asymmetric term
+  // switching on), this slides it along the wall, as the ODE's CLF correction does, instead of shortening it
+  // toward the wall forever. Accepted only within `length` of where the step went (no jump). Returns V there.
+  const MotionModel& m = *model_;
+  const VectorXd& g = opt_.goal;
+  tmp_ = trial_;
+  double V1 = m.lyapunov(trial_, g, grad2_);
+  for (int k = 0; k < kMaxProjections && V1 > target; ++k) {
+    const double gg = grad2_.squaredNorm();
+    if (!(gg > 0)) break;
+    trial_ -= ((V1 - target) / gg) * grad2_;
+    V1 = m.lyapunov(trial_, g, grad2_);
+  }
+  if (!(V1 <= target) || !((trial_ - tmp_).norm() <= length)) {
+    trial_ = tmp_;
+    return std::numeric_limits<double>::infinity();
+  }
+  return V1;
+}
+
+bool MotionGenerator::descend_gradient(double time) noexcept {
+  const MotionModel& m = *model_;
+  const VectorXd& g = opt_.goal;
+  const double V = m.lyapunov(x_, g, grad_), gn = grad_.norm();
+  double speed = f0_.norm();
+  if (opt_.pace_speed > 0) speed = std::min(speed, opt_.pace_speed);
+  if (opt_.max_speed > 0) speed = std::min(speed, opt_.max_speed);
+  if (!(V > 0) || !(gn > 0) || !(speed > 0)) return false;
+  tmp_ = (-speed / gn) * grad_;
+  double h = time;
+  for (int k = 0; k <= kMaxHalvings; ++k, h *= 0.5) {
+    trial_ = x_ + h * tmp_;
+    if (m.lyapunov(trial_, g, grad2_) <= V - kArmijo * h * speed * gn) {
+      x_ = trial_;
+      return true;
+    }
+  }
+  return false;
 }
 
 void MotionGenerator::advance_ds2_guarded() noexcept {
@@ -379,11 +426,12 @@ bool MotionGenerator::keep_descent() noexcept {
   if (opt_.pace_speed > 0) s = std::min(s, opt_.pace_speed / std::sqrt(ff));
   if (opt_.max_speed > 0) s = std::min(s, opt_.max_speed / std::sqrt(ff));
   if (opt_.pace_acceleration > 0) s = std::min(s, std::max(v_.dot(f0_) / ff, 0.0) + opt_.pace_acceleration * dt / std::sqrt(ff));
-  for (int k = 0; k <= kMaxHalvings; ++k, s *= 0.5) {
+  for (int k = 0; k < 8; ++k, s *= 0.5) {
     x_ = xp_ + (dt * s) * f0_;
     if (m.lyapunov(x_, g, grad2_) < V0) return true;
   }
-  x_ = xp_;  // V cannot rise: hold for this cycle (the next starts from rest along f)
+  x_ = xp_;  // f itself climbs V over such steps (a stiff field): down V's gradient instead, or hold
+  (void)descend_gradient(dt * s * 256.0);
   return true;
 }
 

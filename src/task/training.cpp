@@ -41,10 +41,18 @@ FidelityChoice choose_for_fidelity(const ModelKind& kind, const Demonstrations& 
   fo.max_folds = f.max_folds;
   FidelityChoice best;
   double best_ratio = std::numeric_limits<double>::infinity();
+  // Each fold learns from every k-th sample when the demonstrations hold more than kFoldSamples, with C x k
+  // (eq. 3's data term sums over samples: the screen's rule, docs/design.md "Model selection"): the ranking of
+  // candidates, not the final fit, is what the folds decide.
+  constexpr double kFoldSamples = 600;
+  double samples = 0;
+  for (const auto& d : demos.demos) samples += static_cast<double>(d.samples());
+  const int k = std::max(1, static_cast<int>(std::ceil(samples / kFoldSamples)));
   for (const auto& [fs, fc] : f.candidates) {
     LearnSettings c = s;
+    c.stride = s.stride * k;
     c.sigma = sigma * fs;
-    c.C = C * fc;
+    c.C = C * fc * k;
     c.sigma_factors.clear();
     c.Cs.clear();
     c.threads = 1;  // the folds run in parallel
@@ -56,11 +64,11 @@ FidelityChoice choose_for_fidelity(const ModelKind& kind, const Demonstrations& 
     }
     // A candidate whose held-out reproductions do not all converge is worse than any that do.
     const double ratio = score.all_converged() ? score.ratio() : std::numeric_limits<double>::infinity();
-    best.tried.push_back({{*c.sigma, *c.C}, score.ratio()});
+    best.tried.push_back({{*c.sigma, C * fc}, score.ratio()});
     if (ratio < best_ratio || best.tried.size() == 1) {
       best_ratio = ratio;
       best.sigma = *c.sigma;
-      best.C = *c.C;
+      best.C = C * fc;
       best.score = std::move(score);
     }
   }

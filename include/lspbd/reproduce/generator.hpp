@@ -110,6 +110,8 @@ class MotionGenerator {
   //! The demonstrator's pace (PaceLimits) on the velocity u asked after v; true when it changed u.
   bool limit_pace(Eigen::Ref<Eigen::VectorXd> u, const Eigen::Ref<const Eigen::VectorXd>& v) noexcept;
   bool keep_descent() noexcept;  // the executed step does not raise V (ds1 with a Lyapunov function)
+  bool descend_gradient(double time) noexcept;  // from x_ down grad V for up to `time` at the model's speed
+  double project_below(double target, double length) noexcept;  // trial_ onto {V <= target}; V there or +inf
 
   const MotionModel* model_;
   ResolvedOptions opt_;
