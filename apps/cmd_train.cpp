@@ -58,7 +58,13 @@ void run_train(const TrainArgs& a) {
     if (key == "training_pairs") std::cerr << "train: " << static_cast<long>(value) << " training pairs\n";
     if (key == "rcond") std::cerr << "train: rcond(K + I/C) = " << value << "\n";
   }
-  for (const auto& w : r.warnings) std::cerr << "train: warning: does not converge from " << w << "\n";
+  // The first few failed starts by name, then a count: the model file's "training" key keeps them all.
+  constexpr size_t kNamed = 6;
+  for (size_t i = 0; i < r.warnings.size() && i < kNamed; ++i)
+    std::cerr << "train: warning: does not converge from " << r.warnings[i] << "\n";
+  if (r.warnings.size() > kNamed)
+    std::cerr << "train: warning: and from " << r.warnings.size() - kNamed
+              << " more starts (all named in the model file's \"training\" key)\n";
   if (a.cv) {
     // Leave-one-demonstration-out: the honest error for densely sampled demos (see docs/design.md).
     const TrainingPairs p = training_pairs(r.demos, kind.type, r.model->goal(), a.stride);

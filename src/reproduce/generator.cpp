@@ -266,19 +266,32 @@ void MotionGenerator::advance_ds2_guarded() noexcept {
     ++evaluations;
     const double slope = grad_.dot(vs_);
     trial_ = trial_next_.head(n);
-    const double V1 = m.lyapunov(trial_, g, grad2_);
-    if (slope < 0 && V > 0 && !(V1 <= V + kArmijo * h * slope)) {
-      h *= 0.5;
-      ++halvings;
-      memo_valid = false;  // the trial overwrote the memo with f at a position not taken
-      continue;
+    // Down V: sufficient decrease. Up V (the velocity not yet on f's flow): no more than twice the climb V's
+    // slope predicts, so that a steep wall of V is never crossed in one step.
+    const double target = slope < 0 ? V + kArmijo * h * slope : V + 2.0 * h * slope;
+    double V1 = m.lyapunov(trial_, g, grad2_);
+    bool projected = false;
+    if (V > 0 && !(V1 <= target)) {
+      V1 = project_below(target, h * vs_.norm());
+      projected = V1 <= target;
+      if (!projected) {
+        h *= 0.5;
+        ++halvings;
+        memo_valid = false;  // the trial overwrote the memo with f at a position not taken
+        continue;
+      }
     }
     x_ = trial_;
     vs_ = s * trial_next_.tail(n);
+    if (projected) {  // slid along the wall: the velocity loses its part into it, and the memo its position
+      const double into = grad2_.dot(vs_), gg = grad2_.squaredNorm();
+      if (into > 0 && gg > 0) vs_ -= (into / gg) * grad2_;
+      memo_valid = false;
+    }
     V = V1;
     grad_ = grad2_;
     left -= h;
-    memo_valid = true;
+    memo_valid = !projected;
     h = std::min(2.0 * h, dt);
   }
   memo_x_ = x_;

@@ -90,10 +90,19 @@ TrainingResult train_from_recording(const Demonstrations& recorded, const Traini
   const double recorded_rate = 1.0 / recorded.mean_sampling_period();
   if (o.training_rate && !(*o.training_rate >= 0 && std::isfinite(*o.training_rate)))
     throw InvalidArgument(cat("training rate must be a finite number >= 0 Hz, got ", *o.training_rate));
-  demos.recorded_pace = measure_pace(demos);  // at the recorded rate, before downsampling
+  const RecordedPace pace_as_recorded = measure_pace(demos);  // at the recorded rate, before downsampling
   const double rate = o.training_rate ? *o.training_rate : suggest_training_rate(demos);
   r.rate_by_rule = !o.training_rate;
+  const size_t recorded_samples = [&] {
+    size_t n = 0;
+    for (const auto& d : demos.demos) n += static_cast<size_t>(d.samples());
+    return n;
+  }();
   demos = at_training_rate(demos, rate);
+  size_t kept = 0;
+  for (const auto& d : demos.demos) kept += static_cast<size_t>(d.samples());
+  // Downsampled: the model keeps the recording's pace and rate (learnt as recorded, its own samples are those).
+  if (kept < recorded_samples) demos.recorded_pace = pace_as_recorded;
   r.seconds.emplace_back("preprocess", since(t0));
   r.training_rate = rate > 0 ? 1.0 / demos.mean_sampling_period() : recorded_rate;
   r.lines.push_back(rate > 0 ? cat("training rate ", r.training_rate, " Hz (recorded at ", recorded_rate, " Hz",
@@ -125,14 +134,15 @@ TrainingResult train_from_recording(const Demonstrations& recorded, const Traini
       fixed.Cs.clear();
       LearnReport report;
       r.model = kind.learn(demos, fixed, &report);
+      std::erase_if(report.chosen, [](const auto& kv) { return kv.first == "sigma" || kv.first == "C"; });
+      report.chosen.insert(report.chosen.begin(), {{"sigma", f.sigma}, {"C", f.C}});
       report.chosen.insert(report.chosen.end(), {{"velocity_lodo_sigma", *sigma}, {"velocity_lodo_C", *C}});
       r.learning = std::move(report);
     }
-    std::ostringstream tried;
-    for (const auto& [sc, ratio] : f.tried) tried << (tried.tellp() ? "; " : "") << sc.first << ", " << sc.second << ": " << ratio;
-    r.lines.push_back(cat("fidelity (", f.score.demos.size(), " demos left out, each reproduced from its start by a ",
-                          "model learnt without it): ", f.score.distance(), " ", unit, " from its demo on average, ",
-                          f.score.ratio(), " x the demos' distance to their nearest sibling (sigma, C: ratio ", tried.str(), ")"));
+    r.lines.push_back(cat("held-out fidelity (", f.score.demos.size(), " demos, each followed by a model learnt ",
+                          "without it): ", detail::short_number(f.score.distance()), " ", unit, " from it on average, ",
+                          detail::short_number(f.score.ratio()), " x its distance to the nearest other demo; of ",
+                          f.tried.size(), " (sigma, C) tried"));
     r.fidelity = std::move(f.score);
     r.seconds.emplace_back("fidelity", since(t0));
   }
@@ -141,9 +151,10 @@ TrainingResult train_from_recording(const Demonstrations& recorded, const Traini
   r.lines.push_back(cat(kind.name, " (", order_name(kind.type), kind.stable ? ", stable" : "", ") from ",
                         demos.demos.size(), " demos", chosen.tellp() ? "; chose " : "", chosen.str()));
   const DemoSummary& pace = r.model->demos();
-  r.lines.push_back(cat("pace of the demos: peak speed ", pace.peak_speed, " ", unit, "/s, 99th-percentile acceleration ",
-                        pace.acceleration_p99, " ", unit, "/s^2 (a reproduction's default limits); reach ", pace.extent,
-                        " ", unit, recorded.unit.empty() ? " (length unit not stated)" : ""));
+  r.lines.push_back(cat("demonstrated pace: peak speed ", detail::short_number(pace.peak_speed), " ", unit,
+                        "/s, acceleration ", detail::short_number(pace.acceleration_p99), " ", unit,
+                        "/s^2 (99th percentile); reach ", detail::short_number(pace.extent), " ", unit,
+                        recorded.unit.empty() ? " (unit not stated: --units)" : ""));
   if (o.check) {
     ConvergenceCheckOptions c = o.checking;
     c.threads = c.threads ? c.threads : s.threads;

@@ -108,8 +108,14 @@ def test_motion_model_estimator_equals_train_and_reproduce():
         for k in range(1, len(x)):
             g.step()
         np.testing.assert_array_equal(p[-1], g.position)
-    rms = [np.sqrt(np.mean(np.sum((p - x) ** 2, axis=1))) for p, x in zip(out, X)]
+    # The score is scale-free: each RMS distance as a share of its demonstration's reach.
+    rms = [np.sqrt(np.mean(np.sum((p - x) ** 2, axis=1))) / np.max(np.linalg.norm(x - x[-1], axis=1))
+           for p, x in zip(out, X)]
     assert est.score(X) == pytest.approx(-np.mean(rms), rel=1e-12)
+    # The same demonstrations in metres score the same.
+    X_m = [x / 1000 for x in X]
+    est_m = MotionModelEstimator(type="ds1", sigma=0.06, C=1000, dt=dt).fit(X_m)
+    assert est_m.score(X_m) == pytest.approx(est.score(X), rel=1e-6)
 
 
 def test_tutorial_grid_search_runs_as_written(monkeypatch, capsys):
@@ -122,7 +128,7 @@ def test_tutorial_grid_search_runs_as_written(monkeypatch, capsys):
     search = scope["search"]
     # The printed numbers in the tutorial are the real ones.
     assert search.best_params_ == {"C": 10, "sigma": 240}
-    assert round(search.best_score_, 2) == -14.01
+    assert round(search.best_score_, 2) == -0.16
     assert isinstance(scope["model"], lspbd.LssvmMotionModel)
     assert scope["scores"].shape == (5,) and np.all(scope["scores"] > 0.9)
     assert capsys.readouterr().out.splitlines()[-1] == "LssvmRegressor(C=100.0)"

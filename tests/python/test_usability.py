@@ -15,11 +15,11 @@ def test_reprs_show_the_values(examples, ds1):
     text = repr(ds1)
     assert text.startswith("LssvmMotionModel(type=ModelType.FirstOrderDs, dim=2,")
     assert "goal=[0., 0.]" in text and "support=<array 600x2>" in text and "sigma=60.0, C=1000.0" in text
-    run = lspbd.reproduce(ds1, np.array([-120.0, 60.0]))
+    run = lspbd.reproduce(ds1, np.array([-120.0, 60.0]), lspbd.ReproductionOptions(tol=1.0))
     text = repr(run)
     assert "status=converged" in text and "final_error=%r" % round(run.final_error, 6) in text
     assert "x=<array %dx2>" % len(run.trajectory.t) in text
-    assert repr(lspbd.ReproductionOptions(velocity_field=10)).startswith("ReproductionOptions(tol=1.0, velocity_field="
+    assert repr(lspbd.ReproductionOptions(velocity_field=10)).startswith("ReproductionOptions(velocity_field="
                                                                           "VelocityFieldParams(radius=10.0")
     demos = lspbd.read_demonstrations(str(examples / "demos_2d.csv"))
     assert repr(demos.demos[0]).startswith("Demonstration(id=1, t=<array 201>, x=<array 201x2>")
@@ -42,7 +42,7 @@ def test_type_errors_name_the_argument_and_the_expectation(ds1):
     with pytest.raises(TypeError, match=r"^fit\(\): argument 'sigma' must be float, got NoneType"):
         lspbd.Lssvm.fit(np.zeros((3, 1)), np.zeros(3), sigma=None, C=1.0)
     options = lspbd.ReproductionOptions()
-    with pytest.raises(TypeError, match=r"^ReproductionOptions\.tol must be float, got str$"):
+    with pytest.raises(TypeError, match=r"^ReproductionOptions\.tol must be Optional\[float\], got str$"):
         options.tol = "tight"
     options.tol = 2  # an int converts, as before
     assert options.tol == 2.0

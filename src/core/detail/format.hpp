@@ -13,4 +13,12 @@ std::string cat(const Args&... args) {
   return os.str();
 }
 
+//! v with 4 significant digits, for the lines a user reads (cat keeps 10, for messages that must be exact).
+inline std::string short_number(double v) {
+  std::ostringstream os;
+  os.precision(4);
+  os << v;
+  return os.str();
+}
+
 }  // namespace lspbd::detail
