@@ -18,7 +18,7 @@ namespace {
 
 struct TrainArgs {
   std::string demos, columns, model_type = kDefaultModelKind, goal, out, approx, units;
-  std::optional<double> sigma, C, training_rate;
+  std::optional<double> sigma, C, training_rate, convergence_rate;
   int stride = 1;
   bool cv = false, no_preprocess = false, no_smooth = false, no_trim = false, no_align = false, no_check = false,
        timings = false;
@@ -40,6 +40,7 @@ void run_train(const TrainArgs& a) {
   o.learn.sigma = a.sigma;
   o.learn.C = a.C;
   o.learn.stride = a.stride;
+  o.learn.convergence_rate_factor = a.convergence_rate;
   o.learn.approx = parse_approx(a.approx);
   if (!a.goal.empty()) o.learn.goal = parse_vector(a.goal, "--goal");
   o.preprocess = !a.no_preprocess;
@@ -100,6 +101,10 @@ void add_train_command(CLI::App& app) {
       ->check(CLI::IsMember(kinds));
   cmd->add_option("--sigma", a->sigma, "Gaussian kernel width, position units (> 0); default: chosen");
   cmd->add_option("--C", a->C, "penalty of the training errors (> 0); with --sigma (default: chosen)");
+  cmd->add_option("--convergence-rate", a->convergence_rate,
+                  "stable kinds: the CLF's decay rate as this factor x the demos' median |xdot| / |x - goal| (> 0; "
+                  "default: chosen with sigma and C by held-out fidelity among 1, 0.3, 0.1)")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--goal", a->goal, "goal g1,g2,... (default: mean of the demos' last positions)");
   cmd->add_option("--stride", a->stride, "keep every k-th sample after differencing (default 1)")
       ->check(whole_range(1, std::numeric_limits<int>::max()));

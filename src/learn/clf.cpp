@@ -117,7 +117,21 @@ struct BestSeen {
   }
 };
 
-// V increases along every ray from the goal (grad V(r u) . u > 0) on the rays through the samples and 64 random
+// The asymmetric terms within the options' bounds (ClfFitOptions::max_centre, max_steepness; 0: unbounded).
+bool within_bounds(const Wsaqf& V, const ClfFitOptions& o) {
+  if (V.terms() == 0 || (o.max_centre <= 0 && o.max_steepness <= 0)) return true;
+  const double p0 = Eigen::SelfAdjointEigenSolver<MatrixXd>(V.P0()).eigenvalues().maxCoeff();
+  for (int l = 0; l < V.terms(); ++l) {
+    const auto i = static_cast<size_t>(l);
+    if (o.max_centre > 0 && !(V.mu()[i].norm() <= o.max_centre)) return false;
+    if (o.max_steepness > 0 &&
+        !(Eigen::SelfAdjointEigenSolver<MatrixXd>(V.P()[i]).eigenvalues().maxCoeff() <= o.max_steepness * p0))
+      return false;
+  }
+  return true;
+}
+
+// V increases along every ray from the goal (grad V(r u) . u > 0) on the rays through the samples and 256 random
 // ones, at radii from 1% to 150% of the data's reach (X is normalised by it): then V has no stationary point
 // but the goal there. A WSAQF's asymmetric terms can make a second minimum; this check finds it where the
 // motion will pass.
@@ -138,11 +152,16 @@ bool radially_increasing(const Wsaqf& V, const MatrixXd& X, unsigned seed) {
     if (r > 0 && !ray(X.row(i).transpose() / r)) return false;
   }
   std::mt19937_64 own(seed);  // a stream of its own: the fit's draws do not depend on this check's
-  for (int t = 0; t < 64; ++t) {
+  for (int t = 0; t < 256; ++t) {
     for (Index j = 0; j < k; ++j) u(j) = nd(own);
     if (u.norm() > 0 && !ray(u / u.norm())) return false;
   }
   return true;
+}
+
+// A restart's V as a candidate: within the bounds, and increasing along the rays from the goal.
+bool usable(const Wsaqf& V, const MatrixXd& X, const ClfFitOptions& o, int L) {
+  return L == 0 || (within_bounds(V, o) && radially_increasing(V, X, o.seed * 7919u + static_cast<unsigned>(L)));
 }
 
 }  // namespace
@@ -278,8 +297,12 @@ ClfFit fit_clf(const Eigen::Ref<const MatrixXd>& X_G, const Eigen::Ref<const Mat
     double best_J = INFINITY;
     VectorXd best_th;
     for (int r = 0; r < starts; ++r)  // the first of equal values, as the sequential loop chose
-      if (J[static_cast<size_t>(r)] < best_J)
+      if (J[static_cast<size_t>(r)] < best_J && usable(decode(found[static_cast<size_t>(r)], lay, 1.0), X, o, L))
         best_J = J[static_cast<size_t>(r)], best_th = found[static_cast<size_t>(r)];
+    if (best_th.size() == 0) {  // every restart beyond the bounds or not increasing: no candidate at this L
+      best.tried.push_back(1.0);
+      continue;
+    }
     const Wsaqf V = decode(best_th, lay, 1.0);
     VectorXd g(k);
     int violated = 0;
@@ -290,8 +313,6 @@ ClfFit fit_clf(const Eigen::Ref<const MatrixXd>& X_G, const Eigen::Ref<const Mat
     // A V with a minimum of its own away from the goal traps every motion that goes down it there, whatever the
     // correction does (it asks for a descent V has none of): such an L is no candidate (L = 0, a positive
     // definite quadratic, always is).
-    if (L > 0 && (have || L < o.max_terms) && !radially_increasing(V, X, o.seed * 7919u + static_cast<unsigned>(L)))
-      continue;
     if (!have || share < best.violated_share) {
       have = true;
       best.violated_share = share;

@@ -221,7 +221,13 @@ std::unique_ptr<StableDsModel> train_stable_ds(const Demonstrations& demos, cons
     t0 = std::chrono::steady_clock::now();
     ClfFitOptions cf = o.clf_fit;
     cf.threads = o.threads;
-    const ClfFit fit = fit_clf(p.X, p.Y, cf);
+    ClfFit fit;
+    if (o.clf_given) {
+      if (o.clf_given->dim() != d) throw InvalidArgument(cat("stable DS: the given CLF has ", o.clf_given->dim(), " dimensions"));
+      fit.clf = *o.clf_given;
+    } else {
+      fit = fit_clf(p.X, p.Y, cf);
+    }
     rep.clf_seconds = since(t0);
     clf = fit.clf;
     rep.violated_share = fit.violated_share;
@@ -255,6 +261,7 @@ std::unique_ptr<MotionModel> learn_stable(bool clf, const Demonstrations& demos,
   o.threads = s.threads;
   o.floor_radius = s.floor_radius;
   if (s.convergence_rate_factor) o.gamma_factor = *s.convergence_rate_factor;
+  o.clf_given = s.clf;
   if (s.sigma) o.lssvm = LssvmParams{*s.sigma, *s.C, false};
   if (!s.sigma_factors.empty()) o.sigma_factors = s.sigma_factors;
   if (!s.Cs.empty()) o.Cs = s.Cs;

@@ -21,7 +21,7 @@ namespace {
 constexpr double kArmijo = 1e-4;
 constexpr int kMaxEvaluations = 64;
 constexpr int kMaxHalvings = 30;
-constexpr int kMaxProjections = 8;  // Newton steps onto V's sublevel set (V only: no model evaluation)
+constexpr int kMaxProjections = 64;  // Newton steps onto V's sublevel set (V only: no model evaluation)
 }  // namespace
 
 MotionGenerator::MotionGenerator(const MotionModel& model, const ReproductionOptions& options)
@@ -185,10 +185,26 @@ void MotionGenerator::advance_ds1_guarded() noexcept {
     const double slope = grad_.dot(k1_);
     const double target = V + kArmijo * h * std::min(slope, 0.0);
     double V1 = m.lyapunov(trial_, g, grad2_);
-    if (!(V1 <= target) && V > 0 && !(V1 = project_below(target, h * k1_.norm()), V1 <= target)) {
-      h *= 0.5;
-      ++halvings;
-      continue;
+    if (!(V1 <= target) && V > 0) {
+      // Into a wall of V: first the step's part along the wall (f less its part along V's gradient where the step
+      // landed, the wall's normal), then the trial projected back below the target, then a shorter step.
+      const double into = grad2_.dot(k1_), gg = grad2_.squaredNorm();
+      bool taken = false;
+      if (into > 0 && gg > 0) {
+        tmp_ = k1_ - (into / gg) * grad2_;
+        const double along = grad_.dot(tmp_);
+        if (along < 0) {
+          trial_ = x_ + h * tmp_;
+          V1 = m.lyapunov(trial_, g, grad2_);
+          taken = V1 <= V + kArmijo * h * along;
+          if (!taken) trial_ = x_ + h * k1_, V1 = m.lyapunov(trial_, g, grad2_);
+        }
+      }
+      if (!taken && !(V1 = project_below(target, h * k1_.norm()), V1 <= target)) {
+        h *= 0.5;
+        ++halvings;
+        continue;
+      }
     }
     x_ = trial_;
     V = V1;

@@ -50,7 +50,9 @@ double default_t_max(const MotionModel& model, const ReproductionOptions& o) noe
   if (o.velocity_field.radius > 0 && o.velocity_field.min_rate > 0) rate = std::min(rate, o.velocity_field.min_rate);
   const double reach = 2.0 * d.extent;
   const double tol = default_tol(model, o);
-  if (rate > 0 && tol > 0 && reach > tol) t = std::max(t, std::log(reach / tol) / (rate * s));
+  // Twice the rate's time: the executed motion may be slower than the ODE's bound (the pace's limits, steps that
+  // slide along a wall of V, the field's floor).
+  if (rate > 0 && tol > 0 && reach > tol) t = std::max(t, 2.0 * std::log(reach / tol) / (rate * s));
   return t;
 }
 

@@ -18,6 +18,31 @@ double since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// Velocities from central differences over `half` samples on each side (one-sided at the ends), at the recorded
+// rate: the backward difference the paper uses assigns to x_i the mean velocity of the period before it, half a
+// training period late, and a field learnt from it turns late at every corner (at 17 Hz, 30 ms: the via points
+// cut or overshot by centimetres). Training at a lower rate then keeps these velocities (downsample keeps them).
+Demonstrations with_central_velocities(Demonstrations demos, int half) {
+  for (auto& d : demos.demos) {
+    const Eigen::Index n = d.samples();
+    d.xdot.resize(n, d.x.cols());
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const Eigen::Index lo = std::max<Eigen::Index>(0, i - half), hi = std::min<Eigen::Index>(n - 1, i + half);
+      d.xdot.row(i) = (d.x.row(hi) - d.x.row(lo)) / (d.t(hi) - d.t(lo));
+    }
+    d.xddot.resize(0, 0);  // differenced from these velocities where a formalism needs it
+  }
+  return demos;
+}
+
+Demonstrations downsampled_with_velocities(const Demonstrations& demos, double rate) {
+  if (rate <= 0) return demos;
+  const int factor = std::max(1, static_cast<int>(std::lround(1.0 / (demos.mean_sampling_period() * rate))));
+  Demonstrations out = demos;
+  for (auto& d : out.demos) d = downsample(d, factor);
+  return out;
+}
+
 std::optional<double> chosen(const LearnReport& r, const char* key) {
   for (const auto& [k, v] : r.chosen)
     if (k == key) return v;
@@ -98,7 +123,12 @@ TrainingResult train_from_recording(const Demonstrations& recorded, const Traini
     for (const auto& d : demos.demos) n += static_cast<size_t>(d.samples());
     return n;
   }();
-  demos = at_training_rate(demos, rate);
+  if (o.preprocess && o.central_velocities) {
+    const double factor = rate > 0 ? 1.0 / (demos.mean_sampling_period() * rate) : 1.0;
+    demos = downsampled_with_velocities(with_central_velocities(std::move(demos), std::max(1, static_cast<int>(std::lround(factor / 2)))), rate);
+  } else {
+    demos = at_training_rate(demos, rate);
+  }
   size_t kept = 0;
   for (const auto& d : demos.demos) kept += static_cast<size_t>(d.samples());
   // Downsampled: the model keeps the recording's pace and rate (learnt as recorded, its own samples are those).
@@ -125,7 +155,10 @@ TrainingResult train_from_recording(const Demonstrations& recorded, const Traini
       demos.demos.size() >= 3 && !o.fidelity.candidates.empty()) {
     t0 = std::chrono::steady_clock::now();
     ReproductionOptions ro = o.checking.reproduction;
-    FidelityChoice f = choose_for_fidelity(kind, demos, s, *sigma, *C, o.fidelity, ro);
+    // The folds vary the residual: they keep the CLF the whole recording gave (its fit is most of a learn's time).
+    LearnSettings folds = s;
+    if (const Wsaqf* V = r.model->lyapunov_function()) folds.clf = *V;
+    FidelityChoice f = choose_for_fidelity(kind, demos, folds, *sigma, *C, o.fidelity, ro);
     if (f.sigma != *sigma || f.C != *C) {
       LearnSettings fixed = s;
       fixed.sigma = f.sigma;

@@ -65,6 +65,13 @@ struct ClfFitOptions {
   unsigned seed = 1;
   int max_samples = 600;  //!< the fit uses an evenly spaced subset of at most this many samples
   ClfSolver solver = ClfSolver::NelderMead;
+  //! Bounds of an asymmetric term on the positions divided by the data's reach (0: unbounded, the default): its
+  //! centre within max_centre reaches of the goal, its steepness lambda_max(P_l) within max_steepness x
+  //! lambda_max(P0). Restarts outside them are not candidates. Unbounded fits find terms centred thousands of
+  //! reaches away and 1e9 times steeper than P0 (near walls the generator's projection has to slide along);
+  //! bounded at 3 and 1e3, the fits of the tests' and the benchmark's recordings converged from fewer starts.
+  double max_centre = 0;
+  double max_steepness = 0;
   //! The restarts of one L run on up to this many threads (0: every core). Their starts are drawn in order
   //! before any runs and ties go to the first, so the fit does not depend on the count.
   int threads = 0;

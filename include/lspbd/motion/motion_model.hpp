@@ -18,6 +18,8 @@
 
 namespace lspbd {
 
+class Wsaqf;  // learn/clf.hpp
+
 //! Which formalism a model encodes.
 enum class ModelType {
   PositionRecursion,  //!< eq. 1: next position from the current one; step = the training sampling period
@@ -105,6 +107,9 @@ class MotionModel {
   //! unbounded) that its flow decreases: the stable kinds' learned CLF. The generator then checks every executed
   //! step against it (docs/design.md, "The guarantee at every executed step").
   [[nodiscard]] virtual bool has_lyapunov() const noexcept { return false; }
+  //! The learned CLF itself (goal frame), when the model's V is one (nullptr otherwise): what LearnSettings::clf
+  //! takes to learn another model with the same V.
+  [[nodiscard]] virtual const Wsaqf* lyapunov_function() const noexcept { return nullptr; }
   //! V at `position` (absolute, size dim()) towards `goal`, and its gradient into `grad` (size dim()); 0 with a
   //! zero gradient when has_lyapunov() is false. Allocates nothing, throws nothing.
   double lyapunov(const Eigen::Ref<const Eigen::VectorXd>& position, const Eigen::Ref<const Eigen::VectorXd>& goal,

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "lspbd/io/demonstrations.hpp"
+#include "lspbd/learn/clf.hpp"
 #include "lspbd/learn/lssvm.hpp"
 #include "lspbd/motion/motion_model.hpp"
 
@@ -33,6 +34,9 @@ struct LearnSettings {
   //! stable-ds1/2: the CLF's decay rate gamma as this factor x the demos' median |xdot| / |x - goal| (V decays
   //! at least like exp(-gamma t), |x| like exp(-gamma t / 2)); unset: the kind's 0.1 (StableDsOptions).
   std::optional<double> convergence_rate_factor;
+  //! stable-ds1/2: this CLF instead of fitting one (a model's lyapunov_function(), for leave-one-out folds that
+  //! vary the residual only); unset: fitted.
+  std::optional<Wsaqf> clf;
   int max_components = 10;  //!< gmr: BIC chooses among 1 .. max components
 };
 

@@ -29,6 +29,7 @@ class StableDs2Model final : public MotionModel {
   [[nodiscard]] bool has_step() const noexcept override { return true; }
   //! f's, of the position: the motion converges as f's does once its velocity has joined f's flow.
   [[nodiscard]] bool has_lyapunov() const noexcept override { return f_->has_lyapunov(); }
+  [[nodiscard]] const Wsaqf* lyapunov_function() const noexcept override { return f_->lyapunov_function(); }
   //! f's, once the velocity has joined f's flow (its error decays at K, much faster).
   [[nodiscard]] double guaranteed_rate() const noexcept override { return f_->guaranteed_rate(); }
 

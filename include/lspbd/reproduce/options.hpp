@@ -114,8 +114,8 @@ struct ResolvedOptions {
 [[nodiscard]] double default_tol(const MotionModel& model, const ReproductionOptions& options) noexcept;
 //! Resolves defaults against the model and validates (InvalidArgument naming the option).
 //! The default time limit, s: 3 x the longest demo, or, when longer, the time the model's guaranteed rate
-//! (MotionModel::guaranteed_rate; with the velocity field's min_rate where that is slower) takes to bring a
-//! start at twice the demos' reach within tol: ln(2 reach / tol) / rate.
+//! (MotionModel::guaranteed_rate; with the velocity field's min_rate where that is slower) takes, twice over, to
+//! bring a start at twice the demos' reach within tol: 2 ln(2 reach / tol) / rate.
 [[nodiscard]] double default_t_max(const MotionModel& model, const ReproductionOptions& options) noexcept;
 [[nodiscard]] ResolvedOptions resolve(const MotionModel& model, const ReproductionOptions& options);
 

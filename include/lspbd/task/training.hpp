@@ -43,6 +43,9 @@ struct TrainingOptions {
   PreprocessOptions preprocessing{};  //!< each step switchable
   //! Hz; unset: suggest_training_rate; 0: as recorded.
   std::optional<double> training_rate;
+  //! With preprocessing: velocities by central differences over the training period at the recorded rate (no
+  //! backward difference's half-period lag); false: the paper's backward differences at the training rate.
+  bool central_velocities = true;
   FidelitySelection fidelity{};
   bool check = true;  //!< reproduce from the demos' starts and rings after training
   //! The check's settings; a velocity field radius of 0 takes suggested_field_radius, as `lspbd reproduce` does.
