@@ -103,7 +103,7 @@ void add_train_command(CLI::App& app) {
   cmd->add_option("--C", a->C, "penalty of the training errors (> 0); with --sigma (default: chosen)");
   cmd->add_option("--convergence-rate", a->convergence_rate,
                   "stable kinds: the CLF's decay rate as this factor x the demos' median |xdot| / |x - goal| (> 0; "
-                  "default: chosen with sigma and C by held-out fidelity among 1, 0.3, 0.1)")
+                  "default 1)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--goal", a->goal, "goal g1,g2,... (default: mean of the demos' last positions)");
   cmd->add_option("--stride", a->stride, "keep every k-th sample after differencing (default 1)")
