@@ -10,6 +10,7 @@ pkg_check_modules(MATIO_T REQUIRED IMPORTED_TARGET matio)
 add_executable(lspbd_tests
   learn/test_lssvm.cpp
   io/test_demonstrations.cpp
+  io/test_kinesthetic.cpp
   preprocess/test_preprocess.cpp
   io/test_io.cpp
   learn/test_model_file.cpp

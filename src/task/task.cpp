@@ -101,7 +101,8 @@ KinestheticGenerator read_generator(const Reader& rd, const YAML::Node& n) {
   const std::string p = "demonstrations.generator";
   rd.keys(n, p,
           {"paths", "rate", "speed", "speed_variation", "ramp", "via_jitter", "noise", "tremble", "tremble_duration",
-           "hold", "seed"});
+           "hold", "seed", "tremor", "timestamp_jitter", "dropouts", "dropout_samples", "dropout_kind", "spike_offset",
+           "length_scale"});
   KinestheticGenerator g;
   const auto paths = n["paths"];
   if (!paths || !paths.IsSequence() || paths.size() == 0)
@@ -137,6 +138,47 @@ KinestheticGenerator read_generator(const Reader& rd, const YAML::Node& n) {
     }
   }
   g.seed = static_cast<unsigned>(rd.whole(n, p, "seed", 1.0, 0, 4294967295.0));
+  // The artefacts of a real recording (docs/design.md, "Task files"); every one off unless given.
+  g.tremor = rd.non_negative(n, p, "tremor", g.tremor);
+  g.timestamp_jitter = rd.non_negative(n, p, "timestamp_jitter", g.timestamp_jitter);
+  g.dropouts = static_cast<int>(rd.whole(n, p, "dropouts", g.dropouts, 0, 10000));
+  if (const auto r = n["dropout_samples"]) {  // [min, max], or one number for both
+    const std::string key = p + ".dropout_samples";
+    if (r.IsSequence()) {
+      if (r.size() != 2) rd.fail(r, key, "expected [min, max] or one number");
+      for (size_t i = 0; i < 2; ++i) {
+        const double v = rd.to_number(r[i], cat(key, "[", i, "]"));
+        if (!(v >= 1 && v <= 1e6) || v != std::floor(v))
+          rd.fail(r[i], cat(key, "[", i, "]"), cat("must be a whole number from 1 to 1e6, got ", v));
+        g.dropout_samples[i] = static_cast<int>(v);
+      }
+    } else {
+      g.dropout_samples.fill(static_cast<int>(rd.whole(n, p, "dropout_samples", 1, 1, 1e6)));
+    }
+    if (g.dropout_samples[1] < g.dropout_samples[0]) rd.fail(r, key, "max must be >= min");
+  }
+  if (n["dropout_kind"]) {
+    const std::string kind = rd.string(n, p, "dropout_kind");
+    try {
+      g.dropout_kind = dropout_kind_from_string(kind);
+    } catch (const InvalidArgument&) {
+      rd.fail(n["dropout_kind"], p + ".dropout_kind", "'" + kind + "' is not one of gap, skip, hold, spike, mixed");
+    }
+  }
+  if (const auto r = n["spike_offset"]) {  // [min, max] units, or one number for both
+    const std::string key = p + ".spike_offset";
+    if (r.IsSequence()) {
+      if (r.size() != 2) rd.fail(r, key, "expected [min, max] or one number");
+      for (size_t i = 0; i < 2; ++i) {
+        g.spike_offset[i] = rd.to_number(r[i], cat(key, "[", i, "]"));
+        if (!(g.spike_offset[i] >= 0)) rd.fail(r[i], cat(key, "[", i, "]"), "must be >= 0");
+      }
+    } else {
+      g.spike_offset.fill(rd.non_negative(n, p, "spike_offset", 0));
+    }
+    if (g.spike_offset[1] < g.spike_offset[0]) rd.fail(r, key, "max must be >= min");
+  }
+  g.length_scale = rd.positive(n, p, "length_scale", g.length_scale);
   return g;
 }
 
