@@ -455,6 +455,13 @@ bool MotionGenerator::keep_descent() noexcept {
   if (opt_.pace_speed > 0) s = std::min(s, opt_.pace_speed / std::sqrt(ff));
   if (opt_.max_speed > 0) s = std::min(s, opt_.max_speed / std::sqrt(ff));
   if (opt_.pace_acceleration > 0) s = std::min(s, std::max(v_.dot(f0_) / ff, 0.0) + opt_.pace_acceleration * dt / std::sqrt(ff));
+  // First the limited step's end projected just below V0 (the least change of the step, so the limits stay
+  // nearly kept: no jerk), then f itself, then shorter.
+  trial_ = x_;
+  if (project_below(V0 * (1 - 1e-9), (x_ - xp_).norm()) < V0) {
+    x_ = trial_;
+    return true;
+  }
   for (int k = 0; k < 8; ++k, s *= 0.5) {
     x_ = xp_ + (dt * s) * f0_;
     if (m.lyapunov(x_, g, grad2_) < V0) return true;

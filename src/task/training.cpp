@@ -2,7 +2,9 @@
 
 #include <chrono>
 #include <cmath>
+#include <algorithm>
 #include <limits>
+#include <tuple>
 #include <sstream>
 
 #include "core/detail/format.hpp"
@@ -53,13 +55,14 @@ std::optional<double> chosen(const LearnReport& r, const char* key) {
 // index of the best candidate and its score; `scores` gets every candidate's.
 struct FidelityChoice {
   double sigma = 0, C = 0;
+  std::optional<double> rate;
   FidelityScore score;
   std::vector<std::pair<std::pair<double, double>, double>> tried;  // (sigma, C) -> ratio
 };
 
 FidelityChoice choose_for_fidelity(const ModelKind& kind, const Demonstrations& demos, const LearnSettings& s,
                                    double sigma, double C, const FidelitySelection& f,
-                                   const ReproductionOptions& reproduction) {
+                                   const ReproductionOptions& reproduction, bool user_rate) {
   FidelityOptions fo;
   fo.reproduction = reproduction;
   fo.threads = s.threads;
@@ -73,8 +76,14 @@ FidelityChoice choose_for_fidelity(const ModelKind& kind, const Demonstrations& 
   double samples = 0;
   for (const auto& d : demos.demos) samples += static_cast<double>(d.samples());
   const int k = std::max(1, static_cast<int>(std::ceil(samples / kFoldSamples)));
-  for (const auto& [fs, fc] : f.candidates) {
+  std::vector<std::tuple<double, double, double>> seen;
+  for (const FidelityCandidate& cand : f.candidates) {
+    const double fs = cand.sigma, fc = cand.C;
     LearnSettings c = s;
+    if (!user_rate) c.convergence_rate_factor = cand.rate;
+    const std::tuple<double, double, double> key{fs, fc, c.convergence_rate_factor.value_or(1.0)};
+    if (std::find(seen.begin(), seen.end(), key) != seen.end()) continue;  // the user's rate: fewer candidates
+    seen.push_back(key);
     c.stride = s.stride * k;
     c.sigma = sigma * fs;
     c.C = C * fc * k;
@@ -94,6 +103,7 @@ FidelityChoice choose_for_fidelity(const ModelKind& kind, const Demonstrations& 
       best_ratio = ratio;
       best.sigma = *c.sigma;
       best.C = C * fc;
+      best.rate = c.convergence_rate_factor;
       best.score = std::move(score);
     }
   }
@@ -158,9 +168,11 @@ TrainingResult train_from_recording(const Demonstrations& recorded, const Traini
     // The folds vary the residual: they keep the CLF the whole recording gave (its fit is most of a learn's time).
     LearnSettings folds = s;
     if (const Wsaqf* V = r.model->lyapunov_function()) folds.clf = *V;
-    FidelityChoice f = choose_for_fidelity(kind, demos, folds, *sigma, *C, o.fidelity, ro);
-    if (f.sigma != *sigma || f.C != *C) {
+    const bool user_rate = o.learn.convergence_rate_factor.has_value() || !kind.stable;
+    FidelityChoice f = choose_for_fidelity(kind, demos, folds, *sigma, *C, o.fidelity, ro, user_rate);
+    if (f.sigma != *sigma || f.C != *C || f.rate != s.convergence_rate_factor) {
       LearnSettings fixed = s;
+      fixed.convergence_rate_factor = f.rate;
       fixed.sigma = f.sigma;
       fixed.C = f.C;
       fixed.sigma_factors.clear();
@@ -169,6 +181,7 @@ TrainingResult train_from_recording(const Demonstrations& recorded, const Traini
       r.model = kind.learn(demos, fixed, &report);
       std::erase_if(report.chosen, [](const auto& kv) { return kv.first == "sigma" || kv.first == "C"; });
       report.chosen.insert(report.chosen.begin(), {{"sigma", f.sigma}, {"C", f.C}});
+      if (f.rate) report.chosen.emplace_back("convergence_rate", *f.rate);
       report.chosen.insert(report.chosen.end(), {{"velocity_lodo_sigma", *sigma}, {"velocity_lodo_C", *C}});
       r.learning = std::move(report);
     }

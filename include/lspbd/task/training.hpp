@@ -28,10 +28,16 @@ inline constexpr const char* kDefaultModelKind = "stable-ds1";
 //! velocities), the one whose reproductions follow held-out demonstrations best (lodo_fidelity: learnt
 //! without a demonstration, reproduced from its start, measured against it). Only when sigma and C are chosen
 //! (not given) and the kind reports them.
+struct FidelityCandidate {
+  double sigma = 1, C = 1;  //!< factors of step 4's sigma and C
+  double rate = 1;          //!< stable kinds: the convergence rate factor (LearnSettings::convergence_rate_factor)
+};
 struct FidelitySelection {
   bool enabled = true;
-  //! Candidates as (sigma factor, C factor) of step 4's choice; the first is that choice itself.
-  std::vector<std::pair<double, double>> candidates{{1, 1}, {0.5, 1}, {0.5, 10}, {1, 10}};
+  //! The candidates; the first is step 4's choice itself at the default rate. The rate is left as given when the
+  //! user gives one. A rate of 1 makes V decay at the demos' median rate, which bends a motion that closes in
+  //! slower than that (an L-shaped path's first leg) toward the goal; 0.3 and 0.1 leave it to the demos.
+  std::vector<FidelityCandidate> candidates{{1, 1, 1}, {1, 1, 0.3}, {1, 1, 0.1}, {0.5, 10, 0.3}, {1, 10, 0.3}};
   int max_folds = 5;  //!< demonstrations left out per candidate, spread evenly (0: every one)
 };
 
