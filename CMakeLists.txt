@@ -57,6 +57,7 @@ add_library(lspbd
   src/io/lasa_mat.cpp
   src/io/model_file.cpp
   src/preprocess/preprocess.cpp
+  src/preprocess/repair.cpp
   src/learn/lssvm.cpp
   src/learn/nystrom.cpp
   src/learn/model_selection.cpp
@@ -175,7 +176,7 @@ if(LSPBD_QUICK_BUILD)
   set_source_files_properties(src/core/kernel.cpp src/core/statistics.cpp src/core/parallel.cpp
     src/core/detail/lapack.cpp src/learn/lssvm.cpp src/learn/nystrom.cpp src/learn/clf.cpp
     src/learn/model_selection.cpp src/motion/stable_ds.cpp PROPERTIES UNITY_GROUP fits)
-  set_source_files_properties(src/core/geometry.cpp src/preprocess/preprocess.cpp src/learn/gmm.cpp
+  set_source_files_properties(src/core/geometry.cpp src/preprocess/preprocess.cpp src/preprocess/repair.cpp src/learn/gmm.cpp
     src/motion/gmr.cpp src/motion/motion_model.cpp src/motion/lssvm_model.cpp src/motion/stable_ds2.cpp
     src/motion/velocity_field.cpp src/motion/registry.cpp src/reproduce/modulation.cpp src/reproduce/options.cpp
     src/reproduce/generator.cpp src/reproduce/reproduction.cpp src/evaluate/metrics.cpp

@@ -12,6 +12,7 @@ add_executable(lspbd_tests
   io/test_demonstrations.cpp
   io/test_kinesthetic.cpp
   preprocess/test_preprocess.cpp
+  preprocess/test_repair.cpp
   io/test_io.cpp
   learn/test_model_file.cpp
   motion/test_motion_model.cpp
@@ -26,6 +27,7 @@ add_executable(lspbd_tests
   evaluate/test_convergence_check.cpp
   task/test_task.cpp
   task/test_training.cpp
+  task/test_real_recordings.cpp
   task/test_tune.cpp
   task/test_view.cpp
   reproduce/test_safety.cpp

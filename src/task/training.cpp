@@ -57,18 +57,17 @@ struct FidelityChoice {
   double sigma = 0, C = 0;
   std::optional<double> rate;
   FidelityScore score;
-  std::vector<std::pair<std::pair<double, double>, double>> tried;  // (sigma, C) -> ratio
+  double ratio = 0;  // +inf when a held-out reproduction did not converge
 };
 
-FidelityChoice choose_for_fidelity(const ModelKind& kind, const Demonstrations& demos, const LearnSettings& s,
+std::vector<FidelityChoice> rank_for_fidelity(const ModelKind& kind, const Demonstrations& demos, const LearnSettings& s,
                                    double sigma, double C, const FidelitySelection& f,
                                    const ReproductionOptions& reproduction, bool user_rate) {
   FidelityOptions fo;
   fo.reproduction = reproduction;
   fo.threads = s.threads;
   fo.max_folds = f.max_folds;
-  FidelityChoice best;
-  double best_ratio = std::numeric_limits<double>::infinity();
+  std::vector<FidelityChoice> out;
   // Each fold learns from every k-th sample when the demonstrations hold more than kFoldSamples, with C x k
   // (eq. 3's data term sums over samples: the screen's rule, docs/design.md "Model selection"): the ranking of
   // candidates, not the final fit, is what the folds decide.
@@ -98,16 +97,29 @@ FidelityChoice choose_for_fidelity(const ModelKind& kind, const Demonstrations& 
     }
     // A candidate whose held-out reproductions do not all converge is worse than any that do.
     const double ratio = score.all_converged() ? score.ratio() : std::numeric_limits<double>::infinity();
-    best.tried.push_back({{*c.sigma, C * fc}, score.ratio()});
-    if (ratio < best_ratio || best.tried.size() == 1) {
-      best_ratio = ratio;
-      best.sigma = *c.sigma;
-      best.C = C * fc;
-      best.rate = c.convergence_rate_factor;
-      best.score = std::move(score);
-    }
+    FidelityChoice choice;
+    choice.sigma = *c.sigma;
+    choice.C = C * fc;
+    choice.rate = c.convergence_rate_factor;
+    choice.ratio = ratio;
+    choice.score = std::move(score);
+    out.push_back(std::move(choice));
   }
-  return best;
+  // Best first; ties (and candidates that do not converge) keep their order, the first being step 4's choice.
+  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.ratio < b.ratio; });
+  return out;
+}
+
+// A quick check of a candidate model: every demo's start and two starts on its ring converge within three times the
+// longest demonstration (a model that converges only slowly is no better choice than step 4's).
+bool converges_quickly(const MotionModel& model, const Demonstrations& demos, const ConvergenceCheckOptions& base,
+                       int threads) {
+  ConvergenceCheckOptions c = base;
+  c.ring_points = 2;
+  c.threads = threads;
+  if (c.reproduction.velocity_field.radius == 0) c.reproduction.velocity_field.radius = suggested_field_radius(model);
+  c.reproduction.t_max = 3.0 * demos.longest_duration();
+  return check_convergence(model, demos, c).failed() == 0;
 }
 }  // namespace
 
@@ -169,27 +181,50 @@ TrainingResult train_from_recording(const Demonstrations& recorded, const Traini
     LearnSettings folds = s;
     if (const Wsaqf* V = r.model->lyapunov_function()) folds.clf = *V;
     const bool user_rate = o.learn.convergence_rate_factor.has_value() || !kind.stable;
-    FidelityChoice f = choose_for_fidelity(kind, demos, folds, *sigma, *C, o.fidelity, ro, user_rate);
-    if (f.sigma != *sigma || f.C != *C || f.rate != s.convergence_rate_factor) {
+    const std::vector<FidelityChoice> ranked =
+        rank_for_fidelity(kind, demos, folds, *sigma, *C, o.fidelity, ro, user_rate);
+    // The best-ranked candidate whose model also converges quickly from the rings; at most two tried beside
+    // step 4's own model, which stands otherwise.
+    const FidelityChoice* f = nullptr;
+    int refits = 0;
+    for (const FidelityChoice& c : ranked) {
+      if (!std::isfinite(c.ratio)) break;
+      const bool same = c.sigma == *sigma && c.C == *C && c.rate == s.convergence_rate_factor;
+      if (same) {
+        f = &c;
+        break;
+      }
+      if (refits++ == 2) break;
       LearnSettings fixed = s;
-      fixed.convergence_rate_factor = f.rate;
-      fixed.sigma = f.sigma;
-      fixed.C = f.C;
+      fixed.convergence_rate_factor = c.rate;
+      fixed.sigma = c.sigma;
+      fixed.C = c.C;
       fixed.sigma_factors.clear();
       fixed.Cs.clear();
       LearnReport report;
-      r.model = kind.learn(demos, fixed, &report);
+      auto model = kind.learn(demos, fixed, &report);
+      if (!converges_quickly(*model, recorded, o.checking, s.threads)) continue;
+      r.model = std::move(model);
       std::erase_if(report.chosen, [](const auto& kv) { return kv.first == "sigma" || kv.first == "C"; });
-      report.chosen.insert(report.chosen.begin(), {{"sigma", f.sigma}, {"C", f.C}});
-      if (f.rate) report.chosen.emplace_back("convergence_rate", *f.rate);
+      report.chosen.insert(report.chosen.begin(), {{"sigma", c.sigma}, {"C", c.C}});
+      if (c.rate) report.chosen.emplace_back("convergence_rate", *c.rate);
       report.chosen.insert(report.chosen.end(), {{"velocity_lodo_sigma", *sigma}, {"velocity_lodo_C", *C}});
       r.learning = std::move(report);
+      f = &c;
+      break;
     }
-    r.lines.push_back(cat("held-out fidelity (", f.score.demos.size(), " demos, each followed by a model learnt ",
-                          "without it): ", detail::short_number(f.score.distance()), " ", unit, " from it on average, ",
-                          detail::short_number(f.score.ratio()), " x its distance to the nearest other demo; of ",
-                          f.tried.size(), " (sigma, C) tried"));
-    r.fidelity = std::move(f.score);
+    if (!f) {  // step 4's model stands: its own held-out figure
+      for (const FidelityChoice& c : ranked)
+        if (c.sigma == *sigma && c.C == *C && c.rate == s.convergence_rate_factor) f = &c;
+    }
+    if (!f && !ranked.empty()) f = &ranked.front();
+    if (f) {
+    r.lines.push_back(cat("held-out fidelity (", f->score.demos.size(), " demos, each followed by a model learnt ",
+                          "without it): ", detail::short_number(f->score.distance()), " ", unit, " from it on average, ",
+                          detail::short_number(f->score.ratio()), " x its distance to the nearest other demo; of ",
+                          ranked.size(), " (sigma, C, rate) tried"));
+    r.fidelity = f->score;
+    }
     r.seconds.emplace_back("fidelity", since(t0));
   }
   std::ostringstream chosen;

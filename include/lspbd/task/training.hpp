@@ -38,7 +38,7 @@ struct FidelitySelection {
   //! user gives one. A rate of 1 makes V decay at the demos' median rate, which bends a motion that closes in
   //! slower than that (an L-shaped path's first leg) toward the goal; 0.3 and 0.1 leave it to the demos.
   std::vector<FidelityCandidate> candidates{{1, 1, 1}, {1, 1, 0.3}, {1, 1, 0.1}, {0.5, 10, 0.3}, {1, 10, 0.3}};
-  int max_folds = 5;  //!< demonstrations left out per candidate, spread evenly (0: every one)
+  int max_folds = 0;  //!< demonstrations left out per candidate, spread evenly (0: every one)
 };
 
 struct TrainingOptions {
