@@ -57,6 +57,7 @@ add_library(lspbd
   src/io/lasa_mat.cpp
   src/io/model_file.cpp
   src/preprocess/preprocess.cpp
+  src/preprocess/repair.cpp
   src/learn/lssvm.cpp
   src/learn/nystrom.cpp
   src/learn/model_selection.cpp
