@@ -3,6 +3,7 @@
 #include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 
 #include "core/detail/format.hpp"
@@ -15,6 +16,12 @@ using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
 namespace {
+
+std::string significant(double v) {
+  std::ostringstream os;
+  os << std::setprecision(3) << v;
+  return os.str();
+}
 
 int round_down_odd(int n) { return n % 2 ? n : n - 1; }
 
@@ -123,6 +130,41 @@ double suggest_training_rate(const Demonstrations& demos, int samples_per_demo) 
 
 std::vector<std::string> PreprocessReport::lines(const std::vector<std::string>& names) const {
   std::vector<std::string> out;
+  size_t defects = 0, demos_with = 0, resampled = 0;
+  int kinds[4] = {0, 0, 0, 0};
+  double jitter = 0, period = 0;
+  for (const auto& r : repairs) {
+    if (r.resampled) ++resampled, jitter = std::max(jitter, r.jitter), period = std::max(period, r.period);
+    if (r.defects.empty()) continue;
+    std::string line = cat("demo ", r.demo, ": ");
+    for (size_t k = 0; k < r.defects.size(); ++k) {
+      line += (k ? "; " : "") + describe(r.defects[k]);
+      ++kinds[static_cast<int>(r.defects[k].kind)];
+    }
+    out.push_back(line);
+    defects += r.defects.size(), ++demos_with;
+  }
+  if (defects || resampled) {
+    std::string line = "repaired recordings: ";
+    if (defects) {
+      line += cat(defects, defects == 1 ? " defect" : " defects", " in ", demos_with, " of ", repairs.size(),
+                  " demos (");
+      bool first = true;
+      for (int k = 0; k < 4; ++k)
+        if (kinds[k]) {
+          const char* name = defect_name(static_cast<DefectKind>(k));
+          line += cat(first ? "" : ", ", kinds[k], " ", name, kinds[k] > 1 ? "s" : "");
+          first = false;
+        }
+      line += ")";
+    } else {
+      line += cat("no dropouts or outliers in ", repairs.size(), " demos");
+    }
+    if (resampled)
+      line += cat("; ", resampled, " of ", repairs.size(), " resampled onto uniform grids at their median periods (",
+                  significant(1000 * period), " ms; stamp jitter up to ", significant(1000 * jitter), " ms)");
+    out.push_back(line);
+  }
   if (window > 0) out.push_back(cat("smoothed positions: Savitzky-Golay, window ", window, " samples"));
   if (!trimmed_start.empty()) {
     int a = 0, b = 0;
@@ -146,9 +188,17 @@ Demonstrations preprocess(const Demonstrations& demos, const PreprocessOptions& 
   demos.validate();
   PreprocessReport rep;
   Demonstrations out = demos;
+  // Repair first: smoothing would smear a dropout's jump over its window, and differencing needs the real time axis.
+  if (o.repair) {
+    for (auto& d : out.demos) {
+      RepairReport r;
+      d = repair_recording(d, o.repairing, &r);
+      rep.repairs.push_back(std::move(r));
+    }
+  }
   if (o.smooth) {
     for (auto& d : out.demos) d = smooth_positions(d, o.smoothing);
-    rep.window = o.smoothing.window > 0 ? o.smoothing.window : smoothing_window(demos.demos[0], o.smoothing.order);
+    rep.window = o.smoothing.window > 0 ? o.smoothing.window : smoothing_window(out.demos[0], o.smoothing.order);
   }
   // The goal is where the demonstrators came to rest: their smoothed last positions, taken before trimming.
   std::vector<std::pair<Index, Index>> ranges;

@@ -2,13 +2,15 @@
 // Demonstration preprocessing, between reading and learning: kinesthetic recordings carry sensor noise
 // (which differencing amplifies: by 1/dt for velocities, 1/dt^2 for accelerations), rest before the motion
 // starts and after it ends (where the demonstrator's hand trembles at the target: the paper's section 2.3),
-// and ends that miss the common goal by a few millimetres. Each step can be switched off.
+// and ends that miss the common goal by a few millimetres; as they come, they also have uneven stamps and
+// dropouts (repair.hpp), repaired first. Each step can be switched off.
 #include <Eigen/Core>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "lspbd/io/demonstrations.hpp"
+#include "lspbd/preprocess/repair.hpp"
 
 namespace lspbd {
 
@@ -55,6 +57,9 @@ struct TrimParams {
 
 //! What preprocess() does, in this order; each on by default and switchable off.
 struct PreprocessOptions {
+  //! First, on the recording as given: dropouts and outliers repaired, uneven stamps resampled (repair.hpp).
+  bool repair = true;
+  RepairParams repairing{};
   bool smooth = true;
   SmoothingParams smoothing{};
   bool trim = true;
@@ -67,16 +72,21 @@ struct PreprocessOptions {
 
 //! What preprocess() did, for the report a command prints.
 struct PreprocessReport {
+  //! Per demo, what the repair found and did (empty when not repaired).
+  std::vector<RepairReport> repairs;
   int window = 0;                   //!< smoothing window used (samples; the first demo's)
   std::vector<int> trimmed_start;   //!< samples cut at the start, per demo
   std::vector<int> trimmed_end;     //!< and at the end
   std::vector<double> end_offset;   //!< distance from each demo's end to the goal before alignment, units
   Eigen::VectorXd goal;             //!< the goal the ends were aligned to (empty when not aligned)
-  //! One line per step done ("smoothed: Savitzky-Golay, cubic, 15 samples (0.15 s)"), for the user.
+  //! One line per step done ("smoothed: Savitzky-Golay, cubic, 15 samples (0.15 s)"), for the user: first one per
+  //! demo with defects ("demo 3: skip at t = 2.41 s (71.2 units in one sample): 7 samples' time restored (0.07 s),
+  //! interpolated") and a summary of the repair, when it found or changed anything.
   [[nodiscard]] std::vector<std::string> lines(const std::vector<std::string>& names) const;
 };
 
-//! Smooths, trims and aligns a set of demonstrations (validated first: InvalidArgument).
+//! Repairs, smooths, trims and aligns a set of demonstrations (validated first: InvalidArgument; a demo the repair
+//! refuses: InvalidArgument naming it and the time).
 [[nodiscard]] Demonstrations preprocess(const Demonstrations& demos, const PreprocessOptions& options,
                                         PreprocessReport* report = nullptr);
 
