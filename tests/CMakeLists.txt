@@ -12,6 +12,7 @@ add_executable(lspbd_tests
   io/test_demonstrations.cpp
   io/test_kinesthetic.cpp
   preprocess/test_preprocess.cpp
+  preprocess/test_repair.cpp
   io/test_io.cpp
   learn/test_model_file.cpp
   motion/test_motion_model.cpp
