@@ -74,6 +74,7 @@ add_library(lspbd
   src/reproduce/modulation.cpp
   src/reproduce/options.cpp
   src/reproduce/generator.cpp
+  src/reproduce/step_control.cpp
   src/reproduce/reproduction.cpp
   src/evaluate/metrics.cpp
   src/evaluate/similarity.cpp
@@ -179,7 +180,8 @@ if(LSPBD_QUICK_BUILD)
   set_source_files_properties(src/core/geometry.cpp src/preprocess/preprocess.cpp src/preprocess/repair.cpp src/learn/gmm.cpp
     src/motion/gmr.cpp src/motion/motion_model.cpp src/motion/lssvm_model.cpp src/motion/stable_ds2.cpp
     src/motion/velocity_field.cpp src/motion/registry.cpp src/reproduce/modulation.cpp src/reproduce/options.cpp
-    src/reproduce/generator.cpp src/reproduce/reproduction.cpp src/evaluate/metrics.cpp
+    src/reproduce/generator.cpp src/reproduce/step_control.cpp src/reproduce/reproduction.cpp
+    src/evaluate/metrics.cpp
     src/evaluate/similarity.cpp src/evaluate/convergence_check.cpp src/evaluate/fidelity.cpp PROPERTIES UNITY_GROUP numerics)
   set_source_files_properties(src/core/parse.cpp src/core/detail/json.cpp src/io/cleanup.cpp
     src/io/demonstrations.cpp src/io/io.cpp src/io/kinesthetic.cpp src/io/lasa_mat.cpp src/io/model_file.cpp

@@ -15,8 +15,7 @@ using detail::cat;
 double FidelityScore::ratio() const noexcept {
   if (demos.empty()) return std::numeric_limits<double>::quiet_NaN();
   double sum = 0;
-  for (const auto& d : demos)
-    sum += d.sibling > 0 ? d.distance / d.sibling : std::numeric_limits<double>::infinity();
+  for (const auto& d : demos) sum += d.sibling > 0 ? d.distance / d.sibling : std::numeric_limits<double>::infinity();
   return sum / static_cast<double>(demos.size());
 }
 
@@ -68,7 +67,8 @@ DemoFidelity follow(const MotionModel& model, const Demonstration& demo, const R
 FidelityScore reproduction_fidelity(const MotionModel& model, const Demonstrations& demos, const FidelityOptions& o) {
   demos.validate();
   if (demos.dim() != model.dim())
-    throw InvalidArgument(cat("fidelity: the demonstrations have ", demos.dim(), " dimensions, the model ", model.dim()));
+    throw InvalidArgument(
+        cat("fidelity: the demonstrations have ", demos.dim(), " dimensions, the model ", model.dim()));
   const std::vector<double> sibling = sibling_distances(demos, o.threads);
   const ReproductionOptions ro = with_field(model, o.reproduction);
   FidelityScore score;

@@ -2,8 +2,8 @@
 
 #include <cassert>
 #include <cmath>
-#include <vector>
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "core/detail/format.hpp"
 #include "core/detail/json.hpp"

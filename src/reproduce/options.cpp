@@ -120,7 +120,8 @@ ResolvedOptions resolve(const MotionModel& model, const ReproductionOptions& o) 
               p.acceleration_factor));
   if (p.enabled && !position) {  // the position recursion steps by its fixed period (eq. 1): no pace to keep
     if (r.max_speed == 0) r.pace_speed = p.speed_factor * d.peak_speed * o.time_scale;
-    if (r.max_acceleration == 0) r.pace_acceleration = p.acceleration_factor * d.acceleration_p99 * o.time_scale * o.time_scale;
+    if (r.max_acceleration == 0)
+      r.pace_acceleration = p.acceleration_factor * d.acceleration_p99 * o.time_scale * o.time_scale;
   }
   require(o.workspace_min.has_value() == o.workspace_max.has_value(), "workspace: give both its min and its max");
   if (o.workspace_min) {

@@ -1,11 +1,11 @@
 #include "lspbd/task/training.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <algorithm>
 #include <limits>
-#include <tuple>
 #include <sstream>
+#include <tuple>
 
 #include "core/detail/format.hpp"
 #include "lspbd/core/error.hpp"
@@ -60,9 +60,10 @@ struct FidelityChoice {
   double ratio = 0;  // +inf when a held-out reproduction did not converge
 };
 
-std::vector<FidelityChoice> rank_for_fidelity(const ModelKind& kind, const Demonstrations& demos, const LearnSettings& s,
-                                   double sigma, double C, const FidelitySelection& f,
-                                   const ReproductionOptions& reproduction, bool user_rate) {
+std::vector<FidelityChoice> rank_for_fidelity(const ModelKind& kind, const Demonstrations& demos,
+                                              const LearnSettings& s, double sigma, double C,
+                                              const FidelitySelection& f, const ReproductionOptions& reproduction,
+                                              bool user_rate) {
   FidelityOptions fo;
   fo.reproduction = reproduction;
   fo.threads = s.threads;
@@ -121,6 +122,63 @@ bool converges_quickly(const MotionModel& model, const Demonstrations& demos, co
   c.reproduction.t_max = 3.0 * demos.longest_duration();
   return check_convergence(model, demos, c).failed() == 0;
 }
+// Step 4c (FidelitySelection): ranks the candidates by held-out fidelity, keeps the best whose model converges
+// quickly, and says so in r's lines.
+void select_for_fidelity(const ModelKind& kind, const Demonstrations& demos, const Demonstrations& recorded,
+                         const LearnSettings& s, const TrainingOptions& o, double sigma_in, double C_in,
+                         const std::string& unit, TrainingResult& r) {
+  const std::optional<double> sigma = sigma_in, C = C_in;
+  ReproductionOptions ro = o.checking.reproduction;
+  // The folds vary the residual: they keep the CLF the whole recording gave (its fit is most of a learn's time).
+  LearnSettings folds = s;
+  if (const Wsaqf* V = r.model->lyapunov_function()) folds.clf = *V;
+  const bool user_rate = o.learn.convergence_rate_factor.has_value() || !kind.stable;
+  const std::vector<FidelityChoice> ranked =
+      rank_for_fidelity(kind, demos, folds, *sigma, *C, o.fidelity, ro, user_rate);
+  // The best-ranked candidate whose model also converges quickly from the rings; at most two tried beside
+  // step 4's own model, which stands otherwise.
+  const FidelityChoice* f = nullptr;
+  int refits = 0;
+  for (const FidelityChoice& c : ranked) {
+    if (!std::isfinite(c.ratio)) break;
+    const bool same = c.sigma == *sigma && c.C == *C && c.rate == s.convergence_rate_factor;
+    if (same) {
+      f = &c;
+      break;
+    }
+    if (refits++ == 2) break;
+    LearnSettings fixed = s;
+    fixed.convergence_rate_factor = c.rate;
+    fixed.sigma = c.sigma;
+    fixed.C = c.C;
+    fixed.sigma_factors.clear();
+    fixed.Cs.clear();
+    LearnReport report;
+    auto model = kind.learn(demos, fixed, &report);
+    if (!converges_quickly(*model, recorded, o.checking, s.threads)) continue;
+    r.model = std::move(model);
+    std::erase_if(report.chosen, [](const auto& kv) { return kv.first == "sigma" || kv.first == "C"; });
+    report.chosen.insert(report.chosen.begin(), {{"sigma", c.sigma}, {"C", c.C}});
+    if (c.rate) report.chosen.emplace_back("convergence_rate", *c.rate);
+    report.chosen.insert(report.chosen.end(), {{"velocity_lodo_sigma", *sigma}, {"velocity_lodo_C", *C}});
+    r.learning = std::move(report);
+    f = &c;
+    break;
+  }
+  if (!f) {  // step 4's model stands: its own held-out figure
+    for (const FidelityChoice& c : ranked)
+      if (c.sigma == *sigma && c.C == *C && c.rate == s.convergence_rate_factor) f = &c;
+  }
+  if (!f && !ranked.empty()) f = &ranked.front();
+  if (f) {
+    r.lines.push_back(cat("held-out fidelity (", f->score.demos.size(), " demos, each followed by a model learnt ",
+                          "without it): ", detail::short_number(f->score.distance()), " ", unit,
+                          " from it on average, ", detail::short_number(f->score.ratio()),
+                          " x its distance to the nearest other demo; of ", ranked.size(), " (sigma, C, rate) tried"));
+    r.fidelity = f->score;
+  }
+}
+
 }  // namespace
 
 TrainingResult train_from_recording(const Demonstrations& recorded, const TrainingOptions& o) {
@@ -147,7 +205,8 @@ TrainingResult train_from_recording(const Demonstrations& recorded, const Traini
   }();
   if (o.preprocess && o.central_velocities) {
     const double factor = rate > 0 ? 1.0 / (demos.mean_sampling_period() * rate) : 1.0;
-    demos = downsampled_with_velocities(with_central_velocities(std::move(demos), std::max(1, static_cast<int>(std::lround(factor / 2)))), rate);
+    demos = downsampled_with_velocities(
+        with_central_velocities(std::move(demos), std::max(1, static_cast<int>(std::lround(factor / 2)))), rate);
   } else {
     demos = at_training_rate(demos, rate);
   }
@@ -176,55 +235,7 @@ TrainingResult train_from_recording(const Demonstrations& recorded, const Traini
   if (o.fidelity.enabled && !o.learn.sigma && sigma && C && kind.type != ModelType::PositionRecursion &&
       demos.demos.size() >= 3 && !o.fidelity.candidates.empty()) {
     t0 = std::chrono::steady_clock::now();
-    ReproductionOptions ro = o.checking.reproduction;
-    // The folds vary the residual: they keep the CLF the whole recording gave (its fit is most of a learn's time).
-    LearnSettings folds = s;
-    if (const Wsaqf* V = r.model->lyapunov_function()) folds.clf = *V;
-    const bool user_rate = o.learn.convergence_rate_factor.has_value() || !kind.stable;
-    const std::vector<FidelityChoice> ranked =
-        rank_for_fidelity(kind, demos, folds, *sigma, *C, o.fidelity, ro, user_rate);
-    // The best-ranked candidate whose model also converges quickly from the rings; at most two tried beside
-    // step 4's own model, which stands otherwise.
-    const FidelityChoice* f = nullptr;
-    int refits = 0;
-    for (const FidelityChoice& c : ranked) {
-      if (!std::isfinite(c.ratio)) break;
-      const bool same = c.sigma == *sigma && c.C == *C && c.rate == s.convergence_rate_factor;
-      if (same) {
-        f = &c;
-        break;
-      }
-      if (refits++ == 2) break;
-      LearnSettings fixed = s;
-      fixed.convergence_rate_factor = c.rate;
-      fixed.sigma = c.sigma;
-      fixed.C = c.C;
-      fixed.sigma_factors.clear();
-      fixed.Cs.clear();
-      LearnReport report;
-      auto model = kind.learn(demos, fixed, &report);
-      if (!converges_quickly(*model, recorded, o.checking, s.threads)) continue;
-      r.model = std::move(model);
-      std::erase_if(report.chosen, [](const auto& kv) { return kv.first == "sigma" || kv.first == "C"; });
-      report.chosen.insert(report.chosen.begin(), {{"sigma", c.sigma}, {"C", c.C}});
-      if (c.rate) report.chosen.emplace_back("convergence_rate", *c.rate);
-      report.chosen.insert(report.chosen.end(), {{"velocity_lodo_sigma", *sigma}, {"velocity_lodo_C", *C}});
-      r.learning = std::move(report);
-      f = &c;
-      break;
-    }
-    if (!f) {  // step 4's model stands: its own held-out figure
-      for (const FidelityChoice& c : ranked)
-        if (c.sigma == *sigma && c.C == *C && c.rate == s.convergence_rate_factor) f = &c;
-    }
-    if (!f && !ranked.empty()) f = &ranked.front();
-    if (f) {
-    r.lines.push_back(cat("held-out fidelity (", f->score.demos.size(), " demos, each followed by a model learnt ",
-                          "without it): ", detail::short_number(f->score.distance()), " ", unit, " from it on average, ",
-                          detail::short_number(f->score.ratio()), " x its distance to the nearest other demo; of ",
-                          ranked.size(), " (sigma, C, rate) tried"));
-    r.fidelity = f->score;
-    }
+    select_for_fidelity(kind, demos, recorded, s, o, *sigma, *C, unit, r);
     r.seconds.emplace_back("fidelity", since(t0));
   }
   std::ostringstream chosen;
@@ -255,15 +266,19 @@ TrainingResult train_from_recording(const Demonstrations& recorded, const Traini
 
 nlohmann::json training_json(const TrainingResult& r) {
   auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
-  nlohmann::json j{{"lines", r.lines}, {"warnings", r.warnings}, {"training_rate", number(r.training_rate)},
+  nlohmann::json j{{"lines", r.lines},
+                   {"warnings", r.warnings},
+                   {"training_rate", number(r.training_rate)},
                    {"unit", r.model ? r.model->demos().unit : std::string()}};
   if (r.fidelity) {
     nlohmann::json demos = nlohmann::json::array();
     for (const auto& d : r.fidelity->demos)
-      demos.push_back(
-          {{"demo", d.demo}, {"distance", number(d.distance)}, {"sibling", number(d.sibling)}, {"converged", d.converged}});
-    j["fidelity"] = {{"ratio", number(r.fidelity->ratio())}, {"distance", number(r.fidelity->distance())},
-                     {"left_out", demos}};
+      demos.push_back({{"demo", d.demo},
+                       {"distance", number(d.distance)},
+                       {"sibling", number(d.sibling)},
+                       {"converged", d.converged}});
+    j["fidelity"] = {
+        {"ratio", number(r.fidelity->ratio())}, {"distance", number(r.fidelity->distance())}, {"left_out", demos}};
   }
   return j;
 }

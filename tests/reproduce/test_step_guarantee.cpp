@@ -127,9 +127,9 @@ TEST(StepGuarantee, StableDs2ConvergesFromEveryStartAtTheDefaultStep) {
       VectorXd start = VectorXd::Random(3) * 0.6 * m.demos().extent;
       start(0) += 0.6 * m.demos().extent;
       const Reproduction r = reproduce(m, start, o);
-      EXPECT_EQ(r.status, Status::Converged) << "case " << k << " (sigma " << c.sigma << ", C " << c.C << "): "
-                                             << to_string(r.status) << " " << r.final_error / m.demos().extent
-                                             << " reaches from the goal";
+      EXPECT_EQ(r.status, Status::Converged)
+          << "case " << k << " (sigma " << c.sigma << ", C " << c.C << "): " << to_string(r.status) << " "
+          << r.final_error / m.demos().extent << " reaches from the goal";
     }
   }
 }

@@ -60,9 +60,9 @@ std::vector<RecordedTask> tasks() {
       {"pick-over", task_generator({Vector3d(450, -150, 40), Vector3d(420, -80, 240), Vector3d(150, 30, 250),
                                     Vector3d(0, 0, 140), Vector3d(0, 0, 0)},
                                    9, 30, 11)},
-      {"L-corner", task_generator({Vector3d(-350, 300, 120), Vector3d(-320, -20, 110), Vector3d(-40, -10, 60),
-                                   Vector3d(0, 0, 0)},
-                                  12, 25, 12)},
+      {"L-corner",
+       task_generator({Vector3d(-350, 300, 120), Vector3d(-320, -20, 110), Vector3d(-40, -10, 60), Vector3d(0, 0, 0)},
+                      12, 25, 12)},
   };
 }
 
@@ -89,7 +89,8 @@ std::pair<double, double> demonstrator_pace(const Demonstrations& clean) {
     const Eigen::Index n = d.samples() - 4;
     MatrixXd x(n, 3);
     VectorXd t(n);
-    for (Eigen::Index i = 0; i < n; ++i) x.row(i) = d.x.middleRows(i, 5).colwise().mean(), t(i) = d.t.segment(i, 5).mean();
+    for (Eigen::Index i = 0; i < n; ++i)
+      x.row(i) = d.x.middleRows(i, 5).colwise().mean(), t(i) = d.t.segment(i, 5).mean();
     Eigen::RowVector3d prev = Eigen::RowVector3d::Zero();
     for (Eigen::Index i = 1; i < n; ++i) {
       const Eigen::RowVector3d v = (x.row(i) - x.row(i - 1)) / (t(i) - t(i - 1));
@@ -164,10 +165,9 @@ TEST(RealRecordings, TrainFollowsTheDemonstratorInAnyUnit) {
         const auto [p, q] = run_pace(ra.trajectory);
         peak = std::max(peak, p), acc = std::max(acc, q);
         const Eigen::Index rows = std::min(ra.trajectory.x.rows(), rb.trajectory.x.rows());
-        unit_gap = std::max(unit_gap, (ra.trajectory.x.topRows(rows) - 1e3 * rb.trajectory.x.topRows(rows))
-                                          .rowwise()
-                                          .norm()
-                                          .maxCoeff());
+        unit_gap =
+            std::max(unit_gap,
+                     (ra.trajectory.x.topRows(rows) - 1e3 * rb.trajectory.x.topRows(rows)).rowwise().norm().maxCoeff());
         if (s == 0) ratio += closest(ra.trajectory.x, demo) / sibling;
       }
     }

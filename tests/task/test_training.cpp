@@ -115,6 +115,7 @@ TEST(TrainingFidelity, TheHeldOutFidelityIsReportedInTheRecordingsUnits) {
   ASSERT_TRUE(r.fidelity.has_value());
   EXPECT_GT(r.fidelity->distance(), 0);
   bool said = false;
-  for (const auto& line : r.lines) said = said || (line.find("fidelity") != std::string::npos && line.find(" mm ") != std::string::npos);
+  for (const auto& line : r.lines)
+    said = said || (line.find("fidelity") != std::string::npos && line.find(" mm ") != std::string::npos);
   EXPECT_TRUE(said);
 }

@@ -27,10 +27,10 @@ struct FidelityOptions {
 
 //! One demonstration's figures, position units.
 struct DemoFidelity {
-  int demo = 0;           //!< index into the demonstrations
-  double distance = 0;    //!< mean closest-point distance from the reproduction to the demonstration
-  double sibling = 0;     //!< mean closest-point distance from the demonstration to its nearest sibling
-  bool converged = false; //!< the reproduction converged
+  int demo = 0;            //!< index into the demonstrations
+  double distance = 0;     //!< mean closest-point distance from the reproduction to the demonstration
+  double sibling = 0;      //!< mean closest-point distance from the demonstration to its nearest sibling
+  bool converged = false;  //!< the reproduction converged
 };
 
 struct FidelityScore {
