@@ -54,11 +54,13 @@ struct Steps {
   VectorXd dt, len, speed;  // period, length |dx|, speed |dx| / max(dt, local period)
   VectorXd local_speed;     // median speed of the `window` steps on each side (the step itself left out)
   VectorXd gap_period;      // median period of the same steps: what a gap is measured against
-  VectorXd local_period;    // mean period of the same steps, gaps left out: what periods are counted in
+  VectorXd local_period;    // mean period of the kPeriodSteps on each side, gaps left out: what periods are counted in
   double period = 0;        // median period
   double high_speed = 0;    // 95th percentile of the speeds over the moving part
   double noise_step = 0;    // the noise of one step's length, units
 };
+
+constexpr Index kPeriodSteps = 25;
 
 Steps measure(const Demonstration& d, const RepairParams& p) {
   const Index n = d.samples(), dims = d.x.cols();
@@ -73,18 +75,22 @@ Steps measure(const Demonstration& d, const RepairParams& p) {
   const Index w = std::max(1, p.window);
   std::vector<double> buf;
   s.gap_period = VectorXd::Zero(n);
-  s.local_period = VectorXd::Zero(n);
   for (Index i = 1; i < n; ++i) {
     buf.clear();
     for (Index j = std::max<Index>(1, i - w); j <= std::min(n - 1, i + w); ++j)
       if (j != i) buf.push_back(s.dt(j));
     s.gap_period(i) = buf.empty() ? s.period : median_in_place(buf);
-    // The mean, not the median: jitter of stamps around a regular clock cancels in a sum of periods (it
-    // telescopes), so 2 w periods pin the local period to a few hundredths of the jitter.
+  }
+  // The mean, not the median, and over kPeriodSteps on each side: stamp jitter cancels in a sum of consecutive
+  // periods (it telescopes), leaving 4 stamps' jitter over 2 kPeriodSteps periods; a rate that wanders over a few
+  // seconds is still followed. Over a 15-sample gap that is 0.06 period, next to the up to 0.4 period of its own
+  // two stamps' jitter: the count rounds right.
+  s.local_period = VectorXd::Zero(n);
+  for (Index i = 1; i < n; ++i) {
     double sum = 0;
     int count = 0;
-    for (double v : buf)
-      if (v <= p.gap_factor * s.gap_period(i)) sum += v, ++count;
+    for (Index j = std::max<Index>(1, i - kPeriodSteps); j <= std::min(n - 1, i + kPeriodSteps); ++j)
+      if (j != i && s.dt(j) <= p.gap_factor * s.gap_period(j)) sum += s.dt(j), ++count;
     s.local_period(i) = count ? sum / count : s.gap_period(i);
   }
   // Divided by the local period when the step is shorter: stamp jitter never makes a step look fast. A real gap
@@ -146,10 +152,9 @@ struct Bridge {
   }
 };
 
-// Degree 5 over fit_window (0.25 s) on each side: the best quintic misses a minimum-jerk reach (a quintic in time)
-// only where its two submovements overlap, by hundredths of a millimetre; a shorter window or a lower degree
-// follows the tremor (measured on the test's recordings: a skip's lost time exact in 85% of draws with this
-// choice, 63% with a quartic over 0.15 s, 100% without tremor either way). Fewer samples lower the degree.
+// Degree 5 over fit_window (0.35 s) on each side: the best quintic misses a minimum-jerk reach (a quintic in time)
+// only where its submovements overlap, by hundredths of a millimetre; a shorter window or a lower degree follows
+// the tremor (docs/design.md has the measurements). Fewer samples lower the degree.
 constexpr int kBridgeDegree = 5;
 
 Bridge fit_bridge(const VectorXd& t, const MatrixXd& x, const std::vector<Index>& left, const std::vector<Index>& right,
@@ -189,18 +194,17 @@ RowVectorXd line_slope(const VectorXd& t, const MatrixXd& x, const std::vector<I
   return v / stt;
 }
 
-// Up to `count` samples from `from` in direction `dir` (+1, -1) that are kept and not across a break
-// (brk[k]: a defect lies just before sample k).
-std::vector<Index> side(const std::vector<char>& drop, const std::vector<char>& brk, Index from, int dir, int count) {
+// Up to `count` kept samples from `from` in direction `dir` (+1, -1), within `span` s of it: past dropped samples
+// and the repairs whose time is known, but not across a `stop` (stop[k]: a skip whose lost time is not known yet
+// lies just before sample k).
+std::vector<Index> side(const VectorXd& t, const std::vector<char>& drop, const std::vector<char>& stop, Index from,
+                        int dir, int count, double span) {
   std::vector<Index> out{from};
   const Index n = static_cast<Index>(drop.size());
-  Index k = from;
-  while (static_cast<int>(out.size()) < count) {
-    const Index next = k + dir;
-    if (next < 0 || next >= n || drop[static_cast<size_t>(next)]) break;
-    if (brk[static_cast<size_t>(dir > 0 ? next : k)]) break;
-    out.push_back(next);
-    k = next;
+  for (Index k = from, next = from + dir; static_cast<int>(out.size()) < count && next >= 0 && next < n;
+       k = next, next += dir) {
+    if (stop[static_cast<size_t>(dir > 0 ? next : k)] || std::abs(t(next) - t(from)) > span) break;
+    if (!drop[static_cast<size_t>(next)]) out.push_back(next);
   }
   return out;
 }
@@ -322,13 +326,18 @@ Demonstration repair_recording(const Demonstration& demo, const RepairParams& p,
       continue;
     }
     if (!implausible(i)) continue;
-    // A spike: an implausible step back within max_spike samples, opposite to the first, after which the motion
-    // from before the excursion continues at a plausible speed.
+    // A spike: an implausible step back within max_spike samples, opposite to the first and about as long, after
+    // which the motion from before the excursion continues at a plausible speed.
     Index back = -1;
     const RowVectorXd out_step = demo.x.row(i) - demo.x.row(i - 1);
     for (Index j = i + 1; j < n && j <= i + p.max_spike; ++j) {
       if (gap(j)) break;
-      if (!implausible(j) || (demo.x.row(j) - demo.x.row(j - 1)).dot(out_step) >= 0) continue;
+      const RowVectorXd back_step = demo.x.row(j) - demo.x.row(j - 1);
+      if (!implausible(j) || back_step.dot(out_step) >= 0) continue;
+      // Back by about as much as it went out (give or take the motion meanwhile): not a skip or hold's jump paired
+      // with the return of a spike after it.
+      const double moved = 2 * s.local_speed(i) * s.local_period(i);
+      if ((out_step + back_step).norm() > 0.5 * std::min(out_step.norm(), back_step.norm()) + moved) continue;
       const double span = std::max(demo.t(j) - demo.t(i - 1), static_cast<double>(j - i + 1) * s.local_period(i));
       if (!fast((demo.x.row(j) - demo.x.row(i - 1)).norm() / span, i)) {
         back = j;
@@ -370,11 +379,15 @@ Demonstration repair_recording(const Demonstration& demo, const RepairParams& p,
   // both sides fits best. The motion's speed along the jump bounds the search (and a jump against the motion
   // cannot be a skip).
   VectorXd shift = VectorXd::Zero(n);
+  std::vector<char> pending(static_cast<size_t>(n), 0);  // the skips not estimated yet
+  for (size_t k : skips) pending[static_cast<size_t>(rep.defects[k].index)] = 1;
   for (size_t k : skips) {
     Defect& f = rep.defects[k];
     const Index b = f.index, a = b - 1;  // a skip's neighbours are both kept
     const VectorXd t_now = demo.t + shift;
-    const std::vector<Index> left = side(drop, brk, a, -1, fit_samples), right = side(drop, brk, b, +1, fit_samples);
+    pending[static_cast<size_t>(b)] = 0;
+    const std::vector<Index> left = side(t_now, drop, pending, a, -1, fit_samples, 2 * p.fit_window),
+                             right = side(t_now, drop, pending, b, +1, fit_samples, 2 * p.fit_window);
     const RowVectorXd chord = demo.x.row(b) - demo.x.row(a);
     const double length = chord.norm();
     const double along = 0.5 * (line_slope(t_now, demo.x, left) + line_slope(t_now, demo.x, right)).dot(chord) / length;
@@ -441,7 +454,8 @@ Demonstration repair_recording(const Demonstration& demo, const RepairParams& p,
     if (joined[static_cast<size_t>(k)]) continue;
     const Index a = kept[k - 1], b = kept[k];
     Fill& f = fills[static_cast<size_t>(k)];
-    f.bridge = fit_bridge(t, demo.x, side(drop, brk, a, -1, fit_samples), side(drop, brk, b, +1, fit_samples), 0.0);
+    f.bridge = fit_bridge(t, demo.x, side(t, drop, pending, a, -1, fit_samples, 2 * p.fit_window),
+                          side(t, drop, pending, b, +1, fit_samples, 2 * p.fit_window), 0.0);
     if (!f.bridge.ok) continue;  // Hermite with the neighbours' chords, below
     f.start = demo.x.row(a) - f.bridge.at(t(a));
     f.end = demo.x.row(b) - f.bridge.at(t(b));

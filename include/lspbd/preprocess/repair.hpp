@@ -28,9 +28,9 @@ struct RepairParams {
   int max_hold = 30;   //!< samples: the longest frozen run looked for before a jump
   //! A step of a hold is shorter than this x the median step of the `window` steps before the run.
   double still_share = 0.3;
-  //! s on each side of a repaired interval that the bridge across it is fitted to (a quintic in t; two periods
-  //! of the hand's 8-10 Hz tremor, so that it averages out).
-  double fit_window = 0.25;
+  //! s on each side of a repaired interval that the bridge across it is fitted to (a quintic in t; 2-4 periods
+  //! of the hand's 6-12 Hz tremor, so that it averages out).
+  double fit_window = 0.35;
   double max_fill_share = 0.2;  //!< a repaired interval longer than this x the demo's duration refuses the demo
   int min_samples = 20;         //!< demos with fewer samples are not searched for defects (too few statistics)
   bool resample = true;         //!< resample onto a uniform grid at the median period (when the stamps are uneven)
