@@ -188,7 +188,7 @@ double worst_path_error(const Demonstration& repaired, const Recording& r) {
 
 // What an interpolation of this recording can be expected to miss, in recording units: the tremor at a filled
 // sample and at the two ends of its interval (the fill is pinned to the recorded ends), up to twice its amplitude
-// on each of the 3 axes, and 5 sd of the sensor noise. (Measured: at most 1.8 mm where this gives 2.48 mm.)
+// on each of the 3 axes, and 5 sd of the sensor noise. (Measured: at most 2.1 mm where this gives 2.48 mm.)
 double fill_bound(const Recording& r) { return 2 * std::sqrt(3.0) * r.hand.tremor * r.hand.scale + 5 * r.noise; }
 
 std::string kinds(const RepairReport& rep) {
@@ -322,8 +322,8 @@ TEST_P(RepairKind, IsFoundWhereItIsAndRepairedWithinTheInterpolationBound) {
       EXPECT_LT(worst_error(d, r), fill_bound(r));
     }
   }
-  // With 0.5 mm of tremor the lost time is exact in about 85% of draws (measured over 200: 164), within one period
-  // in all but 1-2%; without tremor in all (docs/design.md).
+  // With 0.5 mm of tremor the lost time is exact in about 85% of draws (measured over 200: 169), within one period
+  // in 97% (docs/design.md).
   if (skips) {
     EXPECT_GE(exact_time, skips * 3 / 4) << exact_time << " of " << skips << " skips' time exact";
   }
