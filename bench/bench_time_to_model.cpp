@@ -11,6 +11,7 @@
 #include "lspbd/io/kinesthetic.hpp"
 #include "lspbd/learn/model_selection.hpp"
 #include "lspbd/motion/registry.hpp"
+#include "lspbd/preprocess/repair.hpp"
 #include "lspbd/task/training.hpp"
 
 namespace {
@@ -90,6 +91,25 @@ void BM_TrainFromRecording(benchmark::State& state) {
   for (const auto& [step, seconds] : r.seconds) state.counters["s_" + step] = seconds;
 }
 BENCHMARK(BM_TrainFromRecording)->Unit(benchmark::kSecond)->Iterations(1)->Repetitions(3)->UseRealTime();
+
+// The recording repair alone (repair_recording, defaults) on 15 demonstrations of about 600 samples, each with
+// timestamp jitter, tremor and one 3-15 sample dropout of a drawn kind: what preprocessing adds to `train`.
+void BM_RepairRecording(benchmark::State& state) {
+  lspbd::KinestheticGenerator g;
+  g.rate = 100;
+  g.speed = 260;
+  g.ramp = 1.0;
+  g.tremor = 0.3;
+  g.timestamp_jitter = 0.0015;
+  g.dropouts = 1;
+  for (int k = 0; k < 15; ++k)
+    g.paths.push_back({Eigen::Vector3d(480, -140 + 6.0 * k, 40), Eigen::Vector3d(400, -60, 250),
+                       Eigen::Vector3d(160, 30, 260), Eigen::Vector3d(0, 0, 0)});
+  const lspbd::Demonstrations demos = lspbd::generate_demonstrations(g, 3, {"x", "y", "z"});
+  for (auto _ : state)
+    for (const auto& d : demos.demos) benchmark::DoNotOptimize(lspbd::repair_recording(d));
+}
+BENCHMARK(BM_RepairRecording)->Unit(benchmark::kMillisecond);
 
 // The search alone on the ds1 pairs (with bias), range(0): 0 = Grid, 1 = Refine with exact descents
 // (descent_samples 0), 2 = Refine as by default (descents on at most 1,000 samples), 3 = Refine with

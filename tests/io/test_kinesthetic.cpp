@@ -87,7 +87,7 @@ TEST(Kinesthetic, EveryArtefactIsOffByDefault) {
 
 // The draws of the code before the artefacts, compared value by value. Bit for bit in the configuration
 // the reference was written in (optimised, with FMA); another one may contract multiply-adds differently
-// (see Task.GeneratorIsSeeded), which moves the last bits, never more.
+// (see Task.GeneratorIsSeeded; the sanitizers build at -O2), which moves the last bits, never more.
 TEST(Kinesthetic, ExistingSeedsDrawWhatTheyDrewBefore) {
   const Task t = load_task(kPaperTask);
   const Demonstrations before = read_demonstrations_csv(kPaperSeed3);
@@ -100,7 +100,7 @@ TEST(Kinesthetic, ExistingSeedsDrawWhatTheyDrewBefore) {
     ASSERT_EQ(now.demos.size(), before.demos.size());
     for (size_t k = 0; k < now.demos.size(); ++k) {
       ASSERT_EQ(now.demos[k].samples(), before.demos[k].samples());
-#if defined(__OPTIMIZE__) && defined(__FMA__)
+#if defined(__OPTIMIZE__) && defined(__FMA__) && !defined(__SANITIZE_ADDRESS__)
       EXPECT_EQ(now.demos[k].t, before.demos[k].t) << "demo " << k + 1;
       EXPECT_EQ(now.demos[k].x, before.demos[k].x) << "demo " << k + 1;
 #else

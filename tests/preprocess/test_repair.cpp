@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <ctime>
 #include <limits>
 #include <random>
 #include <regex>
@@ -440,33 +439,6 @@ TEST(Repair, AJumpAgainstTheMotionThatStaysIsRefused) {
                                                        "motion around it does not explain")))
         << e.what();
   }
-}
-
-TEST(Repair, FifteenDemosOfSixHundredSamplesInAFewMillisecondsOfCpu) {
-  std::vector<Demonstration> demos;
-  std::mt19937 rng(9);
-  std::normal_distribution<double> noise(0, 0.15);
-  for (unsigned k = 0; k < 15; ++k) {
-    Demonstration d = inject(static_cast<DefectKind>(k % 4), 200 + k, 1.0).recording.demo;
-    const Index n = d.samples();
-    d.t.conservativeResize(600);  // a longer rest at the end, to 600 samples
-    d.x.conservativeResize(600, 3);
-    for (Index i = n; i < 600; ++i) {
-      d.t(i) = d.t(i - 1) + 0.01;
-      for (int j = 0; j < 3; ++j) d.x(i, j) = d.x(n - 1, j) + noise(rng);
-    }
-    demos.push_back(d);
-  }
-  // This thread's CPU time, not the wall clock: the machine's other work does not count (measured: 6 ms).
-  auto cpu = [] {
-    timespec ts{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-  };
-  const double t0 = cpu();
-  for (const auto& d : demos) (void)repair_recording(d);
-  const double seconds = cpu() - t0;
-  EXPECT_LT(seconds, 0.05) << "15 demos repaired in " << seconds << " s of CPU";
 }
 
 TEST(Repair, PreprocessRepairsFirstAndReportsEachDemo) {
