@@ -20,7 +20,7 @@ struct TrainArgs {
   std::string demos, columns, model_type = kDefaultModelKind, goal, out, approx, units;
   std::optional<double> sigma, C, training_rate, convergence_rate;
   int stride = 1;
-  bool cv = false, no_preprocess = false, no_smooth = false, no_trim = false, no_align = false, no_check = false,
+  bool cv = false, no_preprocess = false, no_repair = false, no_smooth = false, no_trim = false, no_align = false, no_check = false,
        timings = false;
 };
 
@@ -44,6 +44,7 @@ void run_train(const TrainArgs& a) {
   o.learn.approx = parse_approx(a.approx);
   if (!a.goal.empty()) o.learn.goal = parse_vector(a.goal, "--goal");
   o.preprocess = !a.no_preprocess;
+  o.preprocessing.repair = !a.no_repair;
   o.preprocessing.smooth = !a.no_smooth;
   o.preprocessing.trim = !a.no_trim;
   o.preprocessing.align_goal = !a.no_align;
@@ -112,7 +113,9 @@ void add_train_command(CLI::App& app) {
                   "Hz: downsample to it before differencing (0: as recorded; default: about 100 samples per demo)")
       ->check(at_least(0, "Hz"));
   cmd->add_flag("--no-preprocess", a->no_preprocess,
-                "learn from the recording as it is (no smoothing, trimming, alignment)");
+                "learn from the recording as it is (no repair, smoothing, trimming, alignment)");
+  cmd->add_flag("--no-repair", a->no_repair,
+                "keep the recording's dropouts and uneven stamps as they are (no repair, no resampling)");
   cmd->add_flag("--no-smooth", a->no_smooth, "no Savitzky-Golay smoothing of the positions");
   cmd->add_flag("--no-trim", a->no_trim, "keep the rest at the start and end of each demo");
   cmd->add_flag("--no-align-goal", a->no_align, "leave each demo's end where it is");

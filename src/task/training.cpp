@@ -189,7 +189,7 @@ TrainingResult train_from_recording(const Demonstrations& recorded, const Traini
   // Smoothing works at the recorded rate (more samples per window), before any downsampling.
   PreprocessOptions pre = o.preprocessing;
   if (o.learn.goal && !pre.goal) pre.goal = o.learn.goal;
-  if (!o.preprocess) pre.smooth = pre.trim = pre.align_goal = false;
+  if (!o.preprocess) pre.repair = pre.smooth = pre.trim = pre.align_goal = false;
   Demonstrations demos = preprocess(recorded, pre, &r.preprocessing);
   for (auto& line : r.preprocessing.lines(recorded.names)) r.lines.push_back(line);
   const double recorded_rate = 1.0 / recorded.mean_sampling_period();
