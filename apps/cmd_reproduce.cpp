@@ -134,9 +134,10 @@ void add_reproduce_command(CLI::App& app) {
       "--starts", a->starts, "CSV of starts, header = the model's position names (with --task, default: its starts)");
   start->excludes(starts);
   cmd->add_option("--dt", a->dt, "step, s (default: the demos' mean sampling period)");
-  cmd->add_option("--t-max", a->t_max,
-                  "time limit, s (default: 3 x the longest demo, or for a stable model twice the time its guaranteed rate "
-                  "takes from twice the demos' reach, if longer)");
+  cmd->add_option(
+      "--t-max", a->t_max,
+      "time limit, s (default: 3 x the longest demo, or for a stable model twice the time its guaranteed rate "
+      "takes from twice the demos' reach, if longer)");
   cmd->add_option("--tol", a->tol,
                   "convergence tolerance, position units (default: 0.001 x the demos' reach, their largest "
                   "distance from the goal)");

@@ -20,8 +20,8 @@ struct TrainArgs {
   std::string demos, columns, model_type = kDefaultModelKind, goal, out, approx, units;
   std::optional<double> sigma, C, training_rate, convergence_rate;
   int stride = 1;
-  bool cv = false, no_preprocess = false, no_repair = false, no_smooth = false, no_trim = false, no_align = false, no_check = false,
-       timings = false;
+  bool cv = false, no_preprocess = false, no_repair = false, no_smooth = false, no_trim = false, no_align = false,
+       no_check = false, timings = false;
 };
 
 void run_train(const TrainArgs& a) {

@@ -74,7 +74,7 @@ struct StableDsOptions {
   bool anchor_goal = true;
   double margin_factor = 0.1;  //!< attractor margin = factor * median |xdot| / |x| over the samples, 1/s
   ClfFitOptions clf_fit{};
-  std::optional<Wsaqf> clf_given;  //!< with clf: this CLF instead of fitting one
+  std::optional<Wsaqf> clf_given;       //!< with clf: this CLF instead of fitting one
   double gamma_factor = 0.1;            //!< gamma = factor * median |xdot| / |x|
   double v0_factor = 0.05;              //!< v0 = factor * median |xdot|
   double floor_radius = 0;              //!< r of the speed floor; 0 = 0.1 x the mean start distance from the goal

@@ -74,11 +74,11 @@ struct PreprocessOptions {
 struct PreprocessReport {
   //! Per demo, what the repair found and did (empty when not repaired).
   std::vector<RepairReport> repairs;
-  int window = 0;                   //!< smoothing window used (samples; the first demo's)
-  std::vector<int> trimmed_start;   //!< samples cut at the start, per demo
-  std::vector<int> trimmed_end;     //!< and at the end
-  std::vector<double> end_offset;   //!< distance from each demo's end to the goal before alignment, units
-  Eigen::VectorXd goal;             //!< the goal the ends were aligned to (empty when not aligned)
+  int window = 0;                  //!< smoothing window used (samples; the first demo's)
+  std::vector<int> trimmed_start;  //!< samples cut at the start, per demo
+  std::vector<int> trimmed_end;    //!< and at the end
+  std::vector<double> end_offset;  //!< distance from each demo's end to the goal before alignment, units
+  Eigen::VectorXd goal;            //!< the goal the ends were aligned to (empty when not aligned)
   //! One line per step done ("smoothed: Savitzky-Golay, cubic, 15 samples (0.15 s)"), for the user: first one per
   //! demo with defects ("demo 3: skip at t = 2.41 s (71.2 units in one sample): 7 samples' time restored (0.07 s),
   //! interpolated") and a summary of the repair, when it found or changed anything.

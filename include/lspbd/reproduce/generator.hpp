@@ -109,7 +109,7 @@ class MotionGenerator {
   bool limit_motion() noexcept;  // true when it changed the step
   //! The demonstrator's pace (PaceLimits) on the velocity u asked after v; true when it changed u.
   bool limit_pace(Eigen::Ref<Eigen::VectorXd> u, const Eigen::Ref<const Eigen::VectorXd>& v) noexcept;
-  bool keep_descent() noexcept;  // the executed step does not raise V (ds1 with a Lyapunov function)
+  bool keep_descent() noexcept;                 // the executed step does not raise V (ds1 with a Lyapunov function)
   bool descend_gradient(double time) noexcept;  // from x_ down grad V for up to `time` at the model's speed
   double project_below(double target, double length) noexcept;  // trial_ onto {V <= target}; V there or +inf
 
@@ -128,7 +128,7 @@ class MotionGenerator {
   Eigen::VectorXd state_, f_;                  // model input and output
   Eigen::VectorXd memo_, memo_x_, memo_goal_;  // MotionModel::step's memo, and where and toward what it was made
   bool memo_valid_ = false;
-  Eigen::VectorXd k1_, k2_, k3_, k4_, tmp_;  // RK4 stages
+  Eigen::VectorXd k1_, k2_, k3_, k4_, tmp_;    // RK4 stages
   Eigen::VectorXd f0_, grad_, grad2_, trial_;  // f at the step's start (scaled); V's gradients; a trial position
   Eigen::VectorXd trial_state_, trial_next_;   // ds2's sub-step state
   bool guarded_ = false;                       // the model has V and the generator checks its steps against it
