@@ -95,16 +95,8 @@ void MotionGenerator::advance_model() noexcept {
       } else if (opt_.integrator == Integrator::Euler) {
         x_ += dt * k1_;
       } else {
-        tmp_ = x_ + 0.5 * dt * k1_;
-        m.evaluate(tmp_, g, k2_);
-        k2_ *= s;
-        tmp_ = x_ + 0.5 * dt * k2_;
-        m.evaluate(tmp_, g, k3_);
-        k3_ *= s;
-        tmp_ = x_ + dt * k3_;
-        m.evaluate(tmp_, g, k4_);
-        k4_ *= s;
-        x_ += (dt / 6.0) * (k1_ + 2.0 * k2_ + 2.0 * k3_ + k4_);
+        rk4_from_x(dt, trial_);
+        x_ = trial_;
       }
       break;
     }

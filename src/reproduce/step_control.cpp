@@ -22,6 +22,23 @@ constexpr int kMaxHalvings = 30;
 constexpr int kMaxProjections = 64;  // Newton steps onto V's sublevel set (V only: no model evaluation)
 }  // namespace
 
+void MotionGenerator::rk4_from_x(double h, Eigen::Ref<VectorXd> out) noexcept {
+  // k1_ holds s f(x_); the other stages from the model, each scaled by the time scale s.
+  const MotionModel& m = *model_;
+  const VectorXd& g = opt_.goal;
+  const double s = opt_.time_scale;
+  tmp_ = x_ + 0.5 * h * k1_;
+  m.evaluate(tmp_, g, k2_);
+  k2_ *= s;
+  tmp_ = x_ + 0.5 * h * k2_;
+  m.evaluate(tmp_, g, k3_);
+  k3_ *= s;
+  tmp_ = x_ + h * k3_;
+  m.evaluate(tmp_, g, k4_);
+  k4_ *= s;
+  out = x_ + (h / 6.0) * (k1_ + 2.0 * k2_ + 2.0 * k3_ + k4_);
+}
+
 void MotionGenerator::advance_ds1_guarded() noexcept {
   // k1_ holds s f(x_). Sub-steps of h cover dt, each accepted on sufficient decrease of V; after an accepted
   // one h may grow back (doubling, at most to what is left of dt).
@@ -35,17 +52,8 @@ void MotionGenerator::advance_ds1_guarded() noexcept {
     if (opt_.integrator == Integrator::Euler) {
       trial_ = x_ + h * k1_;
     } else {  // RK4 from x_ over h
-      tmp_ = x_ + 0.5 * h * k1_;
-      m.evaluate(tmp_, g, k2_);
-      k2_ *= s;
-      tmp_ = x_ + 0.5 * h * k2_;
-      m.evaluate(tmp_, g, k3_);
-      k3_ *= s;
-      tmp_ = x_ + h * k3_;
-      m.evaluate(tmp_, g, k4_);
-      k4_ *= s;
+      rk4_from_x(h, trial_);
       evaluations += 3;
-      trial_ = x_ + (h / 6.0) * (k1_ + 2.0 * k2_ + 2.0 * k3_ + k4_);
     }
     const double slope = grad_.dot(k1_);
     const double target = V + kArmijo * h * std::min(slope, 0.0);

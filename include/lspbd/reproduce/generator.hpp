@@ -103,6 +103,7 @@ class MotionGenerator {
   void fill(GeneratorOutput& out, const std::vector<Obstacle>& obstacles) const noexcept;
   Status advance(const std::vector<Obstacle>& obstacles) noexcept;  // one step, avoiding these obstacles
   void advance_model() noexcept;
+  void rk4_from_x(double h, Eigen::Ref<Eigen::VectorXd> out) noexcept;  // x_ + RK4 over h, k1_ given
   void advance_ds1_guarded() noexcept;  // step control: every sub-step decreases the model's V (Armijo)
   void advance_ds2_guarded() noexcept;  // the same on the model's own step
   void classify() noexcept;
