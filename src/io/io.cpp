@@ -71,8 +71,8 @@ bool is_skipped(std::string_view line) {
 // "# units: mm" (or "# unit: m"): the length unit of the file's positions, a short plain word.
 void read_unit_comment(std::string_view line, std::string& unit) {
   line = trim(line);
-  line.remove_prefix(1);
-  line = trim(line);
+  if (line.empty() || line.front() != '#') return;
+  line = trim(line.substr(1));
   for (std::string_view key : {"units:", "unit:"}) {
     if (line.substr(0, key.size()) != key) continue;
     const std::string_view value = trim(line.substr(key.size()));

@@ -66,6 +66,19 @@ TEST(DemoCsv, ReadsDemosInOrderWithSelectedColumns) {
   EXPECT_EQ(zy.demos[0].x(0, 1), 2.0);
 }
 
+TEST(DemoCsv, TheUnitCommentBeforeTheHeaderIsRead) {
+  TempDir dir;
+  const std::string body = "demo,t,x\n1,0,0\n1,1,1\n1,2,2\n";
+  // Blank and whitespace-only lines around the comment are skipped, not read as a comment.
+  EXPECT_EQ(read_demonstrations_csv(dir.write_text("a.csv", "\n  \n# units: m\n\n" + body)).unit, "m");
+  EXPECT_EQ(read_demonstrations_csv(dir.write_text("b.csv", "#unit:mm\n" + body)).unit, "mm");
+  EXPECT_EQ(read_demonstrations_csv(dir.write_text("c.csv", "\n#\n# two demos\n" + body)).unit, "");
+  // After the header a comment is data's annotation, not the file's unit.
+  EXPECT_EQ(read_demonstrations_csv(dir.write_text("d.csv", body + "# units: m\n")).unit, "");
+  // A value that is not a unit name is not taken.
+  EXPECT_EQ(read_demonstrations_csv(dir.write_text("e.csv", "# units: metres per 2\n" + body)).unit, "");
+}
+
 TEST(DemoCsv, ReadsRecordedVelocities) {
   TempDir dir;
   const auto p = dir.write_text("demos.csv", "demo,t,x,d_x\n0,0,0,1\n0,1,1,1\n0,2,2,0\n");
