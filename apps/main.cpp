@@ -1,4 +1,6 @@
 // lspbd command-line tool. Exit codes: 0 ok, 2 usage, 3 bad input, 1 internal error.
+#include <malloc.h>
+
 #include <iostream>
 
 #include "commands.hpp"
@@ -6,6 +8,11 @@
 #include "lspbd/io/cleanup.hpp"
 
 int main(int argc, char** argv) {
+  // Model selection allocates and frees kernel matrices of tens of MB many times over; glibc would map each
+  // afresh (or trim the heap after it) and page-fault every byte in again: a third of `train`'s selection time.
+  // Kept on the heap up to 256 MiB, the pages are reused; the peak stays what the largest fit needs.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
   lspbd::remove_staged_outputs_on_signals();  // SIGINT/SIGTERM leave no temporary file or half-made folder
   CLI::App app{"lspbd: teach a robot arm a task from a few demonstrations (LS-SVM programming by demonstration)"};
   app.require_subcommand(1);

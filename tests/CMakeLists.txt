@@ -25,6 +25,7 @@ add_executable(lspbd_tests
   core/test_geometry.cpp
   evaluate/test_metrics.cpp
   evaluate/test_convergence_check.cpp
+  evaluate/test_fidelity.cpp
   task/test_task.cpp
   task/test_training.cpp
   task/test_real_recordings.cpp

@@ -49,6 +49,14 @@ std::vector<double> sibling_distances(const Demonstrations& demos, int threads) 
 
 namespace {
 
+std::vector<double> siblings_of(const Demonstrations& demos, const FidelityOptions& o) {
+  if (o.siblings.empty()) return sibling_distances(demos, o.threads);
+  if (o.siblings.size() != demos.demos.size())
+    throw InvalidArgument(
+        cat("fidelity: ", o.siblings.size(), " sibling distances given for ", demos.demos.size(), " demonstrations"));
+  return o.siblings;
+}
+
 ReproductionOptions with_field(const MotionModel& model, ReproductionOptions o) {
   if (o.velocity_field.radius == 0) o.velocity_field.radius = suggested_field_radius(model);
   return o;
@@ -69,7 +77,7 @@ FidelityScore reproduction_fidelity(const MotionModel& model, const Demonstratio
   if (demos.dim() != model.dim())
     throw InvalidArgument(
         cat("fidelity: the demonstrations have ", demos.dim(), " dimensions, the model ", model.dim()));
-  const std::vector<double> sibling = sibling_distances(demos, o.threads);
+  const std::vector<double> sibling = siblings_of(demos, o);
   const ReproductionOptions ro = with_field(model, o.reproduction);
   FidelityScore score;
   score.demos.resize(demos.demos.size());
@@ -86,7 +94,7 @@ FidelityScore lodo_fidelity(const DemoLearner& learn, const Demonstrations& demo
   demos.validate();
   const int L = static_cast<int>(demos.demos.size());
   if (L < 2) throw InvalidArgument("fidelity: leave-one-demonstration-out needs 2 demonstrations");
-  const std::vector<double> sibling = sibling_distances(demos, o.threads);
+  const std::vector<double> sibling = siblings_of(demos, o);
   // The demonstrations left out: every one, or max_folds of them spread evenly (first and last included).
   std::vector<int> out;
   const int folds = o.max_folds > 0 ? std::min(o.max_folds, L) : L;

@@ -89,18 +89,52 @@ double mean_closest_point_distance(const Eigen::Ref<const MatrixXd>& path, const
   if (path.rows() == 0 || reference.rows() == 0 || path.cols() != reference.cols())
     throw InvalidArgument(cat("closest-point distance: need non-empty paths of the same dimension, got ", path.rows(),
                               "x", path.cols(), " and ", reference.rows(), "x", reference.cols()));
-  double sum = 0;
-  for (Eigen::Index i = 0; i < path.rows(); ++i) {
-    double best = (path.row(i) - reference.row(0)).squaredNorm();
-    for (Eigen::Index j = 0; j + 1 < reference.rows(); ++j) {
-      const auto seg = reference.row(j + 1) - reference.row(j);  // an expression: nothing allocated
-      const double len2 = seg.squaredNorm();
-      const double u = len2 > 0 ? std::clamp((path.row(i) - reference.row(j)).dot(seg) / len2, 0.0, 1.0) : 0.0;
-      best = std::min(best, (path.row(i) - reference.row(j) - u * seg).squaredNorm());
+  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  const RowMajor P = path, Q = reference;
+  const Index d = P.cols(), segments = std::max<Index>(Q.rows() - 1, 1);
+  // Each segment's bounding sphere (its midpoint, half its length): a segment whose sphere lies farther from
+  // the point than the closest distance found so far cannot hold the closest point, and is skipped.
+  RowMajor mid(segments, d);
+  std::vector<double> half(static_cast<size_t>(segments)), len2(static_cast<size_t>(segments));
+  for (Index j = 0; j < segments; ++j) {
+    const Index next = std::min(j + 1, Q.rows() - 1);
+    mid.row(j) = 0.5 * (Q.row(j) + Q.row(next));
+    len2[static_cast<size_t>(j)] = (Q.row(next) - Q.row(j)).squaredNorm();
+    half[static_cast<size_t>(j)] = 0.5 * std::sqrt(len2[static_cast<size_t>(j)]);
+  }
+  auto to_segment = [&](const double* p, Index j) {
+    const double* a = Q.row(j).data();
+    const double* b = Q.row(std::min(j + 1, Q.rows() - 1)).data();
+    double dot = 0;
+    for (Index k = 0; k < d; ++k) dot += (p[k] - a[k]) * (b[k] - a[k]);
+    const double l2 = len2[static_cast<size_t>(j)];
+    const double u = l2 > 0 ? std::clamp(dot / l2, 0.0, 1.0) : 0.0;
+    double s2 = 0;
+    for (Index k = 0; k < d; ++k) {
+      const double e = p[k] - a[k] - u * (b[k] - a[k]);
+      s2 += e * e;
     }
+    return s2;
+  };
+  double sum = 0;
+  Index last = 0;  // the previous point's closest segment: consecutive points are near each other
+  for (Index i = 0; i < P.rows(); ++i) {
+    const double* p = P.row(i).data();
+    double best = to_segment(p, last);
+    Index at = last;
+    for (Index j = 0; j < segments; ++j) {
+      const double* m = mid.row(j).data();
+      double c2 = 0;
+      for (Index k = 0; k < d; ++k) c2 += (p[k] - m[k]) * (p[k] - m[k]);
+      const double reach = std::sqrt(best) + half[static_cast<size_t>(j)];
+      if (c2 > reach * reach) continue;
+      const double s2 = to_segment(p, j);
+      if (s2 < best) best = s2, at = j;
+    }
+    last = at;
     sum += std::sqrt(best);
   }
-  return sum / static_cast<double>(path.rows());
+  return sum / static_cast<double>(P.rows());
 }
 
 }  // namespace lspbd

@@ -68,6 +68,7 @@ std::vector<FidelityChoice> rank_for_fidelity(const ModelKind& kind, const Demon
   fo.reproduction = reproduction;
   fo.threads = s.threads;
   fo.max_folds = f.max_folds;
+  fo.siblings = sibling_distances(demos, s.threads);  // the same for every candidate
   std::vector<FidelityChoice> out;
   // Each fold learns from every k-th sample when the demonstrations hold more than kFoldSamples, with C x k
   // (eq. 3's data term sums over samples: the screen's rule, docs/design.md "Model selection"): the ranking of
@@ -147,7 +148,7 @@ void select_for_fidelity(const ModelKind& kind, const Demonstrations& demos, con
       break;
     }
     if (refits++ == 2) break;
-    LearnSettings fixed = s;
+    LearnSettings fixed = folds;  // the recording's CLF: it depends on the data only, not on sigma, C or rate
     fixed.convergence_rate_factor = c.rate;
     fixed.sigma = c.sigma;
     fixed.C = c.C;
@@ -157,6 +158,9 @@ void select_for_fidelity(const ModelKind& kind, const Demonstrations& demos, con
     auto model = kind.learn(demos, fixed, &report);
     if (!converges_quickly(*model, recorded, o.checking, s.threads)) continue;
     r.model = std::move(model);
+    // The CLF was given, not fitted again: its terms and violated share are the recording's fit's.
+    for (auto& [key, value] : report.chosen)
+      if (const auto first = chosen(r.learning, key.c_str()); first && key.rfind("clf_", 0) == 0) value = *first;
     std::erase_if(report.chosen, [](const auto& kv) { return kv.first == "sigma" || kv.first == "C"; });
     report.chosen.insert(report.chosen.begin(), {{"sigma", c.sigma}, {"C", c.C}});
     if (c.rate) report.chosen.emplace_back("convergence_rate", *c.rate);

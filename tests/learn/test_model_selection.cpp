@@ -195,7 +195,7 @@ TEST(GridSearch, RefinedSearchScoresWithinThreePercentOfTheFullGrid) {
     o.search = GridStrategy::Refine;
     const GridSearchResult refined = select_by_block_cv(d.X, d.Y, d.block, o);
     EXPECT_EQ(refined.screen_stride, 4 + c % 2) << "case " << c;  // 400 or 500 samples down to 100
-    EXPECT_EQ(refined.descent_stride, 1);  // at most descent_samples = 1,000: the descents are exact
+    EXPECT_EQ(refined.descent_stride, 1);  // at most descent_samples = 600: the descents are exact
     EXPECT_FALSE(refined.screen.empty());
     // Its score is the exact leave-one-demonstration-out error of the point it names.
     EXPECT_NEAR(refined.best_score / rms(block_residuals(d.X, d.Y, d.block, refined.best)), 1.0, 1e-9);

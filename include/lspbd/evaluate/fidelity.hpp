@@ -23,6 +23,9 @@ struct FidelityOptions {
   int threads = 0;  //!< 0: every core (the result does not depend on it)
   //! lodo_fidelity: at most this many demonstrations are left out, spread evenly over them (0: every one).
   int max_folds = 0;
+  //! Each demonstration's distance to its nearest sibling (sibling_distances of the same demonstrations), when
+  //! the caller has them already: ranking candidates on the same demonstrations needs them once. Empty: computed.
+  std::vector<double> siblings;
 };
 
 //! One demonstration's figures, position units.

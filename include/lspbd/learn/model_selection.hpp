@@ -57,10 +57,10 @@ struct GridSearchOptions {
   double screen_margin = 0.05;
   //! Refine, many samples: above this many, the descents too score a subsample, every k-th sample of each
   //! block (k the smallest leaving at most this many; C scaled as the screen's), so that a point costs
-  //! about 5 (0.8 x 1,000)^3 / 3 = 0.9 Gflop on 5 demonstrations however long they are; the caller's fit at
-  //! the chosen point is then the only one on the full data. The screen is a subsample of that subsample.
-  //! 0: the descents on the full data (as before issue 19's second screen). Keep it above screen_samples.
-  int descent_samples = 1000;
+  //! at most about 0.3 Gflop (the closed form's 2 N^3 / 3 at N = 600, run at its measured 1.8x) however long
+  //! the demonstrations are; the caller's fit at the chosen point is then the only one on the full data. The screen is a subsample of that subsample.
+  //! 0: the descents on the full data. Keep it above screen_samples.
+  int descent_samples = 600;
 };
 
 //! One grid point's leave-one-demonstration-out error (RMS over samples and outputs).
