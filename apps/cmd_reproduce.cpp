@@ -1,5 +1,6 @@
 // `lspbd reproduce`: run a motion model from one or more starts; write the trajectories and a summary. With
-// --task, among the task's obstacles (avoided with its avoid_obstacles or --avoid; moving ones moving).
+// --task, among the task's obstacles, moving ones moving: avoided unless the task says avoid_obstacles: false
+// or --no-avoid is given; every run that enters one is warned about.
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -19,7 +20,7 @@ struct ReproduceArgs {
   std::string model, task, start, starts, out, summary, field_mode, integrator, ds2_integration, goal;
   std::optional<double> dt, t_max, tol, field_radius, time_scale, max_speed, max_acceleration;
   std::string workspace_min, workspace_max, view;
-  bool avoid = false, no_pace = false;
+  bool avoid = false, no_avoid = false, no_pace = false;
 };
 
 // The task's starts, one per row (goal frame, as the task's model is learnt).
@@ -54,7 +55,8 @@ ReproductionOptions options_from(const ReproduceArgs& a, ReproductionOptions opt
 }
 
 void run_reproduce(const ReproduceArgs& a) {
-  if (a.avoid && a.task.empty()) throw InvalidArgument("--avoid needs --task (the obstacles are the task's)");
+  if ((a.avoid || a.no_avoid) && a.task.empty())
+    throw InvalidArgument(std::string(a.avoid ? "--avoid" : "--no-avoid") + " needs --task (the obstacles are the task's)");
   OutputStage::check_file(a.out);  // before the work: a bad target costs nothing
   if (!a.summary.empty()) OutputStage::check_file(a.summary, {a.out});
   if (!a.view.empty()) {
@@ -71,10 +73,10 @@ void run_reproduce(const ReproduceArgs& a) {
   if (starts.cols() != model->dim())
     throw InvalidArgument("--start has " + std::to_string(starts.cols()) + " entries, the model has " +
                           std::to_string(model->dim()) + " dimensions");
-  ReproductionOptions base = task ? task->reproduction : ReproductionOptions{};
+  ReproductionOptions base = !task ? ReproductionOptions{} : a.no_avoid ? task->reproduction : task_reproduction(*task);
   if (!task) base.velocity_field.radius = suggested_field_radius(*model);  // on unless --velocity-field 0
   ReproductionOptions opt = options_from(a, base);
-  if (a.avoid) opt = avoiding(*task, opt);
+  if (a.avoid && !opt.modulation.enabled) opt = avoiding(*task, opt);
   (void)resolve(*model, opt);  // every option checked before any work (dt longer than t_max too)
 
   std::vector<Reproduction> runs;
@@ -91,6 +93,7 @@ void run_reproduce(const ReproduceArgs& a) {
     summary.back().update({{"start_index", i}, {"start", std::vector<double>(s.data(), s.data() + s.size())}});
     if (task) clearance = std::min(clearance, runs[i].clearance - task->tool_diameter / 2);
   }
+  const std::vector<std::string> collisions = task ? collision_warnings(runs, *task) : std::vector<std::string>{};
   OutputStage stage;  // every file or none
   const NamedMatrix table = trajectory_table(runs, model->names());
   stage.file(a.out, format_matrix_csv(table, a.out));
@@ -115,9 +118,13 @@ void run_reproduce(const ReproduceArgs& a) {
   }
   if (!a.summary.empty()) stage.file(a.summary, summary.dump(1) + "\n");
   stage.commit();
-  std::cerr << "reproduce: " << converged << " of " << runs.size() << " converged"
-            << (std::isfinite(clearance) ? ", smallest clearance " + std::to_string(clearance) : "") << " -> " << a.out
-            << "\n";
+  for (const auto& line : collisions) std::cerr << "reproduce: warning: " << line << "\n";
+  std::cerr << "reproduce: " << converged << " of " << runs.size() << " converged";
+  if (std::isfinite(clearance))
+    std::cerr << ", smallest clearance " << clearance << " " << task->unit
+              << " (the tool's surface to an obstacle's" << (opt.modulation.enabled ? "; avoiding" : "; not avoiding")
+              << ")" << (collisions.empty() ? "" : ", " + std::to_string(collisions.size()) + " collided");
+  std::cerr << " -> " << a.out << "\n";
 }
 
 }  // namespace
@@ -128,7 +135,12 @@ void add_reproduce_command(CLI::App& app) {
   set_example(cmd, "lspbd reproduce --model model.json --start -120,60 -o runs.csv");
   auto* model = cmd->add_option("--model", a->model, "model file (lspbd train); with --task, default: the task's");
   auto* task = cmd->add_option("--task", a->task, "task file: its reproduction options and obstacles (task frame)");
-  cmd->add_flag("--avoid", a->avoid, "avoid the task's obstacles (as its reproduction.avoid_obstacles: true)");
+  auto* avoid = cmd->add_flag("--avoid", a->avoid,
+                              "avoid the task's obstacles even when the task says reproduction.avoid_obstacles: false");
+  cmd->add_flag("--no-avoid", a->no_avoid,
+                "with --task: the model's own motion through the obstacles (the paper's unguarded runs); by default it "
+                "avoids them")
+      ->excludes(avoid);
   auto* start = cmd->add_option("--start", a->start, "one start a,b,... (absolute coordinates)");
   auto* starts = cmd->add_option(
       "--starts", a->starts, "CSV of starts, header = the model's position names (with --task, default: its starts)");

@@ -16,7 +16,7 @@ struct SimArgs {
   std::string task, model, start, push, push_body = "tool", intruder, out, urdf, mjcf, figures = "auto", on_contact,
                                         resume, intruder_region = "lower_arm";
   bool intruder_clamped = false;
-  bool no_force_loop = false, sensor_noise = false, view = false;
+  bool no_force_loop = false, sensor_noise = false, view = false, no_avoid = false;
   unsigned noise_seed = 1;
   std::optional<double> t_max;
 };
@@ -55,6 +55,7 @@ void run_sim(const SimArgs& a) {
                           std::to_string(sim::kMaxSimSeconds) + " s (leave it out for the task's reproduction t_max)");
   o.t_max = a.t_max.value_or(0.0);
   o.control.force_loop = !a.no_force_loop;
+  o.avoid = !a.no_avoid;
   // The contact reaction: --on-contact, else the task file's robot.on_contact, else compliant (docs/arm.md).
   if (!a.on_contact.empty())
     o.control.contact.on_contact = robot::on_contact_from_string(a.on_contact, "--on-contact");
@@ -131,6 +132,9 @@ void add_simulate_command(CLI::App& app) {
   sc->add_option("--push-body", s->push_body, "the body the push acts on (link_1 ... link_7, tool)")
       ->capture_default_str();
   sc->add_flag("--no-force-loop", s->no_force_loop, "no wrist force loop");
+  sc->add_flag("--no-avoid", s->no_avoid,
+               "the model's own motion through the task's obstacles (by default it avoids them, unless the task says "
+               "reproduction.avoid_obstacles: false)");
   sc->add_option("--on-contact", s->on_contact,
                  "stop, reflex, compliant or ignore: the reaction to a contact the joint-torque observer detects "
                  "(default: the task's robot.on_contact, else compliant)");

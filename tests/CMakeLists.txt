@@ -21,6 +21,7 @@ add_executable(lspbd_tests
   reproduce/test_generator.cpp
   reproduce/test_step_guarantee.cpp
   reproduce/test_modulation.cpp
+  reproduce/test_barrier.cpp
   motion/test_velocity_field.cpp
   core/test_geometry.cpp
   evaluate/test_metrics.cpp

@@ -113,7 +113,11 @@ void bind_reproduction(py::module_& m) {
       .def_readonly("max_acceleration", &Reproduction::max_acceleration)
       .def_readonly("entered_velocity_field", &Reproduction::entered_velocity_field)
       .def_readonly("fault_reason", &Reproduction::fault_reason)
-      .def_readonly("clearance", &Reproduction::clearance, "Smallest signed distance to the obstacles over the run.");
+      .def_readonly("clearance", &Reproduction::clearance, "Smallest signed distance to the obstacles over the run.")
+      .def_readonly("nearest_obstacle", &Reproduction::nearest_obstacle, "The obstacle of that smallest distance.")
+      .def_readonly("clearance_time", &Reproduction::clearance_time, "s: when the distance was smallest.")
+      .def_readonly("barrier_steps", &Reproduction::barrier_steps,
+                    "Steps the obstacle barrier slid along an inflated surface or held (modulation on).");
 
   m.def(
       "reproduce_among",
@@ -153,6 +157,8 @@ void bind_reproduction(py::module_& m) {
       .def_readonly("clearance", &GeneratorOutput::clearance)
       .def_readonly("nearest_obstacle", &GeneratorOutput::nearest_obstacle)
       .def_readonly("inside_obstacle", &GeneratorOutput::inside_obstacle)
+      .def_property_readonly("barrier", [](const GeneratorOutput& o) { return std::string(to_string(o.barrier)); },
+                             "What the obstacle barrier did to the step: clear, slid or held.")
       .def_property_readonly("input_error", [](const GeneratorOutput& o) { return std::string(o.input_error); })
       .def_property_readonly("fault_reason", [](const GeneratorOutput& o) { return std::string(o.fault_reason); });
 

@@ -42,20 +42,30 @@ void bind_task(py::module_& m) {
       .def_readonly("demos", &Task::demos)
       .def_readwrite("model", &Task::model)
       .def_readwrite("reproduction", &Task::reproduction)
-      .def_readonly("avoid_obstacles", &Task::avoid_obstacles, "reproduction.avoid_obstacles")
+      .def_readonly("avoid_obstacles", &Task::avoid_obstacles,
+                    "reproduction.avoid_obstacles (default True; task_reproduction() applies it)")
+      .def_readonly("unit", &Task::unit, "the task file's length unit (mm)")
       .def_readonly("safety_margin", &Task::safety_margin, "reproduction.safety_margin (beyond the tool's radius)")
       .def_readwrite("draws", &Task::draws)
       .def_readwrite("start_window", &Task::start_window);
   m.def("avoidance_margin", &avoidance_margin, py::arg("task"), "The tool's radius plus the safety margin.");
   m.def("avoiding", &avoiding, py::arg("task"), py::arg("options"), "options avoiding the task's obstacles.");
+  m.def("task_reproduction", &task_reproduction, py::arg("task"),
+        "The task's reproduction options as its runs use them: avoiding its obstacles unless "
+        "reproduction.avoid_obstacles is false (task.reproduction is the file's, without the avoidance).");
   m.def(
       "reproduce_task",
-      [](const Task& task, const MotionModel& model, const Eigen::VectorXd& start, const ReproductionOptions& options) {
+      [](const Task& task, const MotionModel& model, const Eigen::VectorXd& start,
+         const std::optional<ReproductionOptions>& options) {
+        const ReproductionOptions o = options ? *options : task_reproduction(task);
         py::gil_scoped_release release;
-        return reproduce_task(task, model, start, options);
+        return reproduce_task(task, model, start, o);
       },
-      py::arg("task"), py::arg("model"), py::arg("start"), py::arg("options"),
-      "One reproduction among the task's obstacles, moving ones moving.");
+      py::arg("task"), py::arg("model"), py::arg("start"), py::arg("options") = py::none(),
+      "One reproduction among the task's obstacles, moving ones moving; options default to "
+      "task_reproduction(task) (avoiding them).");
+  m.def("collision_warnings", &collision_warnings, py::arg("runs"), py::arg("task"),
+        "A line for each run whose tool entered an obstacle: the obstacle, the depth (task units) and the time.");
   m.def(
       "load_task", [](const std::filesystem::path& p) { return load_task(p); }, py::arg("path"));
   m.def("task_demonstrations", &task_demonstrations, py::arg("task"), py::arg("seed") = py::none(),

@@ -56,6 +56,7 @@ void MotionGenerator::reset(const Eigen::Ref<const VectorXd>& start, const Eigen
     }
   }
   modulation_ = {};
+  barrier_ = Barrier::Clear;
   v_ = start_velocity;
   vs_ = start_velocity;
   a_.setZero();
@@ -238,6 +239,7 @@ Status MotionGenerator::step() noexcept { return advance(opt_.obstacles); }
 Status MotionGenerator::advance(const std::vector<Obstacle>& obstacles) noexcept {
   if (status_ != Status::Running) {
     modulation_ = {};
+    barrier_ = Barrier::Clear;
     v_.setZero();
     a_.setZero();
     return status_;
@@ -284,6 +286,13 @@ Status MotionGenerator::advance(const std::vector<Obstacle>& obstacles) noexcept
   if (changed && guarded_ && !modulated && !opt_.workspace && !field_.active() &&
       model_->type() == ModelType::FirstOrderDs && keep_descent())
     changed = true;
+  // Last, after every limit: whatever the model and the limits made of the step, it ends outside the inflated
+  // obstacles (slid along a surface, or not taken when wedged).
+  barrier_ = Barrier::Clear;
+  if (opt_.modulation.enabled && x_.size() == 3 && !obstacles.empty()) {
+    barrier_ = keep_outside(xp_.head<3>(), x_.head<3>(), obstacles, opt_.modulation.margin, dt);
+    if (barrier_ != Barrier::Clear) changed = modulated = true;
+  }
   if (changed) {
     tmp_ = (x_ - xp_) / dt;
     // The DS state follows the executed motion under the limits. Not under the modulation: fed back, its
@@ -316,6 +325,7 @@ GeneratorOutput MotionGenerator::make_output() const {
 
 void MotionGenerator::fill(GeneratorOutput& out, const std::vector<Obstacle>& obstacles) const noexcept {
   out.inside_obstacle = modulation_.inside;
+  out.barrier = barrier_;
   out.position = x_;  // sized by make_output(): no allocation
   out.velocity = v_;
   out.acceleration = a_;

@@ -176,4 +176,42 @@ Eigen::Matrix3d modulation_matrix(const Vector3d& x, const Obstacle& obstacle, c
   return E * D.asDiagonal() * E.inverse();
 }
 
+const char* to_string(Barrier barrier) noexcept {
+  switch (barrier) {
+    case Barrier::Clear: return "clear";
+    case Barrier::Slid: return "slid";
+    case Barrier::Held: return "held";
+  }
+  return "?";
+}
+
+Barrier keep_outside(const Eigen::Ref<const Vector3d>& from, Eigen::Ref<Vector3d> x,
+                     const std::vector<Obstacle>& obstacles, double margin, double dt) noexcept {
+  // Each obstacle where it is at the step's end: its distance at x is the static one at x - velocity dt.
+  auto end_distance = [&](const Obstacle& o, const Vector3d& p) { return signed_distance(o, Vector3d(p - o.velocity * dt)); };
+  // A hair beyond the surface, so that rounding does not leave a projected end a bit inside.
+  const double hair = 1e-9 * std::max(margin, 1e-9 * (1 + from.norm()));
+  constexpr int kPasses = 8;
+  bool moved = false;
+  for (int pass = 0; pass <= kPasses; ++pass) {  // the last pass only checks
+    const Obstacle* worst = nullptr;
+    double worst_violation = 0;
+    for (const Obstacle& o : obstacles) {
+      // `from` inside it already (it came onto the motion faster than the motion may move): the modulation's
+      // escape along its normal, within the speed limit, is the answer, not a jump out.
+      if (signed_distance(o, from) < margin) continue;
+      const double violation = margin - end_distance(o, x);
+      if (violation > worst_violation) worst_violation = violation, worst = &o;
+    }
+    if (!worst) return moved ? Barrier::Slid : Barrier::Clear;
+    if (pass == kPasses) break;
+    const Vector3d n = distance_gradient(*worst, Vector3d(x - worst->velocity * dt));
+    x += (worst_violation + hair) * n;
+    moved = true;
+    if (!x.allFinite()) break;
+  }
+  x = from;
+  return Barrier::Held;
+}
+
 }  // namespace lspbd

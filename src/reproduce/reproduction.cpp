@@ -11,12 +11,13 @@ using Eigen::VectorXd;
 
 namespace {
 
-// Smallest signed distance from p to the obstacles (+inf: none, or not 3-D).
-double nearest_distance(const VectorXd& x, const std::vector<Obstacle>& obstacles) {
-  if (x.size() != 3) return std::numeric_limits<double>::infinity();
+// Smallest signed distance from x to the obstacles (+inf: none, or not 3-D), and which obstacle it is (-1).
+std::pair<double, int> nearest_distance(const VectorXd& x, const std::vector<Obstacle>& obstacles) {
+  std::pair<double, int> d{std::numeric_limits<double>::infinity(), -1};
+  if (x.size() != 3) return d;
   const Eigen::Vector3d p = x;
-  double d = std::numeric_limits<double>::infinity();
-  for (const Obstacle& o : obstacles) d = std::min(d, signed_distance(o, p));
+  for (size_t k = 0; k < obstacles.size(); ++k)
+    if (const double s = signed_distance(obstacles[k], p); s < d.first) d = {s, static_cast<int>(k)};
   return d;
 }
 
@@ -45,7 +46,8 @@ Reproduction run(const MotionModel& model, const Eigen::Ref<const VectorXd>& sta
     a.insert(a.end(), gen.acceleration().data(), gen.acceleration().data() + n);
     if (moving)
       obstacles_at(*moving, gen.time(), in.obstacles);  // where they are now, for this record and the next step
-    r.clearance = std::min(r.clearance, nearest_distance(gen.position(), moving ? in.obstacles : fixed));
+    const auto [d, k] = nearest_distance(gen.position(), moving ? in.obstacles : fixed);
+    if (d < r.clearance) r.clearance = d, r.clearance_obstacle = k, r.clearance_time = gen.time();
   };
   record();
   while (gen.status() == Status::Running) {
@@ -57,6 +59,7 @@ Reproduction run(const MotionModel& model, const Eigen::Ref<const VectorXd>& sta
     r.max_speed = std::max(r.max_speed, gen.velocity().norm());
     r.max_acceleration = std::max(r.max_acceleration, gen.acceleration().norm());
     r.entered_velocity_field = r.entered_velocity_field || gen.velocity_field().active();
+    r.barrier_steps += gen.barrier() != Barrier::Clear;
   }
   const auto rows = static_cast<Index>(t.size());
   using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
@@ -64,6 +67,8 @@ Reproduction run(const MotionModel& model, const Eigen::Ref<const VectorXd>& sta
   r.trajectory.x = Eigen::Map<const RowMajor>(x.data(), rows, n);
   r.trajectory.xdot = Eigen::Map<const RowMajor>(v.data(), rows, n);
   r.trajectory.xddot = Eigen::Map<const RowMajor>(a.data(), rows, n);
+  if (r.clearance_obstacle >= 0)
+    r.nearest_obstacle = (moving ? *moving : fixed)[static_cast<size_t>(r.clearance_obstacle)].name;
   r.status = gen.status();
   r.fault_reason = gen.fault_reason();
   r.final_error = gen.error();
@@ -99,6 +104,10 @@ nlohmann::json summary_json(const Reproduction& r, double tool_radius) {
   if (std::isfinite(r.clearance)) {
     j["clearance"] = r.clearance;
     j["min_clearance"] = r.clearance - tool_radius;
+    j["min_clearance_time"] = r.clearance_time;
+    j["nearest_obstacle"] = r.nearest_obstacle;
+    j["collided"] = r.clearance - tool_radius < 0;
+    j["barrier_steps"] = r.barrier_steps;
   }
   return j;
 }

@@ -360,7 +360,9 @@ static SimResult simulate_unchecked(const robot::Arm& arm, const MotionModel& mo
   }
   if (kp.size() != n || kd.size() != n) throw InvalidArgument(cat("simulation: ", n, " PD gains are needed"));
 
-  ReproductionOptions ro = task.reproduction;
+  if (model.dim() != 3)  // before the task's 3-D options meet it
+    throw InvalidArgument(cat("simulation: the motion model has ", model.dim(), " dimensions; the arm's tool moves in 3"));
+  ReproductionOptions ro = o.avoid ? task_reproduction(task) : task.reproduction;
   ro.dt = dt;
   const double t_run = o.t_max > 0 ? o.t_max : resolve(model, ro).t_max;
   ro.t_max = t_run;

@@ -402,7 +402,6 @@ Task read_task(const std::filesystem::path& path, TaskLoad mode) {
     }
   }
   check_clear(rd, root, t);
-  if (t.avoid_obstacles) t.reproduction = avoiding(t, t.reproduction);
   return t;
 }
 
@@ -431,6 +430,10 @@ ReproductionOptions avoiding(const Task& task, ReproductionOptions options) {
     options.workspace_max = task.boundary.max;
   }
   return options;
+}
+
+ReproductionOptions task_reproduction(const Task& task) {
+  return task.avoid_obstacles ? avoiding(task, task.reproduction) : task.reproduction;
 }
 
 Reproduction reproduce_task(const Task& task, const MotionModel& model, const Eigen::Ref<const Eigen::VectorXd>& start,

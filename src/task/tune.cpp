@@ -42,7 +42,7 @@ TuneResult run_tune(const Task& task, const TuneOptions& options) {
   const ExperimentResult r = run_experiment(task, grid, opt);
 
   TuneResult out{
-      task.name, task.model.type, options.draws, options.avoid || task.avoid_obstacles, options.sigmas, options.Cs, {},
+      task.name, task.model.type, options.draws, options.avoid, options.sigmas, options.Cs, {},
       0};
   int best = -1;
   std::tuple<double, double, double> best_key{-1, -1, 0};

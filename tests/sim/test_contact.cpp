@@ -30,6 +30,9 @@ struct Scene {
   //! The task's model (the paper's ds2), or a registry kind learned as the experiments learn it (task/
   //! paper_configs.cpp: sigma and C by the kind's rule, V decaying at the demonstrations' own rate).
   explicit Scene(const std::string& kind = "") {
+    // The reactions to a contact on the model's own motion: the avoidance's workspace box would also pull a
+    // pushed arm back toward the box, a guard of its own that these runs are not about.
+    task.avoid_obstacles = false;
     if (kind.empty()) {
       TrainOptions o = task.model;
       model = train(task_demonstrations(task), o);

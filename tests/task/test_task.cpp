@@ -209,9 +209,13 @@ Task load_text(const lspbd::test::TempDir& dir, const std::string& yaml) {
 TEST(Task, ObstaclesMayMoveAndTheReproductionMayAvoidThem) {
   lspbd::test::TempDir dir;
   const Task plain = load_text(dir, kMinimal);
-  EXPECT_FALSE(plain.avoid_obstacles);
-  EXPECT_FALSE(plain.reproduction.modulation.enabled);
+  EXPECT_TRUE(plain.avoid_obstacles);  // safe by default
+  EXPECT_FALSE(plain.reproduction.modulation.enabled);  // the file's options, as written
+  EXPECT_TRUE(task_reproduction(plain).modulation.enabled);
   EXPECT_DOUBLE_EQ(avoidance_margin(plain), 60.0);
+  const Task unguarded = load_text(dir, std::string(kMinimal) + "reproduction: {avoid_obstacles: false}\n");
+  EXPECT_FALSE(unguarded.avoid_obstacles);
+  EXPECT_FALSE(task_reproduction(unguarded).modulation.enabled);
   const Task t = load_text(dir, std::string(kMinimal) + R"(obstacles:
   - {name: ball, type: sphere, center: [0, -300, -50], radius: 20, velocity: [0, 10, -40]}
   - {name: post, type: cylinder, center: [0, -400, -300], radius: 20, height: 200, velocity: [1, 2, 3]}
@@ -224,10 +228,11 @@ reproduction: {avoid_obstacles: true, safety_margin: 5}
   EXPECT_EQ(t.obstacles[2].velocity, Vector3d::Zero());
   EXPECT_TRUE(t.avoid_obstacles);
   EXPECT_DOUBLE_EQ(t.safety_margin, 5.0);
-  EXPECT_TRUE(t.reproduction.modulation.enabled);
-  EXPECT_DOUBLE_EQ(t.reproduction.modulation.margin, 65.0);  // the tool's radius + the safety margin
-  ASSERT_EQ(t.reproduction.obstacles.size(), 3u);
-  EXPECT_EQ(t.reproduction.obstacles[0].velocity, Vector3d::Zero());  // held at t = 0; reproduce_among moves them
+  const ReproductionOptions ro = task_reproduction(t);
+  EXPECT_TRUE(ro.modulation.enabled);
+  EXPECT_DOUBLE_EQ(ro.modulation.margin, 65.0);  // the tool's radius + the safety margin
+  ASSERT_EQ(ro.obstacles.size(), 3u);
+  EXPECT_EQ(ro.obstacles[0].velocity, Vector3d::Zero());  // held at t = 0; reproduce_among moves them
   // The obstacle at t is at centre + velocity * t.
   std::vector<Obstacle> now;
   obstacles_at(t.obstacles, 2.0, now);

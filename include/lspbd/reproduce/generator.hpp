@@ -45,6 +45,9 @@ struct GeneratorOutput {
   //! onto it faster than the motion may move, or a measured position inside one). The step moved it away
   //! along that obstacle's normal, at most at max_speed; never NaN.
   bool inside_obstacle = false;
+  //! With modulation on: what the barrier behind it did to this step (keep_outside): Slid, the step ended
+  //! inside an inflated obstacle and was moved onto its surface; Held, it was not taken.
+  Barrier barrier = Barrier::Clear;
   //! Why part of this cycle's input was ignored ("" when all of it was used). A static string.
   const char* input_error = "";
   const char* fault_reason = "";  //!< for Status::Fault
@@ -88,6 +91,8 @@ class MotionGenerator {
   [[nodiscard]] const char* fault_reason() const noexcept { return fault_reason_; }
   //! What the modulation found at the last step's start (gamma +inf and nearest -1 when off or no obstacles).
   [[nodiscard]] const ModulationResult& modulation() const noexcept { return modulation_; }
+  //! What the obstacle barrier did to the last step (GeneratorOutput::barrier).
+  [[nodiscard]] Barrier barrier() const noexcept { return barrier_; }
   //! True when reset() moved the start onto the workspace box.
   [[nodiscard]] bool start_clamped() const noexcept { return start_clamped_; }
 
@@ -124,6 +129,7 @@ class MotionGenerator {
   const char* fault_reason_ = "";
   bool start_clamped_ = false;
   ModulationResult modulation_{};
+  Barrier barrier_ = Barrier::Clear;
   Eigen::VectorXd x_, v_, a_;                  // executed position, velocity, acceleration
   Eigen::VectorXd xp_, vs_;                    // previous position; the DS state velocity (ds2)
   Eigen::VectorXd state_, f_;                  // model input and output

@@ -54,6 +54,24 @@ ModulationResult modulate(const Eigen::Ref<const Eigen::Vector3d>& x, Eigen::Ref
                           const std::vector<Obstacle>& obstacles, const ModulationParams& params,
                           double max_speed = 0) noexcept;
 
+//! What keep_outside() did to a step.
+enum class Barrier {
+  Clear,  //!< the step ends outside every inflated obstacle: left as it was
+  Slid,   //!< it would have ended inside one: moved onto that inflated surface (the motion slides along it)
+  Held,   //!< no such move cleared every obstacle (wedged between two): the step is not taken
+};
+[[nodiscard]] const char* to_string(Barrier barrier) noexcept;
+
+//! The guarantee behind the modulation, for any model (the paper's kinds cannot avoid by themselves and a
+//! discrete step can cut into a surface the modulated velocity only grazes): the step from `from` to `x` over
+//! `dt` must end at signed distance >= margin from every obstacle, each where it is at the step's end (its
+//! centre + velocity dt). An obstacle that `from` is already inside (it moved onto the motion faster than the
+//! motion may move) is left to the modulation's escape along its normal, within the speed limit. A violating end is projected onto the violated inflated surface along its normal (exact for the
+//! convex shapes: the distance grows one for one along it), at most 8 passes over the obstacles; when that does
+//! not clear them all, x = from. Allocation-free, never NaN for finite input.
+Barrier keep_outside(const Eigen::Ref<const Eigen::Vector3d>& from, Eigen::Ref<Eigen::Vector3d> x,
+                     const std::vector<Obstacle>& obstacles, double margin, double dt) noexcept;
+
 //! The matrix M = E D E^-1 of one obstacle at x, built explicitly (KZB 2012; E's first column the reference
 //! direction from `reference`, as Huber 2019 has it): E = [r, e_1, e_2], e_i an orthonormal basis of
 //! the plane orthogonal to the normal. Without the tail-effect rule (it depends on the velocity). For tests

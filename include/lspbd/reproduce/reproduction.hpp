@@ -31,6 +31,11 @@ struct Reproduction {
   //! Smallest signed distance from the recorded positions to the obstacles over the run, units (+inf: none):
   //! reproduce(), the options' static obstacles; reproduce_among(), each obstacle where it is at that time.
   double clearance = std::numeric_limits<double>::infinity();
+  int clearance_obstacle = -1;  //!< the obstacle of that smallest distance (index into the obstacles; -1: none)
+  std::string nearest_obstacle;  //!< its name
+  double clearance_time = 0;    //!< s: when it was smallest
+  //! Steps the obstacle barrier changed (keep_outside: slid along an inflated surface, or held), with modulation on.
+  long barrier_steps = 0;
 };
 
 //! Runs a reproduction from `start` to its end (converged, stalled, diverged or timeout).
@@ -46,7 +51,8 @@ struct Reproduction {
                                            const ReproductionOptions& options, const std::vector<Obstacle>& obstacles);
 
 //! One reproduction's summary as the CLI's summary JSON has it: status, final error, steps, duration, peaks;
-//! with a finite clearance also "clearance" and "min_clearance" = clearance - tool_radius (the tool's).
+//! with a finite clearance also "clearance", "min_clearance" = clearance - tool_radius (the tool's), its time
+//! "min_clearance_time", "nearest_obstacle" (its name), "collided" (min_clearance < 0) and "barrier_steps".
 [[nodiscard]] nlohmann::json summary_json(const Reproduction& r, double tool_radius = 0);
 
 }  // namespace lspbd

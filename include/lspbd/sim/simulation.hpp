@@ -89,6 +89,9 @@ struct SimOptions {
   int record_every = 10;  //!< one row of the log every n steps (10: 100 Hz)
   //! Joint PD gains (N m/rad, N m s/rad); empty = defaults for the iiwa14.
   Eigen::VectorXd kp, kd;
+  //! The task's obstacles avoided as its reproduction.avoid_obstacles says (task_reproduction); false: the
+  //! model's own motion through them, whatever the task says.
+  bool avoid = true;
 };
 
 //! One contact of the arm with the scene (or one push): from MuJoCo's contacts, with what the joint-torque

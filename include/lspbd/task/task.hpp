@@ -42,6 +42,8 @@ struct Task {
   std::vector<Obstacle> obstacles;
   Boundary boundary;
   double tool_diameter = 0;  //!< obstacles are inflated by half of it
+  //! The task file's length unit, as its messages print it: mm (the robot layer reads task lengths x 0.001).
+  std::string unit = "mm";
   Limits limits;
   std::vector<Eigen::Vector3d> starts;  //!< in the goal frame
   DemoSource demos;
@@ -49,11 +51,13 @@ struct Task {
   LearnSettings learn;             //!< model.sigma, C (when given), stride; the goal at the frame's origin
   //! The same for the LS-SVM formalisms (the paper's comparisons and `lspbd tune` vary its sigma and C).
   TrainOptions model;
-  //! The reproduction options (reproduction.*). With avoid_obstacles they avoid the obstacles (avoiding()).
+  //! The reproduction options as the file gives them (reproduction.*), without the avoidance:
+  //! task_reproduction() adds it.
   ReproductionOptions reproduction;
-  //! reproduction.avoid_obstacles: the reproduction avoids the obstacles by DS modulation, moving ones where
-  //! they are at each time (reproduce_among); off: the paper's unguarded motion.
-  bool avoid_obstacles = false;
+  //! reproduction.avoid_obstacles (default true): reproductions avoid the obstacles by DS modulation, moving
+  //! ones where they are at each time (reproduce_among), never entering one inflated by avoidance_margin(),
+  //! and stay inside the boundary (task_reproduction()). false: the paper's unguarded motion.
+  bool avoid_obstacles = true;
   //! reproduction.safety_margin, units: kept beyond the tool's radius (avoidance_margin()).
   double safety_margin = 0;
   //! robot.on_contact: what the simulated arm does on a contact its joint-torque observer detects (stop,
@@ -75,11 +79,19 @@ struct Task {
 //! and the task's boundary as the workspace box (the reference never leaves it) unless options set one.
 [[nodiscard]] ReproductionOptions avoiding(const Task& task, ReproductionOptions options);
 
+//! The task's reproduction options as its runs use them by default: avoiding() its obstacles and boundary
+//! when avoid_obstacles, else as written.
+[[nodiscard]] ReproductionOptions task_reproduction(const Task& task);
+
 //! One reproduction of the task from `start` among its obstacles, moving ones moving (reproduce_among):
 //! avoided when options has modulation on, measured (Reproduction::clearance) either way.
 [[nodiscard]] Reproduction reproduce_task(const Task& task, const MotionModel& model,
                                           const Eigen::Ref<const Eigen::VectorXd>& start,
                                           const ReproductionOptions& options);
+
+//! One line for each run whose tool entered an obstacle (its centre closer than the tool's radius to one): the
+//! run (1-based), the obstacle, the depth in the task's unit and the time. Empty when every run kept clear.
+[[nodiscard]] std::vector<std::string> collision_warnings(const std::vector<Reproduction>& runs, const Task& task);
 
 //! Whether load_task insists that the demonstrations file exists (generate-demos makes it).
 enum class TaskLoad { RequireDemos, AllowMissingDemos };

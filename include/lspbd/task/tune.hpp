@@ -16,7 +16,9 @@ struct TuneOptions {
   std::vector<double> Cs{0.2, 1, 4, 16, 50, 200};
   int draws = 1;    //!< demonstration draws per grid point (1: the task's file)
   int threads = 0;  //!< 0 = every core
-  bool avoid = false;  //!< avoid the task's obstacles (as its reproduction.avoid_obstacles, which does too)
+  //! Avoid the task's obstacles (DS modulation, the boundary). Off by default: tune scores sigma and C as the
+  //! paper's comparisons run, on the model's own motion, whatever reproduction.avoid_obstacles says.
+  bool avoid = false;
   std::function<void(int done, int total)> progress;  //!< called from worker threads, serialised
 };
 
