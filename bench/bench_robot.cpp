@@ -62,6 +62,39 @@ void BM_ControlStep(benchmark::State& state) {
 }
 BENCHMARK(BM_ControlStep)->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
 
+// The step as `lspbd simulate` runs it by default: the task's obstacles avoided by the tool (modulation and
+// barrier) and by every link (DiffIk's link avoidance), with a ball above the elbow close enough that the
+// links' escape and damper work every step.
+void BM_ControlStepAvoidingLinks(benchmark::State& state) {
+  Scene& s = scene();
+  Task task = s.task;
+  Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, robot::kMaxJoints + 1> o;
+  s.arm.joint_origins(s.q0, o);
+  task.obstacles.push_back({"ball", Sphere{s.frame.to_task(Eigen::Vector3d(o.col(3)) + Eigen::Vector3d(0, 0, 0.2)), 50}});
+  ReproductionOptions ro = task_reproduction(task);
+  ro.dt = 0.001;
+  robot::ControllerParams p;
+  robot::ArmController c(s.arm, *s.model, ro, s.frame, p, sim::preferred_posture(s.arm), sim::tool_down());
+  c.reset(s.q0);
+  Eigen::VectorXd q = s.q0;
+  const Eigen::Vector3d F = Eigen::Vector3d::Zero();
+  lspbd::bench::CallTimes times;
+  double nearest = INFINITY;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const robot::ControlStep st = c.step(q, F);
+    const auto t1 = std::chrono::steady_clock::now();
+    q = c.q_ref();
+    for (int j = 0; j < s.arm.dof(); ++j) nearest = std::min(nearest, c.link_clearances()[static_cast<size_t>(j)].clearance);
+    if (st.status != Status::Running) c.reset(s.q0), q = s.q0;
+    times.add(t0, t1);
+  }
+  times.report(state);
+  state.counters["nearest_link_mm"] = 1000 * nearest;
+  state.SetLabel("generator (avoiding) + force loop + IK with link avoidance");
+}
+BENCHMARK(BM_ControlStepAvoidingLinks)->Unit(benchmark::kMicrosecond);
+
 // The same step with the momentum observer (KDL M, C, g every step), as `lspbd simulate` runs it: measured
 // joint velocities and torques in, no contact (the reaction does not run; the observer always does).
 void BM_ControlStepWithObserver(benchmark::State& state) {

@@ -3,6 +3,8 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
+#include <variant>
 
 #include "core/detail/format.hpp"
 #include "lspbd/core/error.hpp"
@@ -51,6 +53,31 @@ ArmController::ArmController(const Arm& arm, const MotionModel& model, const Rep
   if (model.type() == ModelType::PositionRecursion)
     throw InvalidArgument("arm controller: the position recursion steps at its training period; use a DS (ds1, ds2)");
   if (!(frame.unit > 0)) throw InvalidArgument("arm controller: the task unit must be > 0 m");
+  links_on_ = params.avoid_links && options.modulation.enabled;
+  if (links_on_) set_link_obstacles(options.obstacles);
+}
+
+Obstacle TaskFrame::to_base(const Obstacle& o) const {
+  Obstacle b = o;
+  const Eigen::Matrix3d R = pose.linear();
+  b.velocity = R * (unit * o.velocity);
+  std::visit(
+      [&](auto& shape) {
+        using S = std::decay_t<decltype(shape)>;
+        shape.center = to_base(shape.center);
+        if constexpr (std::is_same_v<S, Sphere>) shape.radius *= unit;
+        if constexpr (std::is_same_v<S, Cylinder>) shape.axis = R * shape.axis, shape.radius *= unit, shape.height *= unit;
+        if constexpr (std::is_same_v<S, Cuboid>) shape.rotation = R * shape.rotation, shape.size *= unit;
+      },
+      b.shape);
+  return b;
+}
+
+void ArmController::set_link_obstacles(const std::vector<Obstacle>& task_obstacles) {
+  std::vector<Obstacle> base;
+  base.reserve(task_obstacles.size());
+  for (const Obstacle& o : task_obstacles) base.push_back(frame_.to_base(o));
+  ik_.set_obstacles(std::move(base), params_.links);
 }
 
 void ArmController::reset(const Eigen::Ref<const Eigen::VectorXd>& q) {
@@ -119,7 +146,10 @@ void ArmController::set_goal(const Eigen::Ref<const Eigen::VectorXd>& goal_task)
   in_.goal = goal_task;
 }
 
-void ArmController::set_obstacles(std::vector<Obstacle> obstacles) { in_.obstacles = std::move(obstacles); }
+void ArmController::set_obstacles(std::vector<Obstacle> obstacles) {
+  if (links_on_) set_link_obstacles(obstacles);
+  in_.obstacles = std::move(obstacles);
+}
 
 ControlStep ArmController::step(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
                                 const Eigen::Ref<const Eigen::VectorXd>& tau, const Eigen::Vector3d& F) noexcept {

@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
+#include <limits>
 
 #include "core/detail/format.hpp"
 #include "lspbd/core/error.hpp"
@@ -23,6 +24,70 @@ DiffIk::DiffIk(const Arm& arm, const DiffIkParams& p, const Eigen::Ref<const Eig
   if (!arm.within_limits(preferred))
     throw InvalidArgument("diff IK: the preferred posture is outside the joint limits");
   preferred_ = preferred;
+}
+
+void DiffIk::set_obstacles(std::vector<Obstacle> obstacles, const LinkAvoidanceParams& p) {
+  if (!(p.radius >= 0) || !(p.margin >= 0) || !(p.influence > p.margin) || !std::isfinite(p.influence) ||
+      !(p.gain >= 0) || !std::isfinite(p.gain) || !(p.approach_speed > 0) || !std::isfinite(p.approach_speed))
+    throw InvalidArgument(
+        cat("link avoidance: need radius, margin, gain >= 0, influence > margin and approach speed > 0 (finite), "
+            "got radius ", p.radius, ", margin ", p.margin, ", influence ", p.influence, ", gain ", p.gain,
+            ", approach speed ", p.approach_speed));
+  bool radii_ok = p.radii.empty() || static_cast<int>(p.radii.size()) == arm_.dof();
+  for (double r : p.radii) radii_ok = radii_ok && r >= 0 && std::isfinite(r);
+  if (!radii_ok)
+    throw InvalidArgument(cat("link avoidance: ", p.radii.size(), " link radii for ", arm_.dof(),
+                              " links (each >= 0 m), or none"));
+  obstacles_ = std::move(obstacles);
+  links_ = p;
+}
+
+// Each link's clearance at q, and for the links within the influence the closest point's gradient of the
+// distance in joint space (J_p^T n): a link's segment runs from its joint's origin to the next one's.
+void DiffIk::measure_links(const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
+  const int n = static_cast<int>(q.size());
+  near_count_ = 0;
+  for (int j = 0; j < n; ++j) clear_[static_cast<size_t>(j)] = {std::numeric_limits<double>::infinity(), -1};
+  if (obstacles_.empty()) return;
+  arm_.joint_origins(q, origins_);
+  for (int j = 0; j < n; ++j) {
+    const Eigen::Vector3d a = origins_.col(j), b = origins_.col(j + 1);
+    LinkClearance& c = clear_[static_cast<size_t>(j)];
+    const double radius = links_.radii.empty() ? links_.radius : links_.radii[static_cast<size_t>(j)];
+    double best_t = 0;
+    for (size_t k = 0; k < obstacles_.size(); ++k) {
+      const Obstacle& o = obstacles_[k];
+      // Beyond the influence by the obstacle's bounding sphere alone: that bound stands for its clearance.
+      const Eigen::Vector3d c0 = reference_point(o), ab = b - a;
+      const double u = ab.squaredNorm() > 0 ? std::clamp((c0 - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+      const double bound = (a + u * ab - c0).norm() - bounding_radius(o) - radius;
+      if (bound >= links_.influence) {
+        if (bound < c.clearance) c = {bound, static_cast<int>(k)};
+        continue;
+      }
+      // The signed distance along the segment is convex (the shapes are): golden-section search for its minimum.
+      auto f = [&](double t) { return signed_distance(o, Eigen::Vector3d(a + t * (b - a))); };
+      constexpr double g = 0.6180339887498949;
+      double lo = 0, hi = 1, t1 = hi - g, t2 = g, f1 = f(t1), f2 = f(t2);
+      for (int i = 0; i < 18; ++i) {  // to 0.618^18 = 2e-4 of the link's length
+        if (f1 < f2)
+          hi = t2, t2 = t1, f2 = f1, t1 = hi - g * (hi - lo), f1 = f(t1);
+        else
+          lo = t1, t1 = t2, f1 = f2, t2 = lo + g * (hi - lo), f2 = f(t2);
+      }
+      double t = 0.5 * (lo + hi), d = f(t);
+      if (const double d0 = f(0); d0 < d) t = 0, d = d0;  // the ends, which the search only approaches
+      if (const double d1 = f(1); d1 < d) t = 1, d = d1;
+      if (d - radius < c.clearance) c = {d - radius, static_cast<int>(k)}, best_t = t;
+    }
+    if (!(c.clearance < links_.influence)) continue;
+    const Eigen::Vector3d p = a + best_t * (b - a);
+    const Eigen::Vector3d normal = distance_gradient(obstacles_[static_cast<size_t>(c.obstacle)], p);
+    arm_.point_jacobian(q, j, p, Jp_);
+    Near& nr = near_[static_cast<size_t>(near_count_++)];
+    nr.grad = Jp_.transpose().lazyProduct(normal);
+    nr.d = c.clearance;
+  }
 }
 
 const Eigen::Isometry3d& DiffIk::measure(const Eigen::Ref<const Eigen::VectorXd>& q_meas) noexcept {
@@ -53,19 +118,81 @@ DiffIkEvents DiffIk::step_measured(const Eigen::Vector3d& x_ref, const Eigen::Ve
   const Eigen::LLT<Mat6> llt(A);
   const Mat6 Ainv = llt.solve(Mat6::Identity());
   NxSix Jpinv = J_.transpose().lazyProduct(Ainv);
-  JointVector v = Jpinv.lazyProduct(e);
-  // Null space: toward the preferred posture, and away from the limits (a cubic push, strong near them).
+  const JointVector v_task = Jpinv.lazyProduct(e);
+  NMat N = -Jpinv.lazyProduct(J_);
+  N.diagonal().array() += 1.0;
+  // Links near an obstacle (measured at the arm as it is): how near the nearest is, 0 at the influence's edge
+  // to 1 at the margin.
+  measure_links(q_meas);
+  double proximity = 0;
+  for (int k = 0; k < near_count_; ++k)
+    proximity = std::max(proximity, std::clamp((links_.influence - near_[static_cast<size_t>(k)].d) /
+                                                   (links_.influence - links_.margin),
+                                               0.0, 1.0));
+  // Null space: toward the preferred posture, and away from the limits (a cubic push, strong near them). The
+  // posture is let go of as a link nears an obstacle (gone a quarter of the way in): it would hold the
+  // self-motion against the escape below.
+  const double posture = std::max(0.0, 1 - 4 * proximity);
   JointVector v0(n);
   for (Eigen::Index j = 0; j < n; ++j) {
     const double mid = 0.5 * (lim.lower(j) + lim.upper(j)), half = 0.5 * (lim.upper(j) - lim.lower(j));
     const double d = (q(j) - mid) / half;
-    v0(j) = params_.posture_gain * (preferred_(j) - q(j)) - params_.limit_gain * half * d * d * d;
+    v0(j) = posture * params_.posture_gain * (preferred_(j) - q(j)) - params_.limit_gain * half * d * d * d;
   }
-  NMat N = -Jpinv.lazyProduct(J_);
-  N.diagonal().array() += 1.0;
-  v += N.lazyProduct(v0);
-  // Joint speed limits: scale the whole velocity (keeps the direction of motion).
+  // The near links move away within the null space, at up to `gain` rad/s as they near the margin: along the
+  // null-space part of their weighted distance gradients, or, where that vanishes (an obstacle in the arm's own
+  // plane: a saddle of the distance over the self-motion, where the links on either side of it pull opposite
+  // ways), along the null space's widest direction, one way for all of them.
+  if (near_count_ > 0) {
+    JointVector G = JointVector::Zero(n);
+    double w_max = 0;
+    for (int k = 0; k < near_count_; ++k) {
+      const Near& nr = near_[static_cast<size_t>(k)];
+      const double w = std::clamp((links_.influence - nr.d) / (links_.influence - links_.margin), 0.0, 1.0);
+      if (const double g = nr.grad.norm(); g > 1e-9) G += nr.grad * (w / g);
+      w_max = std::max(w_max, w);
+    }
+    JointVector dir = N.lazyProduct(G);
+    if (dir.norm() < 0.05 * G.norm()) {
+      Eigen::Index widest = 0;
+      (void)N.colwise().norm().maxCoeff(&widest);
+      dir = N.col(widest);
+      if (dir.dot(G) < 0) dir = -dir;
+    }
+    // Low-pass filtered (about 50 steps): on the saddle the gradient's sign flips from step to step, and an
+    // escape that flipped with it would go nowhere; a consistent pull turns it round all the same.
+    if (const double len = dir.norm(); len > 1e-9) dir /= len;
+    if (escape_.size() == n) {
+      dir = 0.98 * escape_ + 0.02 * dir;
+      dir = N.lazyProduct(JointVector(dir));  // back into this step's null space
+    }
+    escape_ = dir;
+    if (const double len = dir.norm(); len > 1e-9) v0 += dir * (links_.gain * w_max * w_max * w_max / len);
+  }
+  const JointVector v_null = N.lazyProduct(v0);
+  // The velocity damper: the tip task is scaled so that no near link approaches faster than allowed
+  // (what the null space cannot do, the task gives up: slower, down to a stop).
   DiffIkEvents ev;
+  for (int k = 0; k < near_count_; ++k) {
+    const Near& nr = near_[static_cast<size_t>(k)];
+    const double allowed =
+        -links_.approach_speed * std::max(0.0, nr.d - links_.margin) / (links_.influence - links_.margin);
+    const double a = nr.grad.dot(v_task), b = nr.grad.dot(v_null);
+    if (a < 0 && a * ev.task_scale + b < allowed) ev.task_scale = std::clamp((b - allowed) / -a, 0.0, ev.task_scale);
+  }
+  JointVector v = ev.task_scale * v_task + v_null;
+  // The damper on the whole motion: where the null space's own motion (one link's escape, the limits' push)
+  // would bring a link in too fast, all of it slows, to a stop at the margin.
+  double whole = 1;
+  for (int k = 0; k < near_count_; ++k) {
+    const Near& nr = near_[static_cast<size_t>(k)];
+    const double allowed =
+        -links_.approach_speed * std::max(0.0, nr.d - links_.margin) / (links_.influence - links_.margin);
+    if (const double rate = nr.grad.dot(v); rate < allowed) whole = std::min(whole, allowed / rate);
+  }
+  if (whole < 1) v *= whole, ev.task_scale *= whole;
+  ev.link_slowed = ev.task_scale < 1;
+  // Joint speed limits: scale the whole velocity (keeps the direction of motion).
   double scale = 1;
   for (Eigen::Index j = 0; j < n; ++j) {
     const double vmax = params_.speed_share * lim.velocity(j);

@@ -1,5 +1,6 @@
 #include "lspbd/sim/run.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -43,6 +44,9 @@ nlohmann::json metrics_json(const SimMetrics& m) {
          {"peak_force_n", c.peak_force},
          {"peak_force_estimate_n", c.peak_force_estimate},
          {"reaction", c.reaction}});
+  nlohmann::json link_clearance = nlohmann::json::object();
+  for (const auto& [link, c] : m.link_clearance)
+    link_clearance[link] = std::isfinite(c) ? nlohmann::json(c) : nlohmann::json(nullptr);
   return {{"reached_goal", m.reached_goal},
           {"status", m.status},
           {"final_error_mm", m.final_error},
@@ -64,6 +68,8 @@ nlohmann::json metrics_json(const SimMetrics& m) {
           {"on_contact", m.on_contact},
           {"resume", m.resume},
           {"contacts", contacts},
+          {"link_clearance_mm", link_clearance},
+          {"link_slowed_steps", m.link_slowed_steps},
           {"false_detections", m.false_detections},
           {"observer_residual_max_nm", m.observer_residual_max},
           {"accel_clamp_steps", m.accel_clamps},
@@ -132,6 +138,16 @@ std::string run_summary(const SimRun& run, const robot::Arm& arm, const std::fil
       if (m.limit_clamps_per_joint[j] > 0)
         os << arm.limits().names[j] << ": " << m.limit_clamps_per_joint[j] << " ms; ";
     os << "the planned path leaves what the arm reaches with the tool down: check it with lspbd arm ik)\n";
+  }
+  {
+    const auto worst = std::min_element(m.link_clearance.begin(), m.link_clearance.end(),
+                                        [](const auto& a, const auto& b) { return a.second < b.second; });
+    if (worst != m.link_clearance.end() && std::isfinite(worst->second)) {
+      os << "smallest link clearance " << worst->second << " mm (" << worst->first << ")";
+      if (m.link_slowed_steps > 0) os << "; the motion slowed for it during " << m.link_slowed_steps << " ms";
+      os << "\n";
+      if (worst->second < 0) os << "warning: link " << worst->first << " entered an obstacle by " << -worst->second << " mm\n";
+    }
   }
   for (const ContactEvent& c : m.contacts) {
     os << "contact at " << c.start << " s for " << c.end - c.start << " s (" << c.touched << "), peak " << c.peak_force

@@ -10,6 +10,7 @@
 #include <random>
 #include <set>
 #include <sstream>
+#include <string_view>
 #include <vector>
 
 #include "core/detail/files.hpp"
@@ -372,6 +373,13 @@ static SimResult simulate_unchecked(const robot::Arm& arm, const MotionModel& mo
   // here the MJCF's own.
   if (est.armature.size() == 0) est.armature = Eigen::Map<const VectorXd>(m->dof_armature, n);
   if (est.viscous.size() == 0) est.viscous = Eigen::Map<const VectorXd>(m->dof_damping, n);
+  // The links' capsules as the scene models the arm: each link's own radius (its "<link>_geom" capsule).
+  if (cp.links.radii.empty()) {
+    for (int j = 0; j < n; ++j) {
+      const int g = mj_name2id(m.get(), mjOBJ_GEOM, (arm.joint_link(j) + "_geom").c_str());
+      cp.links.radii.push_back(g >= 0 && m->geom_type[g] == mjGEOM_CAPSULE ? m->geom_size[3 * g] : cp.links.radius);
+    }
+  }
   // The DS converges 10% inside the task's tolerance: the tool trails its reference by the tracking error
   // (under 0.1 mm, test), and the run has reached the goal only when the tool is within the task's tolerance.
   ReproductionOptions ro_ctrl = ro;
@@ -391,6 +399,19 @@ static SimResult simulate_unchecked(const robot::Arm& arm, const MotionModel& mo
       throw InvalidArgument(cat("intruder: the ", o.intruder->region, " starts ", -1000 * d->contact[c].dist,
                                 " mm inside the arm at the start (its spring would start compressed); start it "
                                 "outside the arm, or give the region rigid"));
+  // A task obstacle the arm starts in: the run would begin in a collision nothing can avoid.
+  for (int c = 0; c < d->ncon; ++c)
+    for (const int g : {d->contact[c].geom1, d->contact[c].geom2}) {
+      const char* name = mj_id2name(m.get(), mjOBJ_GEOM, g);
+      const int other = g == d->contact[c].geom1 ? d->contact[c].geom2 : d->contact[c].geom1;
+      if (name && std::string_view(name).rfind("obstacle_", 0) == 0 && m->geom_contype[other] &&
+          d->contact[c].dist < -1e-3) {
+        const char* arm_geom = mj_id2name(m.get(), mjOBJ_GEOM, other);
+        throw InvalidArgument(cat("obstacle '", name + 9, "' overlaps the arm (", arm_geom ? arm_geom : "?", ") by ",
+                                  -1000 * d->contact[c].dist,
+                                  " mm at the start: move the obstacle or the start (--start)"));
+      }
+    }
 
   // The offline reproduction from the same start: what an ideal arm would execute, to compare against.
   const Reproduction offline =
@@ -413,6 +434,7 @@ static SimResult simulate_unchecked(const robot::Arm& arm, const MotionModel& mo
   mt.joint_limit_margin = INFINITY;
   mt.joint_speed_margin = INFINITY;
   mt.limit_clamps_per_joint.assign(static_cast<size_t>(n), 0);
+  for (int j = 0; j < n; ++j) mt.link_clearance.emplace_back(arm.joint_link(j), INFINITY);
   Vector3d f_bias = Vector3d::Zero();  // the sensor zeroed at rest (the tool's weight, orientation locked)
   int bias_samples = 0;
   double track_sq = 0;
@@ -546,8 +568,12 @@ static SimResult simulate_unchecked(const robot::Arm& arm, const MotionModel& mo
       mt.accel_clamps += cs.accel_clamped;
       mt.speed_clamps += cs.events.speed_clamped;
       mt.limit_clamps += cs.events.limit_clamped;
-      for (int j = 0; j < n; ++j)
+      mt.link_slowed_steps += cs.events.link_slowed;
+      for (int j = 0; j < n; ++j) {
         mt.limit_clamps_per_joint[static_cast<size_t>(j)] += (cs.events.limit_joints >> j) & 1u;
+        double& c = mt.link_clearance[static_cast<size_t>(j)].second;
+        c = std::min(c, ctrl.link_clearances()[static_cast<size_t>(j)].clearance / frame.unit);
+      }
       qr = &ctrl.q_ref();
       qdr = &ctrl.qdot_ref();
       if (status != Status::Running && !finished) {

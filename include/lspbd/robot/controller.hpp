@@ -25,6 +25,8 @@ struct TaskFrame {
   [[nodiscard]] Eigen::Vector3d to_task(const Eigen::Vector3d& p_base) const noexcept {
     return pose.inverse() * p_base / unit;
   }
+  //! An obstacle of the task frame in the base frame (m): moved, turned and scaled.
+  [[nodiscard]] Obstacle to_base(const Obstacle& task_obstacle) const;
 };
 
 //! What the arm does when the joint-torque observer detects a contact away from the tool (contacts the wrist
@@ -78,6 +80,9 @@ struct ContactParams {
 
 struct ControllerParams {
   DiffIkParams ik{};
+  //! Every link kept clear of the reproduction's obstacles (when its options avoid them: modulation on).
+  bool avoid_links = true;
+  LinkAvoidanceParams links{};
   AdmittanceParams admittance{};
   bool force_loop = true;
   ContactParams contact{};
@@ -107,8 +112,14 @@ class ArmController {
   void reset(const Eigen::Ref<const Eigen::VectorXd>& q);
   //! The goal (task frame, 3 entries) from the next step on; the motion carries on toward it.
   void set_goal(const Eigen::Ref<const Eigen::VectorXd>& goal_task);
-  //! The obstacles (task frame) the generator reports the reference's clearance to, from the next step on.
+  //! The obstacles (task frame) where they are now: the generator's (the tool avoids them and reports its
+  //! clearance), and, with avoid_links and the options avoiding, every link's (DiffIk::set_obstacles), from the
+  //! next step on. Allocates.
   void set_obstacles(std::vector<Obstacle> obstacles);
+  //! Each link's clearance at the last step, m (link j: the one joint j moves).
+  [[nodiscard]] const std::array<LinkClearance, kMaxJoints>& link_clearances() const noexcept {
+    return ik_.link_clearances();
+  }
 
   //! Starts from the measured joints q and velocities qd (the observer's p(0)).
   void reset(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd);
@@ -162,6 +173,8 @@ class ArmController {
                   v_ret_ = Eigen::Vector3d::Zero();
   JointVector reflex_dir_;
   JointVector qd_meas_;  // the measured joint speeds of this cycle (the reactions' yielding)
+  bool links_on_ = false;  // the links avoid the obstacles (avoid_links, and the options avoid)
+  void set_link_obstacles(const std::vector<Obstacle>& task_obstacles);
   ControlStep react(const Eigen::Ref<const Eigen::VectorXd>& q, ControlStep out) noexcept;
   ControlStep go_back(const Eigen::Ref<const Eigen::VectorXd>& q, ControlStep out) noexcept;
 };

@@ -132,6 +132,11 @@ struct SimMetrics {
   long speed_clamps = 0, limit_clamps = 0;   //!< control steps where the IK clamped
   std::vector<long> limit_clamps_per_joint;  //!< control steps each joint's reference was held at its limit
   std::vector<ContactEvent> contacts;
+  //! Per link (the one joint j moves, named as the URDF's child link): its smallest clearance from the task's
+  //! obstacles over the run, task units (the capsule of LinkAvoidanceParams::radius around its segment; +inf
+  //! without obstacles or link avoidance)
+  std::vector<std::pair<std::string, double>> link_clearance;
+  long link_slowed_steps = 0;  //!< control steps the tip task was slowed (or stopped) to keep a link clear
   //! Detections with no physical contact (nor push) within 0.1 s: false alarms
   int false_detections = 0;
   std::string on_contact;            //!< the reaction in force ("ignore" also when the observer is off)
