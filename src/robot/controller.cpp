@@ -159,7 +159,28 @@ ControlStep ArmController::step(const Eigen::Ref<const Eigen::VectorXd>& q, cons
   out.contact = observer_->in_contact();
   // A contact the wrist sensor sees is at the tool: the force loop answers it (the observer sees it too).
   // The wrist sensor's reading trails the joint torques by a period: a detection waits confirm_time for it.
-  const bool at_tool = params_.force_loop && F.norm() > params_.admittance.threshold;
+  // The wrist reads a force too when the arm is held elsewhere (the tool's inertia, a clamped link): the contact
+  // is the tool's only when that force explains the external torques the observer measures (r along J^T F), else
+  // the observer's own reaction answers it.
+  bool at_tool = params_.force_loop && F.norm() > params_.admittance.threshold;
+  if (at_tool && out.contact) {
+    // The force at the tip, the flange or between (where on the tool it acts is unknown).
+    const Eigen::Index n = q.size();
+    const Eigen::Vector3d tip = ik_.measure(q).translation();
+    Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxJoints + 1> o;
+    ik_.arm().joint_origins(q, o);
+    const JointVector& r = observer_->residual();
+    bool explained = false;
+    PointJacobian J;
+    for (const double s : {0.0, 0.5, 1.0}) {
+      ik_.arm().point_jacobian(q, static_cast<int>(n) - 1, Eigen::Vector3d(tip + s * (o.col(n - 1) - tip)), J);
+      // By direction: the observer's residual is a first-order filter of the external torque, so at a
+      // contact's onset it has the wrist's pattern at a fraction of its size.
+      const JointVector e = J.transpose().lazyProduct(F);
+      explained = explained || r.dot(e) >= 0.9 * r.norm() * e.norm();
+    }
+    at_tool = explained;
+  }
   const OnContact how = params_.contact.on_contact;
   if (!out.contact) {
     pending_t_ = -1, tool_contact_ = false;

@@ -361,3 +361,55 @@ TEST(ContactSafety, NoFalseDetectionInTwentyUndisturbedNoisyRuns) {
   }
   std::cout << "20 noisy undisturbed runs: largest |r_j| " << worst << " N m, no false detection\n";
 }
+
+// Issue 29's clamping case: a rigid body (infinite mass and stiffness, MuJoCo's kinematic sphere) comes down
+// from above at 0.3 m/s onto where links 5-6 pass at 45% of the run and stays there 5 s, with the task's model
+// and defaults. The arm must not be pressed against it: the contact is answered by the observer's reaction
+// (the wrist loop cannot feel a force on link 5), no contact force stays above the rigid region's 140 N for
+// more than 0.5 s, each contact is relieved within 0.5 s, and the run ends at the goal. The isolated link is
+// printed, not asserted: by the joint torques alone it is link_4 for this touch on link_5 (docs/arm.md,
+// "Isolation"). The impact's own
+// transient (a rigid body at 0.3 m/s: 200-320 N within 30-40 ms, before any reaction can act) is printed, not
+// bounded: only not meeting the body at that speed could bound it.
+TEST(ContactSafety, ARigidBodyOnTheForearmDoesNotClampIt) {
+  Scene s;
+  s.task.avoid_obstacles = true;
+  const robot::TaskFrame frame = sim::task_frame(s.task);
+  const sim::SimResult free_run = sim::simulate(s.arm, *s.model, s.task, {});
+  const double t_at = 0.45 * free_run.metrics.duration;
+  const VectorXd q = free_run.log.values.row(static_cast<Eigen::Index>(t_at / 0.01)).segment(1, 7).transpose();
+  Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, robot::kMaxJoints + 1> o;
+  s.arm.joint_origins(q, o);
+  // A 50 mm sphere whose path ends 20 mm into the forearm's capsule (0.06 m) from above.
+  const Vector3d to = 0.5 * (o.col(4) + o.col(5)) + Vector3d(0, 0, 0.06 + 0.05 - 0.02);
+  sim::SimOptions opt;
+  opt.intruder = sim::Intruder{};
+  opt.intruder->to = frame.to_task(to);
+  opt.intruder->from = frame.to_task(to + Vector3d(0, 0, 0.3));
+  opt.intruder->radius = 50;
+  opt.intruder->duration = 1.0;
+  opt.intruder->t0 = t_at - 1.0;
+  opt.intruder->hold = 5.0;
+  opt.intruder->region = "rigid";
+  const sim::SimResult r = sim::simulate(s.arm, *s.model, s.task, opt);
+  const sim::SimMetrics& m = r.metrics;
+  ASSERT_FALSE(m.contacts.empty()) << "the scene must make contact";
+  // The longest stretch above 140 N, from the log's summed contact force (every 10 ms).
+  const auto fc = std::find(r.log.names.begin(), r.log.names.end(), "contact") - r.log.names.begin();
+  double above = 0, longest = 0;
+  for (Eigen::Index k = 0; k < r.log.values.rows(); ++k) {
+    above = r.log.values(k, fc) > 140.0 ? above + 0.01 : 0.0;
+    longest = std::max(longest, above);
+  }
+  for (const auto& c : m.contacts)
+    std::cout << "contact " << c.start << "-" << c.end << " s, touched " << c.touched << ", isolated '" << c.link
+              << "', peak " << c.peak_force << " N, reaction " << c.reaction << "\n";
+  std::cout << m.status << ", " << m.final_error << " mm; peak " << m.peak_contact_force << " N, longest above 140 N "
+            << longest << " s\n";
+  EXPECT_LE(longest, 0.5);
+  EXPECT_TRUE(m.reached_goal) << m.status << ", " << m.final_error << " mm";
+  for (const auto& c : m.contacts) {
+    EXPECT_NE(c.reaction, "force loop") << "a contact on the forearm is not the wrist's";
+    EXPECT_LT(c.end - c.start, 0.5) << "a contact is relieved, not held";
+  }
+}

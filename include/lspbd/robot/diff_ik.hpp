@@ -90,6 +90,8 @@ class DiffIk {
 
   [[nodiscard]] const Arm& arm() const noexcept { return arm_; }
   [[nodiscard]] const DiffIkParams& params() const noexcept { return params_; }
+  //! The tip's Jacobian at the joints of the last measure() (rows v, then omega).
+  [[nodiscard]] const Jacobian& jacobian() const noexcept { return J_; }
 
  private:
   Arm arm_;  // own copy: its scratch space is this controller's
