@@ -6,6 +6,7 @@
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 
 #include "io/detail/cleanup.hpp"
 
@@ -39,7 +40,28 @@ void take(std::atomic<char*>* slots, const char* path) {
   }
 }
 
+// A signal blocked in one thread is delivered to another: the handler may run while a worker is between making a
+// temporary file and registering it. So every such step counts itself in g_steps, and the handler first says
+// the process is ending (g_ending; a step that sees it waits for the end instead), then waits for the steps
+// under way to finish (each is a few system calls) before it removes what they registered. The step counts
+// itself before it looks (both sequentially consistent): either the handler sees the count, or the step sees
+// the flag.
+std::atomic<int> g_steps{0};
+std::atomic<bool> g_ending{false};
+static_assert(std::atomic<int>::is_always_lock_free && std::atomic<bool>::is_always_lock_free);
+
+double monotonic_seconds() noexcept {  // clock_gettime is async-signal-safe
+  timespec ts{};
+  ::clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 extern "C" void on_signal(int sig) {
+  g_ending.store(true);
+  // At most 0.2 s: a step that waits on a lock this thread held when the signal came would never finish.
+  const double until = monotonic_seconds() + 0.2;
+  while (g_steps.load() > 0 && monotonic_seconds() < until) {
+  }
   remove_staged_outputs();
   // End as the signal would have: the default action, re-raised (it is blocked in its handler until return).
   struct sigaction dfl {};
@@ -88,9 +110,17 @@ StagingSignalsBlocked::StagingSignalsBlocked() {
   sigemptyset(&set);
   for (int sig : kSignals) sigaddset(&set, sig);
   ::pthread_sigmask(SIG_BLOCK, &set, &old_);
+  g_steps.fetch_add(1);
+  if (g_ending.load()) {  // another thread is in the handler: no new step; the process ends shortly
+    g_steps.fetch_sub(1);
+    for (;;) ::pause();
+  }
 }
 
-StagingSignalsBlocked::~StagingSignalsBlocked() { ::pthread_sigmask(SIG_SETMASK, &old_, nullptr); }
+StagingSignalsBlocked::~StagingSignalsBlocked() {
+  g_steps.fetch_sub(1);
+  ::pthread_sigmask(SIG_SETMASK, &old_, nullptr);
+}
 
 void register_staged_file(const std::string& absolute) { put(g_files, absolute.c_str()); }
 void unregister_staged_file(const std::string& absolute) { take(g_files, absolute.c_str()); }

@@ -8,7 +8,9 @@
 
 namespace lspbd::detail {
 
-//! SIGINT, SIGTERM and SIGHUP held back for this object's lifetime (delivered when it ends), in this thread.
+//! SIGINT, SIGTERM and SIGHUP held back for this object's lifetime (delivered when it ends), in this thread; and,
+//! for a handler running in another thread, the step counted as under way (the handler waits for it), or, if
+//! that handler has begun, not started at all (the thread waits for the process's end).
 class StagingSignalsBlocked {
  public:
   StagingSignalsBlocked();
