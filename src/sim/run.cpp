@@ -69,6 +69,10 @@ nlohmann::json metrics_json(const SimMetrics& m) {
           {"resume", m.resume},
           {"contacts", contacts},
           {"link_clearance_mm", link_clearance},
+          {"tool_clearance_mm", std::isfinite(m.tool_clearance) ? nlohmann::json(m.tool_clearance) : nlohmann::json(nullptr)},
+          {"tool_clearance_obstacle", m.tool_clearance_obstacle},
+          {"tool_clearance_time_s", m.tool_clearance_time},
+          {"collided", m.tool_clearance < 0 || !m.links_in_contact.empty()},
           {"link_slowed_steps", m.link_slowed_steps},
           {"false_detections", m.false_detections},
           {"observer_residual_max_nm", m.observer_residual_max},
@@ -138,6 +142,13 @@ std::string run_summary(const SimRun& run, const robot::Arm& arm, const std::fil
       if (m.limit_clamps_per_joint[j] > 0)
         os << arm.limits().names[j] << ": " << m.limit_clamps_per_joint[j] << " ms; ";
     os << "the planned path leaves what the arm reaches with the tool down: check it with lspbd arm ik)\n";
+  }
+  if (std::isfinite(m.tool_clearance)) {
+    os << "smallest tool clearance " << m.tool_clearance << " mm (" << m.tool_clearance_obstacle << ", at "
+       << m.tool_clearance_time << " s)\n";
+    if (m.tool_clearance < 0)
+      os << "warning: the tool entered obstacle '" << m.tool_clearance_obstacle << "' by " << -m.tool_clearance
+         << " mm at " << m.tool_clearance_time << " s\n";
   }
   {
     const auto worst = std::min_element(m.link_clearance.begin(), m.link_clearance.end(),

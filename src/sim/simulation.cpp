@@ -650,6 +650,11 @@ static SimResult simulate_unchecked(const robot::Arm& arm, const MotionModel& mo
     const Vector3d ref = step >= settle_steps ? ctrl.reference() : ctrl.measured();
     if (step > settle_steps) {
       if ((step - settle_steps) % 10 == 0) executed.push_back(frame.to_task(tool));
+      // The tool's own clearance: its centre's distance to each obstacle where it is now, less its radius.
+      const std::vector<Obstacle>& now = any_moving ? obstacles_now : task.obstacles;
+      for (const Obstacle& ob : now)
+        if (const double c = signed_distance(ob, frame.to_task(tool)) - task.tool_diameter / 2; c < mt.tool_clearance)
+          mt.tool_clearance = c, mt.tool_clearance_obstacle = ob.name, mt.tool_clearance_time = tm;
       const double e = (ref - tool).norm() / frame.unit;
       mt.tracking_error_max = std::max(mt.tracking_error_max, e);
       track_sq += e * e;

@@ -4,6 +4,7 @@
 // the reproduction through the differential IK, and the force loop on the wrist sensor. Headless.
 #include <Eigen/Core>
 #include <filesystem>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -137,6 +138,11 @@ struct SimMetrics {
   //! without obstacles or link avoidance)
   std::vector<std::pair<std::string, double>> link_clearance;
   long link_slowed_steps = 0;  //!< control steps the tip task was slowed (or stopped) to keep a link clear
+  //! The tool's smallest clearance over the run (its centre's signed distance to an obstacle where it is then,
+  //! less the tool's radius), task units (+inf: no obstacles); the obstacle and the motion time, s
+  double tool_clearance = std::numeric_limits<double>::infinity();
+  std::string tool_clearance_obstacle;
+  double tool_clearance_time = 0;
   //! Detections with no physical contact (nor push) within 0.1 s: false alarms
   int false_detections = 0;
   std::string on_contact;            //!< the reaction in force ("ignore" also when the observer is off)
