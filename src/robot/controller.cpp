@@ -41,6 +41,11 @@ ArmController::ArmController(const Arm& arm, const MotionModel& model, const Rep
       !(c.return_memory >= 0))
     throw InvalidArgument(
         "arm controller: the return's speed, acceleration and tolerance must be > 0, its memory >= 0");
+  if (c.repeat_limit < 0 || !(c.repeat_window >= 0) || !(c.repeat_backoff >= 0) || !std::isfinite(c.repeat_window) ||
+      !std::isfinite(c.repeat_backoff))
+    throw InvalidArgument(
+        cat("arm controller: repeat_limit, repeat_window and repeat_backoff must be finite and >= 0, got ",
+            c.repeat_limit, ", ", c.repeat_window, " and ", c.repeat_backoff));
   // A model without a convergence guarantee may not reach the goal from where a reaction left the arm (the
   // paper's ds2 off its demonstrations' plane has no restoring velocity): it goes back to the path first.
   return_to_path_ = c.resume == ResumeFrom::Return || (c.resume == ResumeFrom::Auto && !(model.guaranteed_rate() > 0));
@@ -98,6 +103,8 @@ void ArmController::reset(const Eigen::Ref<const Eigen::VectorXd>& q, const Eige
   if (observer_) observer_->reset(q, qd);
   reacting_ = tool_contact_ = returning_ = have_return_ = false;
   pending_t_ = since_return_ = -1;
+  clock_ = 0;
+  reaction_count_ = 0;
 }
 
 const char* to_string(OnContact c) noexcept {
@@ -155,6 +162,7 @@ ControlStep ArmController::step(const Eigen::Ref<const Eigen::VectorXd>& q, cons
                                 const Eigen::Ref<const Eigen::VectorXd>& tau, const Eigen::Vector3d& F) noexcept {
   if (!observer_) return step(q, F);
   observer_->update(q, qd, tau);
+  clock_ += dt_;
   ControlStep out;
   out.contact = observer_->in_contact();
   // A contact the wrist sensor sees is at the tool: the force loop answers it (the observer sees it too).
@@ -195,6 +203,13 @@ ControlStep ArmController::step(const Eigen::Ref<const Eigen::VectorXd>& q, cons
       how != OnContact::Ignore) {
     reacting_ = true;
     react_t_ = quiet_t_ = 0;
+    // The repeats: how many reactions began within the window, this one included.
+    const ContactParams& cp = params_.contact;
+    reaction_starts_[static_cast<size_t>(reaction_count_++ % static_cast<int>(reaction_starts_.size()))] = clock_;
+    int recent = 0;
+    for (int i = 0; i < std::min<int>(reaction_count_, static_cast<int>(reaction_starts_.size())); ++i)
+      recent += clock_ - reaction_starts_[static_cast<size_t>(i)] <= cp.repeat_window;
+    resume_wait_ = cp.resume_after + (cp.repeat_limit > 0 && recent >= cp.repeat_limit ? cp.repeat_backoff : 0.0);
     // The point to go back to: where the arm was at the episode's first detection (a contact during the
     // return keeps it: the arm left the path there).
     if (return_to_path_ && !have_return_) x_return_ = ik_.measure(q).translation(), have_return_ = true;
@@ -293,7 +308,7 @@ ControlStep ArmController::react(const Eigen::Ref<const Eigen::VectorXd>& q, Con
   // Resume: the contact gone and the arm at rest for resume_after; the DS carries on from where it is.
   const bool at_rest = qdot_ref_.cwiseAbs().maxCoeff() < 1e-3;
   quiet_t_ = (!observer_->in_contact() && at_rest) ? quiet_t_ + dt_ : 0.0;
-  if (quiet_t_ >= c.resume_after) {
+  if (quiet_t_ >= resume_wait_) {
     reacting_ = false;
     admittance_.reset();
     qdot_ref_.setZero();

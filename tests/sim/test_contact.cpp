@@ -366,7 +366,8 @@ TEST(ContactSafety, NoFalseDetectionInTwentyUndisturbedNoisyRuns) {
 // from above at 0.3 m/s onto where links 5-6 pass at 45% of the run and stays there 5 s, with the task's model
 // and defaults. The arm must not be pressed against it: the contact is answered by the observer's reaction
 // (the wrist loop cannot feel a force on link 5), no contact force stays above the rigid region's 140 N for
-// more than 0.5 s, each contact is relieved within 0.5 s, and the run ends at the goal. The isolated link is
+// more than 0.5 s, each contact is relieved within 0.5 s, the arm stops bumping into it after the third time
+// (ContactParams::repeat_limit) and waits for it to leave, and the run ends at the goal. The isolated link is
 // printed, not asserted: by the joint torques alone it is link_4 for this touch on link_5 (docs/arm.md,
 // "Isolation"). The impact's own
 // transient (a rigid body at 0.3 m/s: 200-320 N within 30-40 ms, before any reaction can act) is printed, not
@@ -408,6 +409,8 @@ TEST(ContactSafety, ARigidBodyOnTheForearmDoesNotClampIt) {
             << longest << " s\n";
   EXPECT_LE(longest, 0.5);
   EXPECT_TRUE(m.reached_goal) << m.status << ", " << m.final_error << " mm";
+  // While it stays, the arm bumps into it at most ContactParams::repeat_limit times, then waits for it to leave.
+  EXPECT_LE(static_cast<int>(m.contacts.size()), robot::ContactParams{}.repeat_limit);
   for (const auto& c : m.contacts) {
     EXPECT_NE(c.reaction, "force loop") << "a contact on the forearm is not the wrist's";
     EXPECT_LT(c.end - c.start, 0.5) << "a contact is relieved, not held";

@@ -4,6 +4,7 @@
 // the differential IK turns it into joint references within the joint and speed limits.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -76,6 +77,12 @@ struct ContactParams {
   double return_memory = 1.0;
   //! s: a detection waits this long for the wrist sensor; a contact it sees is the tool's, the force loop's
   double confirm_time = 0.003;
+  //! Repeated contacts: when this many reactions have begun within repeat_window s (a body that stays where
+  //! the motion goes: each resume runs into it again), the next resume also waits repeat_backoff s more
+  //! without contact, so that the arm waits for the body to leave instead of bumping into it. 0: never.
+  int repeat_limit = 3;
+  double repeat_window = 5.0;
+  double repeat_backoff = 3.0;
 };
 
 struct ControllerParams {
@@ -164,6 +171,10 @@ class ArmController {
   JointVector max_acc_;
   bool reacting_ = false;
   double react_t_ = 0, quiet_t_ = 0, pending_t_ = -1;
+  double clock_ = 0;                          // s of observed steps since reset
+  std::array<double, 8> reaction_starts_{};   // the latest reactions' start times (ring)
+  int reaction_count_ = 0;
+  double resume_wait_ = 0;                    // s without contact this reaction needs before the resume
   bool tool_contact_ = false;
   // ResumeFrom::Return: the point (base frame) where the first reaction of an episode began, and the
   // reference going back to it.
