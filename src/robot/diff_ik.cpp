@@ -96,6 +96,70 @@ const Eigen::Isometry3d& DiffIk::measure(const Eigen::Ref<const Eigen::VectorXd>
   return tip_;
 }
 
+// The near links move away within the null space N (added to v0), at up to `gain` rad/s as they near the
+// margin: along the null-space part of their weighted distance gradients, or, where that vanishes (an obstacle
+// in the arm's own plane: a saddle of the distance over the self-motion, where the links on either side of it
+// pull opposite ways), along the null space's widest direction, one way for all of them.
+void DiffIk::add_link_escape(const NullSpace& N, JointVector& v0) noexcept {
+  if (near_count_ == 0) {
+    escape_.resize(0);  // the next encounter starts afresh (no allocation: fixed capacity)
+    return;
+  }
+  const Eigen::Index n = v0.size();
+  JointVector G = JointVector::Zero(n);
+  double w_max = 0;
+  for (int k = 0; k < near_count_; ++k) {
+    const Near& nr = near_[static_cast<size_t>(k)];
+    const double w = std::clamp((links_.influence - nr.d) / (links_.influence - links_.margin), 0.0, 1.0);
+    if (const double g = nr.grad.norm(); g > 1e-9) G += nr.grad * (w / g);
+    w_max = std::max(w_max, w);
+  }
+  JointVector dir = N.lazyProduct(G);
+  if (dir.norm() < 0.05 * G.norm()) {
+    Eigen::Index widest = 0;
+    (void)N.colwise().norm().maxCoeff(&widest);
+    dir = N.col(widest);
+    if (dir.dot(G) < 0) dir = -dir;
+  }
+  // Low-pass filtered (about 50 steps): on the saddle the gradient's sign flips from step to step, and an
+  // escape that flipped with it would go nowhere; a consistent pull turns it round all the same.
+  if (const double len = dir.norm(); len > 1e-9) dir /= len;
+  if (escape_.size() == n) dir = N.lazyProduct(JointVector(0.98 * escape_ + 0.02 * dir));  // in this step's N
+  escape_ = dir;
+  if (const double len = dir.norm(); len > 1e-9) v0 += dir * (links_.gain * w_max * w_max * w_max / len);
+}
+
+// The fastest a link at clearance d may approach (negative, m/s): the velocity damper's bound.
+double DiffIk::allowed_approach(double d) const noexcept {
+  return -links_.approach_speed * std::max(0.0, d - links_.margin) / (links_.influence - links_.margin);
+}
+
+// The executed joint velocity: the tip task's share (ev.task_scale) and the null space's, slowed as the links'
+// velocity damper requires.
+JointVector DiffIk::damp_link_approach(const JointVector& v_task, const JointVector& v_null,
+                                       DiffIkEvents& ev) const noexcept {
+  // The velocity damper: the tip task is scaled so that no near link approaches faster than allowed
+  // (what the null space cannot do, the task gives up: slower, down to a stop).
+  for (int k = 0; k < near_count_; ++k) {
+    const Near& nr = near_[static_cast<size_t>(k)];
+    const double allowed = allowed_approach(nr.d);
+    const double a = nr.grad.dot(v_task), b = nr.grad.dot(v_null);
+    if (a < 0 && a * ev.task_scale + b < allowed) ev.task_scale = std::clamp((b - allowed) / -a, 0.0, ev.task_scale);
+  }
+  JointVector v = ev.task_scale * v_task + v_null;
+  // The damper on the whole motion: where the null space's own motion (one link's escape, the limits' push)
+  // would bring a link in too fast, all of it slows, to a stop at the margin.
+  double whole = 1;
+  for (int k = 0; k < near_count_; ++k) {
+    const Near& nr = near_[static_cast<size_t>(k)];
+    if (const double rate = nr.grad.dot(v), allowed = allowed_approach(nr.d); rate < allowed)
+      whole = std::min(whole, allowed / rate);
+  }
+  if (whole < 1) v *= whole, ev.task_scale *= whole;
+  ev.link_slowed = ev.task_scale < 1;
+  return v;
+}
+
 DiffIkEvents DiffIk::step_measured(const Eigen::Vector3d& x_ref, const Eigen::Vector3d& v_ref,
                                    const Eigen::Matrix3d& R_ref, double dt,
                                    const Eigen::Ref<const Eigen::VectorXd>& q_meas, Eigen::Ref<Eigen::VectorXd> q,
@@ -139,59 +203,10 @@ DiffIkEvents DiffIk::step_measured(const Eigen::Vector3d& x_ref, const Eigen::Ve
     const double d = (q(j) - mid) / half;
     v0(j) = posture * params_.posture_gain * (preferred_(j) - q(j)) - params_.limit_gain * half * d * d * d;
   }
-  // The near links move away within the null space, at up to `gain` rad/s as they near the margin: along the
-  // null-space part of their weighted distance gradients, or, where that vanishes (an obstacle in the arm's own
-  // plane: a saddle of the distance over the self-motion, where the links on either side of it pull opposite
-  // ways), along the null space's widest direction, one way for all of them.
-  if (near_count_ > 0) {
-    JointVector G = JointVector::Zero(n);
-    double w_max = 0;
-    for (int k = 0; k < near_count_; ++k) {
-      const Near& nr = near_[static_cast<size_t>(k)];
-      const double w = std::clamp((links_.influence - nr.d) / (links_.influence - links_.margin), 0.0, 1.0);
-      if (const double g = nr.grad.norm(); g > 1e-9) G += nr.grad * (w / g);
-      w_max = std::max(w_max, w);
-    }
-    JointVector dir = N.lazyProduct(G);
-    if (dir.norm() < 0.05 * G.norm()) {
-      Eigen::Index widest = 0;
-      (void)N.colwise().norm().maxCoeff(&widest);
-      dir = N.col(widest);
-      if (dir.dot(G) < 0) dir = -dir;
-    }
-    // Low-pass filtered (about 50 steps): on the saddle the gradient's sign flips from step to step, and an
-    // escape that flipped with it would go nowhere; a consistent pull turns it round all the same.
-    if (const double len = dir.norm(); len > 1e-9) dir /= len;
-    if (escape_.size() == n) {
-      dir = 0.98 * escape_ + 0.02 * dir;
-      dir = N.lazyProduct(JointVector(dir));  // back into this step's null space
-    }
-    escape_ = dir;
-    if (const double len = dir.norm(); len > 1e-9) v0 += dir * (links_.gain * w_max * w_max * w_max / len);
-  }
+  add_link_escape(N, v0);
   const JointVector v_null = N.lazyProduct(v0);
-  // The velocity damper: the tip task is scaled so that no near link approaches faster than allowed
-  // (what the null space cannot do, the task gives up: slower, down to a stop).
   DiffIkEvents ev;
-  for (int k = 0; k < near_count_; ++k) {
-    const Near& nr = near_[static_cast<size_t>(k)];
-    const double allowed =
-        -links_.approach_speed * std::max(0.0, nr.d - links_.margin) / (links_.influence - links_.margin);
-    const double a = nr.grad.dot(v_task), b = nr.grad.dot(v_null);
-    if (a < 0 && a * ev.task_scale + b < allowed) ev.task_scale = std::clamp((b - allowed) / -a, 0.0, ev.task_scale);
-  }
-  JointVector v = ev.task_scale * v_task + v_null;
-  // The damper on the whole motion: where the null space's own motion (one link's escape, the limits' push)
-  // would bring a link in too fast, all of it slows, to a stop at the margin.
-  double whole = 1;
-  for (int k = 0; k < near_count_; ++k) {
-    const Near& nr = near_[static_cast<size_t>(k)];
-    const double allowed =
-        -links_.approach_speed * std::max(0.0, nr.d - links_.margin) / (links_.influence - links_.margin);
-    if (const double rate = nr.grad.dot(v); rate < allowed) whole = std::min(whole, allowed / rate);
-  }
-  if (whole < 1) v *= whole, ev.task_scale *= whole;
-  ev.link_slowed = ev.task_scale < 1;
+  JointVector v = damp_link_approach(v_task, v_null, ev);
   // Joint speed limits: scale the whole velocity (keeps the direction of motion).
   double scale = 1;
   for (Eigen::Index j = 0; j < n; ++j) {

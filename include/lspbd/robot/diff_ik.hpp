@@ -112,7 +112,11 @@ class DiffIk {
   Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxJoints + 1> origins_;
   PointJacobian Jp_;
   JointVector escape_;  // the null-space escape's direction last step (empty: none yet)
+  using NullSpace = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxJoints, kMaxJoints>;
   void measure_links(const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
+  void add_link_escape(const NullSpace& N, JointVector& v0) noexcept;
+  [[nodiscard]] double allowed_approach(double d) const noexcept;
+  JointVector damp_link_approach(const JointVector& v_task, const JointVector& v_null, DiffIkEvents& ev) const noexcept;
 };
 
 }  // namespace lspbd::robot
