@@ -66,6 +66,9 @@ std::vector<FidelityChoice> rank_for_fidelity(const ModelKind& kind, const Demon
                                               bool user_rate) {
   FidelityOptions fo;
   fo.reproduction = reproduction;
+  // A held-out reproduction that has not converged in three times the longest demonstration counts as not
+  // converging (the candidate ranks last either way): it need not run to the default time limit.
+  if (!fo.reproduction.t_max) fo.reproduction.t_max = 3.0 * demos.longest_duration();
   fo.threads = s.threads;
   fo.max_folds = f.max_folds;
   fo.siblings = sibling_distances(demos, s.threads);  // the same for every candidate
