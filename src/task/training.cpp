@@ -9,6 +9,7 @@
 
 #include "core/detail/format.hpp"
 #include "lspbd/core/error.hpp"
+#include "lspbd/learn/clf.hpp"
 #include "lspbd/learn/model_selection.hpp"
 #include "lspbd/reproduce/options.hpp"
 
@@ -130,7 +131,7 @@ bool converges_quickly(const MotionModel& model, const Demonstrations& demos, co
 // quickly, and says so in r's lines.
 void select_for_fidelity(const ModelKind& kind, const Demonstrations& demos, const Demonstrations& recorded,
                          const LearnSettings& s, const TrainingOptions& o, double sigma_in, double C_in,
-                         const std::string& unit, TrainingResult& r) {
+                         const std::string& unit, TrainingResult& r, LearnSettings& kept) {
   const std::optional<double> sigma = sigma_in, C = C_in;
   ReproductionOptions ro = o.checking.reproduction;
   // The folds vary the residual: they keep the CLF the whole recording gave (its fit is most of a learn's time).
@@ -169,6 +170,7 @@ void select_for_fidelity(const ModelKind& kind, const Demonstrations& demos, con
     if (c.rate) report.chosen.emplace_back("convergence_rate", *c.rate);
     report.chosen.insert(report.chosen.end(), {{"velocity_lodo_sigma", *sigma}, {"velocity_lodo_C", *C}});
     r.learning = std::move(report);
+    kept = fixed;
     f = &c;
     break;
   }
@@ -184,6 +186,60 @@ void select_for_fidelity(const ModelKind& kind, const Demonstrations& demos, con
                           " x its distance to the nearest other demo; of ", ranked.size(), " (sigma, C, rate) tried"));
     r.fidelity = f->score;
   }
+}
+
+// A stable first-order kind whose check found starts that do not converge: its CLF may have a minimum of its
+// own on the crease of a steep asymmetric term (V's gradient there normal to the term's wall, so that no step
+// goes down V; seen with a term 1e9 times steeper than P0 centred 60 reaches away). Refitted with the terms
+// bounded (centre within 3 reaches, steepness within 1e3 x P0's) at the same sigma, C and rate, the model
+// replaces r's when more starts converge, and r's lines say so.
+void retry_with_bounded_clf(const ModelKind& kind, const Demonstrations& demos, const Demonstrations& recorded,
+                            const LearnSettings& kept, const ConvergenceCheckOptions& check, TrainingResult& r) {
+  if (kind.type != ModelType::FirstOrderDs || !r.model->lyapunov_function()) return;
+  Eigen::Index rows = 0;
+  for (const auto& d : demos.demos) rows += d.samples();
+  const Eigen::Index dim = demos.dim();
+  if (rows == 0 || demos.demos.front().xdot.size() == 0) return;
+  Eigen::MatrixXd X(rows, dim), Xdot(rows, dim);
+  Eigen::Index at = 0;
+  const Eigen::VectorXd goal = r.model->goal();
+  for (const auto& d : demos.demos) {
+    X.middleRows(at, d.samples()) = d.x.rowwise() - goal.transpose();
+    Xdot.middleRows(at, d.samples()) = d.xdot;
+    at += d.samples();
+  }
+  ClfFitOptions bounded;
+  bounded.max_centre = 3;
+  bounded.max_steepness = 1e3;
+  bounded.threads = kept.threads;
+  LearnSettings refit = kept;
+  LearnReport report;
+  std::unique_ptr<MotionModel> model;
+  ClfFit fit;
+  try {
+    fit = fit_clf(X, Xdot, bounded);
+    refit.clf = fit.clf;
+    model = kind.learn(demos, refit, &report);
+  } catch (const Error&) {
+    return;  // no bounded fit: the first model stands
+  }
+  ConvergenceCheck second = check_convergence(*model, recorded, check);
+  const int before = r.check->failed(), after = second.failed();
+  if (after >= before) {
+    r.lines.push_back(cat("the CLF refitted with bounded terms converged from no more starts (", after,
+                          " fail): the first fit stands"));
+    return;
+  }
+  r.lines.push_back(cat("the CLF refitted with bounded terms (centres within 3 reaches, steepness within 1e3): ",
+                        second.starts.size() - static_cast<size_t>(after), " of ", second.starts.size(),
+                        " starts converge (", before, " did not with the first fit)"));
+  r.model = std::move(model);
+  for (auto& [key, value] : report.chosen)
+    if (key == "clf_violated_share") value = fit.violated_share;  // the CLF was given: its fit's share
+  for (const auto& kv : r.learning.chosen)  // what else the first fit chose (the selection's figures, the rate)
+    if (!chosen(report, kv.first.c_str())) report.chosen.push_back(kv);
+  r.learning = std::move(report);
+  r.check = std::move(second);
 }
 
 }  // namespace
@@ -239,10 +295,13 @@ TrainingResult train_from_recording(const Demonstrations& recorded, const Traini
   r.seconds.emplace_back("learn", since(t0));
   const std::string unit = recorded.unit.empty() ? std::string("units") : recorded.unit;
   const auto sigma = chosen(r.learning, "sigma"), C = chosen(r.learning, "C");
+  // The settings that give r.model again (sigma and C fixed at the chosen ones), for a refit below.
+  LearnSettings settings = s;
+  if (sigma && C) settings.sigma = *sigma, settings.C = *C, settings.sigma_factors.clear(), settings.Cs.clear();
   if (o.fidelity.enabled && !o.learn.sigma && sigma && C && kind.type != ModelType::PositionRecursion &&
       demos.demos.size() >= 3 && !o.fidelity.candidates.empty()) {
     t0 = std::chrono::steady_clock::now();
-    select_for_fidelity(kind, demos, recorded, s, o, *sigma, *C, unit, r);
+    select_for_fidelity(kind, demos, recorded, s, o, *sigma, *C, unit, r, settings);
     r.seconds.emplace_back("fidelity", since(t0));
   }
   std::ostringstream chosen;
@@ -263,9 +322,10 @@ TrainingResult train_from_recording(const Demonstrations& recorded, const Traini
     t0 = std::chrono::steady_clock::now();
     r.check = check_convergence(*r.model, recorded, c);
     r.seconds.emplace_back("check", since(t0));
-    r.warnings = r.check->warnings();
     r.lines.push_back(cat("check: ", r.check->starts.size() - static_cast<size_t>(r.check->failed()), " of ",
                           r.check->starts.size(), " starts (the demos' own and rings around them) converge"));
+    if (r.check->failed() > 0) retry_with_bounded_clf(kind, demos, recorded, settings, c, r);
+    r.warnings = r.check->warnings();
   }
   r.demos = std::move(demos);
   return r;

@@ -119,3 +119,34 @@ TEST(TrainingFidelity, TheHeldOutFidelityIsReportedInTheRecordingsUnits) {
     said = said || (line.find("fidelity") != std::string::npos && line.find(" mm ") != std::string::npos);
   EXPECT_TRUE(said);
 }
+
+// A CLF with a minimum of its own: on these 15 demonstrations (6 mm apart, two via points, re-aims; the
+// benchmark's recording) the unbounded fit puts a term 1e9 times steeper than P0 60 reaches away, whose crease
+// holds one ring start dead 419 mm from the goal (no step goes down V there). The check finds it; the CLF
+// refitted with bounded terms converges from every start, that one included, and train says so.
+TEST(TrainingCheck, AStartThatTheClfHoldsIsFreedByABoundedRefit) {
+  KinestheticGenerator g;
+  g.rate = 100;
+  g.ramp = 1.0;
+  g.hold = 0.4;
+  g.noise = 0.2;
+  g.tremble = {6.0, 3.0};
+  g.tremble_duration = 0.5;
+  for (int k = 0; k < 15; ++k) {
+    const double d = 6.0 * (k - 7);
+    g.paths.push_back({Vector3d(480, -140 + d, 40), Vector3d(400, -60 + d, 250), Vector3d(160, 30, 260),
+                       Vector3d(0, 0, 150), Vector3d(0, 0, 0)});
+  }
+  g.speed = 260;
+  const Demonstrations demos = generate_demonstrations(g, 3, {"x", "y", "z"});
+  const TrainingResult r = train_from_recording(demos);
+  ASSERT_TRUE(r.check.has_value());
+  EXPECT_EQ(r.check->failed(), 0);
+  bool said = false;
+  for (const auto& line : r.lines) said = said || line.find("bounded terms") != std::string::npos;
+  EXPECT_TRUE(said) << "the first fit held a start: the refit is reported";
+  ReproductionOptions o;
+  o.velocity_field.radius = suggested_field_radius(*r.model);
+  const Reproduction run = reproduce(*r.model, Vector3d(470.496, -131.582, 74.584), o);
+  EXPECT_EQ(run.status, Status::Converged) << run.final_error << " from the goal";
+}
