@@ -183,9 +183,11 @@ ControlStep ArmController::step(const Eigen::Ref<const Eigen::VectorXd>& q, cons
     for (const double s : {0.0, 0.5, 1.0}) {
       ik_.arm().point_jacobian(q, static_cast<int>(n) - 1, Eigen::Vector3d(tip + s * (o.col(n - 1) - tip)), J);
       // By direction: the observer's residual is a first-order filter of the external torque, so at a
-      // contact's onset it has the wrist's pattern at a fraction of its size.
+      // contact's onset it has the wrist's pattern at a fraction of its size. The last joint is left out: a
+      // force on the tool's side turns it about the tool's own axis, which no point on that axis explains.
       const JointVector e = J.transpose().lazyProduct(F);
-      explained = explained || r.dot(e) >= 0.9 * r.norm() * e.norm();
+      const auto rh = r.head(n - 1), eh = e.head(n - 1);
+      explained = explained || rh.dot(eh) >= 0.9 * rh.norm() * eh.norm();
     }
     at_tool = explained;
   }

@@ -95,13 +95,16 @@ with tempfile.TemporaryDirectory() as tmp:
         for f in ("tool_path.png", "joints.png", "force.png"):
             check(os.path.getsize(os.path.join(out, "figures", f)) > 5000, "figure " + f)
 
-    # An intruder into the tool's path at t = 4 s: with the force loop the peak contact force is lower.
+    # An intruder into the tool's path at t = 4 s: with the force loop the peak contact force is lower. On the
+    # model's own motion (--no-avoid): the links' avoidance of the task's obstacles moves the arm in its null
+    # space by amounts that change this 1-2 N comparison from build to build (the sanitizer's arithmetic).
     k = int(np.argmin(np.abs(log["t"] - 4.0)))
     to = np.array([log["tool_x"][k], log["tool_y"][k], log["tool_z"][k] - 60])
     frm = to + [0, 0, -250]
     spec = ",".join("%.6g" % v for v in [3, 1, *frm, *to, 40])
     out2 = os.path.join(tmp, "intruder")
-    r = run("simulate", "--task", task, "--model", model, "--out", out2, "--intruder", spec, "--figures", "off")
+    r = run("simulate", "--task", task, "--model", model, "--out", out2, "--intruder", spec, "--figures", "off",
+            "--no-avoid")
     check(r.returncode == 0, "simulate with an intruder: %s" % r.stderr)
     m2 = json.load(open(os.path.join(out2, "metrics.json")))
     without = m2["without_force_loop"]
