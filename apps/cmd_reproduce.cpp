@@ -56,7 +56,8 @@ ReproductionOptions options_from(const ReproduceArgs& a, ReproductionOptions opt
 
 void run_reproduce(const ReproduceArgs& a) {
   if ((a.avoid || a.no_avoid) && a.task.empty())
-    throw InvalidArgument(std::string(a.avoid ? "--avoid" : "--no-avoid") + " needs --task (the obstacles are the task's)");
+    throw InvalidArgument(std::string(a.avoid ? "--avoid" : "--no-avoid") +
+                          " needs --task (the obstacles are the task's)");
   OutputStage::check_file(a.out);  // before the work: a bad target costs nothing
   if (!a.summary.empty()) OutputStage::check_file(a.summary, {a.out});
   if (!a.view.empty()) {
@@ -121,9 +122,9 @@ void run_reproduce(const ReproduceArgs& a) {
   for (const auto& line : collisions) std::cerr << "reproduce: warning: " << line << "\n";
   std::cerr << "reproduce: " << converged << " of " << runs.size() << " converged";
   if (std::isfinite(clearance))
-    std::cerr << ", smallest clearance " << clearance << " " << task->unit
-              << " (the tool's surface to an obstacle's" << (opt.modulation.enabled ? "; avoiding" : "; not avoiding")
-              << ")" << (collisions.empty() ? "" : ", " + std::to_string(collisions.size()) + " collided");
+    std::cerr << ", smallest clearance " << clearance << " " << task->unit << " (the tool's surface to an obstacle's"
+              << (opt.modulation.enabled ? "; avoiding" : "; not avoiding") << ")"
+              << (collisions.empty() ? "" : ", " + std::to_string(collisions.size()) + " collided");
   std::cerr << " -> " << a.out << "\n";
 }
 

@@ -45,7 +45,9 @@ void add_tune_command(CLI::App& app) {
   cmd->add_option("--draws", a->draws, "demonstration draws per grid point (default 1: the task's file)")
       ->check(whole_range(1, 1000));
   cmd->add_option("--threads", a->threads, "worker threads (default: every core)")->check(whole_range(0, 256));
-  cmd->add_flag("--avoid", a->avoid, "avoid the task's obstacles by DS modulation (by default tune scores the model's own motion, as the paper's comparisons)");
+  cmd->add_flag("--avoid", a->avoid,
+                "avoid the task's obstacles by DS modulation (by default tune scores the model's own motion, as the "
+                "paper's comparisons)");
   cmd->add_option("--figures", a->figures, "auto (if matplotlib is there), on, off")->capture_default_str();
   cmd->callback([a] { run_tune_command(*a); });
 }

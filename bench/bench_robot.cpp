@@ -70,7 +70,8 @@ void BM_ControlStepAvoidingLinks(benchmark::State& state) {
   Task task = s.task;
   Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, robot::kMaxJoints + 1> o;
   s.arm.joint_origins(s.q0, o);
-  task.obstacles.push_back({"ball", Sphere{s.frame.to_task(Eigen::Vector3d(o.col(3)) + Eigen::Vector3d(0, 0, 0.2)), 50}});
+  task.obstacles.push_back(
+      {"ball", Sphere{s.frame.to_task(Eigen::Vector3d(o.col(3)) + Eigen::Vector3d(0, 0, 0.2)), 50}});
   ReproductionOptions ro = task_reproduction(task);
   ro.dt = 0.001;
   robot::ControllerParams p;
@@ -85,7 +86,8 @@ void BM_ControlStepAvoidingLinks(benchmark::State& state) {
     const robot::ControlStep st = c.step(q, F);
     const auto t1 = std::chrono::steady_clock::now();
     q = c.q_ref();
-    for (int j = 0; j < s.arm.dof(); ++j) nearest = std::min(nearest, c.link_clearances()[static_cast<size_t>(j)].clearance);
+    for (int j = 0; j < s.arm.dof(); ++j)
+      nearest = std::min(nearest, c.link_clearances()[static_cast<size_t>(j)].clearance);
     if (st.status != Status::Running) c.reset(s.q0), q = s.q0;
     times.add(t0, t1);
   }

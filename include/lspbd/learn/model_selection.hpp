@@ -58,8 +58,8 @@ struct GridSearchOptions {
   //! Refine, many samples: above this many, the descents too score a subsample, every k-th sample of each
   //! block (k the smallest leaving at most this many; C scaled as the screen's), so that a point costs
   //! at most about 0.3 Gflop (the closed form's 2 N^3 / 3 at N = 600, run at its measured 1.8x) however long
-  //! the demonstrations are; the caller's fit at the chosen point is then the only one on the full data. The screen is a subsample of that subsample.
-  //! 0: the descents on the full data. Keep it above screen_samples.
+  //! the demonstrations are; the caller's fit at the chosen point is then the only one on the full data. The screen is
+  //! a subsample of that subsample. 0: the descents on the full data. Keep it above screen_samples.
   int descent_samples = 600;
 };
 

@@ -66,9 +66,10 @@ enum class Barrier {
 //! discrete step can cut into a surface the modulated velocity only grazes): the step from `from` to `x` over
 //! `dt` must end at signed distance >= margin from every obstacle, each where it is at the step's end (its
 //! centre + velocity dt). An obstacle that `from` is already inside (it moved onto the motion faster than the
-//! motion may move) is left to the modulation's escape along its normal, within the speed limit. A violating end is projected onto the violated inflated surface along its normal (exact for the
-//! convex shapes: the distance grows one for one along it), at most 8 passes over the obstacles; when that does
-//! not clear them all, x = from. Allocation-free, never NaN for finite input.
+//! motion may move) is left to the modulation's escape along its normal, within the speed limit. A violating end is
+//! projected onto the violated inflated surface along its normal (exact for the convex shapes: the distance grows one
+//! for one along it), at most 8 passes over the obstacles; when that does not clear them all, x = from.
+//! Allocation-free, never NaN for finite input.
 Barrier keep_outside(const Eigen::Ref<const Eigen::Vector3d>& from, Eigen::Ref<Eigen::Vector3d> x,
                      const std::vector<Obstacle>& obstacles, double margin, double dt) noexcept;
 
