@@ -296,6 +296,18 @@ TEST(ContactSafety, ScenarioSetStableDs2) {
   run_scenario_set(stable_scene());
 }
 
+namespace {
+using Origins = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, robot::kMaxJoints + 1>;
+// Where the joints' origins (base frame, m) are at `share` of a run's duration.
+Origins origins_at(const Scene& s, const sim::SimResult& run, double share) {
+  const VectorXd q =
+      run.log.values.row(static_cast<Eigen::Index>(share * run.metrics.duration / 0.01)).segment(1, 7).transpose();
+  Origins o;
+  s.arm.joint_origins(q, o);
+  return o;
+}
+}  // namespace
+
 // Why a reaction goes back before the paper's ds2 carries on: the forearm intruder at 0.3 m/s pushes the arm about
 // 46 mm down, out of the demonstrations' plane (x' stays within 10 mm there). Restarted from there, ds2 has no
 // velocity back toward the plane (nothing taught it one) and ends stalled outside the velocity field's 40 mm, the
@@ -305,9 +317,7 @@ TEST(ContactSafety, PaperDs2ReachesTheGoalAfterAContactOnlyByGoingBack) {
   const robot::TaskFrame frame = sim::task_frame(s.task);
   const sim::SimResult free_run = sim::simulate(s.arm, *s.model, s.task, {});
   const double t_mid = 0.5 * free_run.metrics.duration;
-  const VectorXd q = free_run.log.values.row(static_cast<Eigen::Index>(t_mid / 0.01)).segment(1, 7).transpose();
-  Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, robot::kMaxJoints + 1> o;
-  s.arm.joint_origins(q, o);
+  const Origins o = origins_at(s, free_run, 0.5);
   const Vector3d to = 0.5 * (o.col(3) + o.col(5)) + Vector3d(0, 0, 0.05 + 0.065 - 0.02);
   sim::SimOptions base;
   base.intruder = sim::Intruder{};
@@ -378,9 +388,7 @@ TEST(ContactSafety, ARigidBodyOnTheForearmDoesNotClampIt) {
   const robot::TaskFrame frame = sim::task_frame(s.task);
   const sim::SimResult free_run = sim::simulate(s.arm, *s.model, s.task, {});
   const double t_at = 0.45 * free_run.metrics.duration;
-  const VectorXd q = free_run.log.values.row(static_cast<Eigen::Index>(t_at / 0.01)).segment(1, 7).transpose();
-  Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, robot::kMaxJoints + 1> o;
-  s.arm.joint_origins(q, o);
+  const Origins o = origins_at(s, free_run, 0.45);
   // A 50 mm sphere whose path ends 20 mm into the forearm's capsule (0.06 m) from above.
   const Vector3d to = 0.5 * (o.col(4) + o.col(5)) + Vector3d(0, 0, 0.06 + 0.05 - 0.02);
   sim::SimOptions opt;

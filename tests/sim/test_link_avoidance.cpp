@@ -26,14 +26,15 @@ struct Scene {
   }
 };
 
-// The point joint `joint` (0-based) passes at the middle of the free run, task frame.
-Vector3d origin_mid_run(const Scene& s, int joint) {
-  const sim::SimResult free_run = sim::simulate(s.arm, *s.model, s.task, {});
-  const auto row = static_cast<Eigen::Index>(0.5 * free_run.metrics.duration / 0.01);
-  const VectorXd q = free_run.log.values.row(row).segment(1, 7).transpose();
-  Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, robot::kMaxJoints + 1> o;
+using Origins = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, robot::kMaxJoints + 1>;
+
+// Where the joints' origins (base frame, m) are at `share` of a run's duration.
+Origins origins_at(const Scene& s, const sim::SimResult& run, double share) {
+  const auto row = static_cast<Eigen::Index>(share * run.metrics.duration / 0.01);
+  const VectorXd q = run.log.values.row(row).segment(1, 7).transpose();
+  Origins o;
   s.arm.joint_origins(q, o);
-  return sim::task_frame(s.task).to_task(o.col(joint));
+  return o;
 }
 
 double tool_path_distance(const sim::SimResult& r, const Vector3d& p) {
@@ -51,8 +52,8 @@ TEST(LinkAvoidance, AnObstacleOnlyTheElbowWouldMeetIsKeptClear) {
   Scene s;
   // A ball of radius 50 mm centred 30 mm above (base z) where the elbow (joint 4's origin) passes mid-run.
   const robot::TaskFrame frame = sim::task_frame(s.task);
-  const Vector3d elbow = origin_mid_run(s, 3);
-  const Vector3d above = frame.to_task(frame.to_base(elbow) + Vector3d(0, 0, 0.03));
+  const Origins mid = origins_at(s, sim::simulate(s.arm, *s.model, s.task, {}), 0.5);
+  const Vector3d above = frame.to_task(Vector3d(mid.col(3)) + Vector3d(0, 0, 0.03));
   s.task.obstacles.push_back({"shelf", Sphere{above, 50}});
 
   sim::SimOptions off;
@@ -64,10 +65,12 @@ TEST(LinkAvoidance, AnObstacleOnlyTheElbowWouldMeetIsKeptClear) {
   EXPECT_GT(tool_path_distance(hit, above), 300.0) << "far from the tool's path: only the links meet it";
 
   const sim::SimResult r = sim::simulate(s.arm, *s.model, s.task, {});
-  std::cout << "with: " << r.metrics.duration << " s, " << r.metrics.status << ", final error " << r.metrics.final_error << " mm, "
-            << r.metrics.contacts.size() << " contacts, slowed " << r.metrics.link_slowed_steps << " ms; clearance";
+  std::cout << "with: " << r.metrics.duration << " s, " << r.metrics.status << ", final error " << r.metrics.final_error
+            << " mm, " << r.metrics.contacts.size() << " contacts, slowed " << r.metrics.link_slowed_steps
+            << " ms; clearance";
   double smallest = INFINITY;
-  for (const auto& [link, c] : r.metrics.link_clearance) std::cout << " " << link << " " << c, smallest = std::min(smallest, c);
+  for (const auto& [link, c] : r.metrics.link_clearance)
+    std::cout << " " << link << " " << c, smallest = std::min(smallest, c);
   std::cout << " mm\n";
   EXPECT_TRUE(r.metrics.contacts.empty());
   EXPECT_TRUE(r.metrics.links_in_contact.empty());
@@ -96,10 +99,7 @@ TEST(LinkAvoidance, PlacementsAboutTheElbowAndWhereTheNullSpaceIsNotEnough) {
   for (const Case c : {Case{0.7, 3, {0, 0, 0.02}, 60, true}, Case{0.45, 3, {0.03, -0.03, 0.05}, 45, true},
                        Case{0.55, 4, {0, 0, 0.09}, 40, true}, Case{0.5, 4, {0, 0, 0.05}, 50, false}}) {
     Scene s;
-    const auto row = static_cast<Eigen::Index>(c.share * free_run.metrics.duration / 0.01);
-    const VectorXd q = free_run.log.values.row(row).segment(1, 7).transpose();
-    Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, robot::kMaxJoints + 1> o;
-    s.arm.joint_origins(q, o);
+    const Origins o = origins_at(s, free_run, c.share);
     const Vector3d at = frame.to_task(Vector3d(o.col(c.joint)) + c.offset);
     s.task.obstacles.push_back({"shelf", Sphere{at, c.radius}});
     sim::SimOptions opt;
