@@ -71,7 +71,8 @@ Obstacle TaskFrame::to_base(const Obstacle& o) const {
         using S = std::decay_t<decltype(shape)>;
         shape.center = to_base(shape.center);
         if constexpr (std::is_same_v<S, Sphere>) shape.radius *= unit;
-        if constexpr (std::is_same_v<S, Cylinder>) shape.axis = R * shape.axis, shape.radius *= unit, shape.height *= unit;
+        if constexpr (std::is_same_v<S, Cylinder>)
+          shape.axis = R * shape.axis, shape.radius *= unit, shape.height *= unit;
         if constexpr (std::is_same_v<S, Cuboid>) shape.rotation = R * shape.rotation, shape.size *= unit;
       },
       b.shape);
@@ -253,18 +254,12 @@ ControlStep ArmController::react(const Eigen::Ref<const Eigen::VectorXd>& q, Con
   if (c.on_contact == OnContact::Reflex && react_t_ < c.reflex_time) {
     target = c.reflex_speed * reflex_dir_;
   } else if (c.on_contact == OnContact::Compliant && observer_->in_contact()) {
-    // Cartesian admittance at the assumed contact point: it gives way along the estimated force at
-    // (|F| - deadband) / D, by the least joint motion (damped pseudo-inverse), so that the joints with the
-    // longer levers do the escaping instead of the one next to the contact.
-    PointJacobian J;
-    const Eigen::Vector3d Fc = observer_->contact_force(q, J);
-    const double f = Fc.norm();
-    if (f > c.compliance_deadband) {
-      const Eigen::Vector3d v = Fc * ((f - c.compliance_deadband) / (f * c.compliance_damping));
-      Eigen::Matrix3d A = J.lazyProduct(J.transpose());
-      A.diagonal().array() += 1e-4;
-      const Eigen::Vector3d w = A.llt().solve(v);
-      target = J.transpose().lazyProduct(w);
+    // Joint-space admittance on the external torque: qdot_j = (|r_j| - r_off,j) sign(r_j) / D. It needs no
+    // isolation: for a force F at any point c of the arm, r = J_c^T F, so the point moves at J_c qdot, whose
+    // component along F is F^T J_c J_c^T F / D >= 0 (less the deadband): it gives way whatever link is touched.
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const double a = std::abs(r(j)), off = observer_->threshold_off()(j);
+      target(j) = a > off ? std::copysign(a - off, r(j)) / c.compliance_damping : 0.0;
     }
   }
   // Stop and reflex yield first: a joint that the contact drives (its external torque and its motion agree)

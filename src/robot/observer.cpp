@@ -24,8 +24,7 @@ JointVector per_joint(const Eigen::VectorXd& v, int n, double fallback, const ch
 }
 }  // namespace
 
-MomentumObserver::MomentumObserver(const Arm& arm, const ObserverParams& p, double dt)
-    : arm_(arm), p_(p), dt_(dt) {
+MomentumObserver::MomentumObserver(const Arm& arm, const ObserverParams& p, double dt) : arm_(arm), p_(p), dt_(dt) {
   const int n = arm.dof();
   if (!(std::isfinite(dt) && dt > 0) || !(std::isfinite(p.gain) && p.gain > 0 && p.gain * dt < 1))
     throw InvalidArgument(cat("observer: the gain must be in (0, 1/dt) = (0, ", 1 / dt, ") 1/s, got ", p.gain));
@@ -90,6 +89,52 @@ void MomentumObserver::update(const Eigen::Ref<const Eigen::VectorXd>& q, const 
   } else {
     joint_ = -1;
   }
+}
+
+namespace {
+using Origins = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxJoints + 1>;
+// Relative residual of the best force normal to link m's segment (from joint m's origin to the next) at a
+// point along it: min over s of |(J_p^T B f - r)_{0..m}|^2 / |r_{0..m}|^2, B a basis normal to the segment.
+double normal_force_fit(const Arm& arm, const Eigen::Ref<const Eigen::VectorXd>& q, const Origins& o, int m,
+                        const JointVector& r) {
+  const Eigen::Vector3d a = o.col(m), b = o.col(m + 1), d = (b - a).normalized();
+  Eigen::Matrix<double, 3, 2> B;
+  B.col(0) = d.unitOrthogonal();
+  B.col(1) = d.cross(B.col(0));
+  const auto rm = r.head(m + 1);
+  const double rr = rm.squaredNorm();
+  if (!(rr > 0)) return INFINITY;
+  PointJacobian J;
+  double best = INFINITY;
+  constexpr int kPoints = 11;
+  for (int i = 0; i < kPoints; ++i) {
+    arm.point_jacobian(q, m, a + (b - a) * (i / (kPoints - 1.0)), J);
+    const Eigen::Matrix<double, Eigen::Dynamic, 2, 0, kMaxJoints, 2> A = J.leftCols(m + 1).transpose() * B;
+    const Eigen::Vector2d f = (A.transpose() * A + 1e-9 * Eigen::Matrix2d::Identity()).ldlt().solve(A.transpose() * rm);
+    best = std::min(best, (A * f - rm).squaredNorm() / rr);
+  }
+  return best;
+}
+}  // namespace
+
+TouchedLink MomentumObserver::touched(const Eigen::Ref<const Eigen::VectorXd>& q) const noexcept {
+  const int k = joint_, n = static_cast<int>(r_.size());
+  if (k < 0 || k + 1 >= n) return {k, -1};
+  Origins o;
+  arm_.joint_origins(q, o);
+  Jacobian Jt;
+  arm_.jacobian(q, Jt);
+  const Eigen::Vector3d seg = o.col(k + 2) - o.col(k + 1), axis = Jt.block<3, 1>(3, k + 1);
+  if (!(seg.norm() > 0) || std::abs(axis.dot(seg.normalized())) < 0.99) return {k, -1};
+  // A fit that leaves at most kExplained of |r|^2 carries the force (the dynamics model's own error is about
+  // 1e-5); one that leaves 4 x less than the other is the better. With as few torques as unknowns (links 2
+  // and 3: two torques for a normal force and its place) both are exact and the torques cannot tell.
+  constexpr double kExplained = 1e-3;
+  const double fk = normal_force_fit(arm_, q, o, k, r_), fn = normal_force_fit(arm_, q, o, k + 1, r_);
+  if (fk <= kExplained && fn <= kExplained) return {k, k + 1};
+  if (fn < 0.25 * fk) return {k + 1, -1};
+  if (fk < 0.25 * fn) return {k, -1};
+  return fn < fk ? TouchedLink{k + 1, k} : TouchedLink{k, k + 1};
 }
 
 Eigen::Vector3d MomentumObserver::contact_force(const Eigen::Ref<const Eigen::VectorXd>& q) const noexcept {

@@ -40,6 +40,7 @@ nlohmann::json metrics_json(const SimMetrics& m) {
          {"detected", c.detected >= 0 ? nlohmann::json(c.detected) : nlohmann::json(nullptr)},
          {"detection_delay_s", c.detection_delay >= 0 ? nlohmann::json(c.detection_delay) : nlohmann::json(nullptr)},
          {"link", c.link},
+         {"link_alternative", c.link_alternative},
          {"touched", c.touched},
          {"peak_force_n", c.peak_force},
          {"peak_force_estimate_n", c.peak_force_estimate},
@@ -69,7 +70,8 @@ nlohmann::json metrics_json(const SimMetrics& m) {
           {"resume", m.resume},
           {"contacts", contacts},
           {"link_clearance_mm", link_clearance},
-          {"tool_clearance_mm", std::isfinite(m.tool_clearance) ? nlohmann::json(m.tool_clearance) : nlohmann::json(nullptr)},
+          {"tool_clearance_mm",
+           std::isfinite(m.tool_clearance) ? nlohmann::json(m.tool_clearance) : nlohmann::json(nullptr)},
           {"tool_clearance_obstacle", m.tool_clearance_obstacle},
           {"tool_clearance_time_s", m.tool_clearance_time},
           {"collided", m.tool_clearance < 0 || !m.links_in_contact.empty()},
@@ -157,7 +159,8 @@ std::string run_summary(const SimRun& run, const robot::Arm& arm, const std::fil
       os << "smallest link clearance " << worst->second << " mm (" << worst->first << ")";
       if (m.link_slowed_steps > 0) os << "; the motion slowed for it during " << m.link_slowed_steps << " ms";
       os << "\n";
-      if (worst->second < 0) os << "warning: link " << worst->first << " entered an obstacle by " << -worst->second << " mm\n";
+      if (worst->second < 0)
+        os << "warning: link " << worst->first << " entered an obstacle by " << -worst->second << " mm\n";
     }
   }
   for (const ContactEvent& c : m.contacts) {

@@ -362,7 +362,8 @@ static SimResult simulate_unchecked(const robot::Arm& arm, const MotionModel& mo
   if (kp.size() != n || kd.size() != n) throw InvalidArgument(cat("simulation: ", n, " PD gains are needed"));
 
   if (model.dim() != 3)  // before the task's 3-D options meet it
-    throw InvalidArgument(cat("simulation: the motion model has ", model.dim(), " dimensions; the arm's tool moves in 3"));
+    throw InvalidArgument(
+        cat("simulation: the motion model has ", model.dim(), " dimensions; the arm's tool moves in 3"));
   ReproductionOptions ro = o.avoid ? task_reproduction(task) : task.reproduction;
   ro.dt = dt;
   const double t_run = o.t_max > 0 ? o.t_max : resolve(model, ro).t_max;
@@ -485,7 +486,9 @@ static SimResult simulate_unchecked(const robot::Arm& arm, const MotionModel& mo
         e->detected = tm, e->detection_delay = tm - e->start;
     }
     if (detected && e && obs && obs->contact_joint() >= 0) {
-      e->link = arm.joint_link(obs->contact_joint());
+      const robot::TouchedLink tl = obs->touched(q_now);
+      e->link = arm.joint_link(tl.joint);
+      e->link_alternative = tl.alternative >= 0 ? arm.joint_link(tl.alternative) : "";
       e->peak_force_estimate = std::max(e->peak_force_estimate, obs->contact_force(q_now).norm());
       if (reacting)
         e->reaction = mt.on_contact;

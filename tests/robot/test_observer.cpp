@@ -50,12 +50,12 @@ VectorXd jt_f(const Mj& s, int body, const Vector3d& F) {
 }
 
 struct ObsRun {
-  double worst_free = 0;       // N m: largest |r_j| before the force
-  double worst_tracking = 0;   // N m: largest |r - filtered J^T F| while the force acts
-  double worst_steady = 0;     // N m: largest |r - J^T F| from 10 time constants after the force starts
-  double jtf_norm = 0;         // N m: |J^T F| at the end of the force
-  int contact_joint = -2;      // at the end of the force
-  int expected_joint = -1;     // the last joint whose closed-form torque exceeds its release threshold
+  double worst_free = 0;      // N m: largest |r_j| before the force
+  double worst_tracking = 0;  // N m: largest |r - filtered J^T F| while the force acts
+  double worst_steady = 0;    // N m: largest |r - J^T F| from 10 time constants after the force starts
+  double jtf_norm = 0;        // N m: |J^T F| at the end of the force
+  int contact_joint = -2;     // at the end of the force
+  int expected_joint = -1;    // the last joint whose closed-form torque exceeds its release threshold
   VectorXd worst_free_joint = VectorXd::Zero(7);
   bool detected_before = false, detected_during = false;
   Vector3d force_estimate = Vector3d::Zero();
@@ -108,7 +108,8 @@ ObsRun run(const char* body_name, const Vector3d& F, bool noise, double t1 = 1.0
       out.worst_tracking = std::max(out.worst_tracking, (obs.residual() - expected).cwiseAbs().maxCoeff());
       out.detected_during = out.detected_during || obs.in_contact();
     }
-    if (t > t1 + 10 / K && t < t2) out.worst_steady = std::max(out.worst_steady, (obs.residual() - ext).cwiseAbs().maxCoeff());
+    if (t > t1 + 10 / K && t < t2)
+      out.worst_steady = std::max(out.worst_steady, (obs.residual() - ext).cwiseAbs().maxCoeff());
     if (t + dt >= t2 && t < t2) {
       out.jtf_norm = ext.norm();
       out.contact_joint = obs.contact_joint();
@@ -169,9 +170,9 @@ TEST(MomentumObserver, ConvergesToTheExternalTorqueOfAKnownForce) {
   const Vector3d F(0, 30, -20);  // N, base frame, 36 N
   const ObsRun r = run("link_4", F, false);
   std::cout << "force on link_4: |J^T F| " << r.jtf_norm << " N m; r vs the first-order closed form within "
-            << r.worst_tracking << " N m; after 10/K_O vs J^T F within " << r.worst_steady << " N m; free motion |r| <= "
-            << r.worst_free << " N m; isolated joint " << r.contact_joint << "; estimate " << r.force_estimate.transpose()
-            << " N\n";
+            << r.worst_tracking << " N m; after 10/K_O vs J^T F within " << r.worst_steady
+            << " N m; free motion |r| <= " << r.worst_free << " N m; isolated joint " << r.contact_joint
+            << "; estimate " << r.force_estimate.transpose() << " N\n";
   EXPECT_LT(r.worst_tracking, 0.05);  // N m: the discrete observer is exact for MuJoCo's integrator up to round-off
   EXPECT_LT(r.worst_steady, 0.05 * r.jtf_norm);
   EXPECT_LT(r.worst_free, 0.05);
@@ -211,6 +212,9 @@ TEST(MomentumObserver, StepAllocatesNothingAndBadParametersAreRefused) {
     test::AllocCounter count;
     for (int k = 0; k < 100; ++k) obs.update(q, qd, tau);
     (void)obs.contact_force(q);
+    // Without motor torques gravity is an external torque to the observer: a contact, isolated.
+    EXPECT_TRUE(obs.in_contact());
+    (void)obs.touched(q);
     EXPECT_EQ(count.count(), 0u);
   }
   ObserverParams bad;
@@ -224,4 +228,74 @@ TEST(MomentumObserver, StepAllocatesNothingAndBadParametersAreRefused) {
   bad = {};
   bad.armature = VectorXd::Zero(3);
   EXPECT_THROW(MomentumObserver(arm, bad, 0.001), InvalidArgument);
+}
+
+// Isolation of a touch on the side of each link: a force normal to the link's capsule (toward its axis, as a
+// frictionless contact pushes), at the middle of its segment, from four directions around it. The link that
+// was touched is the expectation; the torques alone name the link before a roll link (links 3, 5, 7, whose
+// capsule lies along their own joint's axis, so that the force gives that joint no torque), and touched()
+// must still name the touched one, or both links where the torques cannot tell (links 2 and 3).
+TEST(MomentumObserver, NamesTheTouchedLinkForANormalForceOnItsSide) {
+  const Arm arm = Arm::from_urdf(kModels / "iiwa14.urdf", "tool_tip");
+  const int n = 7;
+  int right = 0, total = 0;
+  for (int link = 2; link <= 7; ++link)
+    for (int dir = 0; dir < 4; ++dir) {
+      Mj s;
+      const int body = mj_name2id(s.m, mjOBJ_BODY, ("link_" + std::to_string(link)).c_str());
+      ObserverParams p;
+      p.armature = Eigen::Map<const VectorXd>(s.m->dof_armature, n);
+      p.viscous = Eigen::Map<const VectorXd>(s.m->dof_damping, n);
+      MomentumObserver obs(arm, p, s.m->opt.timestep);
+      const VectorXd q0 = sim::preferred_posture(arm);
+      for (int j = 0; j < n; ++j) s.d->qpos[j] = q0(j);
+      mj_forward(s.m, s.d);
+      const double kp[] = {2000, 2000, 1200, 1200, 400, 150, 60}, kd[] = {120, 120, 60, 60, 12, 4, 1.5};
+      VectorXd q(n), qd(n), tau = VectorXd::Zero(n);
+      TouchedLink touched{-2, -2};
+      const double dt = s.m->opt.timestep;
+      for (int k = 0; k * dt < 1.5; ++k) {
+        mj_step1(s.m, s.d);
+        for (int j = 0; j < n; ++j) q(j) = s.d->qpos[j], qd(j) = s.d->qvel[j];
+        if (k == 0)
+          obs.reset(q, qd);
+        else
+          obs.update(q, qd, tau);
+        // The segment of the link in the base frame: from its joint's origin to the next (the tip for link 7).
+        Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxJoints + 1> o;
+        arm.joint_origins(q, o);
+        const Vector3d a = o.col(link - 1), b = o.col(link), mid = 0.5 * (a + b), d = (b - a).normalized();
+        const Vector3d u = d.unitOrthogonal(), w = d.cross(u);
+        const double ang = M_PI / 2 * dir + 0.3;
+        const Vector3d normal = std::cos(ang) * u + std::sin(ang) * w;  // outward
+        const bool on = k * dt >= 0.5;
+        mju_zero(s.d->qfrc_applied, s.m->nv);
+        if (on) {
+          const Vector3d F = -120.0 * normal, at = mid + 0.06 * normal, torque = Vector3d::Zero();
+          mj_applyFT(s.m, s.d, F.data(), torque.data(), at.data(), body, s.d->qfrc_applied);
+        }
+        if (k * dt > 1.2 && obs.in_contact()) touched = obs.touched(q);
+        for (int j = 0; j < n; ++j) {
+          const double u_ = kp[j] * (q0(j) - q(j)) - kd[j] * qd(j) + s.d->qfrc_bias[j];
+          s.d->ctrl[j] = std::clamp(u_, s.m->actuator_ctrlrange[2 * j], s.m->actuator_ctrlrange[2 * j + 1]);
+        }
+        mj_step2(s.m, s.d);
+        for (int j = 0; j < n; ++j) tau(j) = s.d->qfrc_actuator[j];
+      }
+      std::cout << "link_" << link << " dir " << dir << ": last significant joint " << obs.contact_joint() + 1
+                << ", touched " << (touched.joint >= 0 ? arm.joint_link(touched.joint) : std::string("none"))
+                << (touched.alternative >= 0 ? " or " + arm.joint_link(touched.alternative) : std::string()) << "\n";
+      ++total;
+      if (link <= 3) {
+        // Two torques (joints 1, 2) for a normal force and its place: link_2 and link_3 both fit exactly.
+        EXPECT_EQ(touched.joint, 1) << "link_" << link << " from direction " << dir;
+        EXPECT_EQ(touched.alternative, 2) << "link_" << link << " from direction " << dir;
+        right += touched.joint == link - 1 || touched.alternative == link - 1;
+      } else {
+        EXPECT_EQ(touched.joint, link - 1) << "link_" << link << " from direction " << dir;
+        EXPECT_EQ(touched.alternative, -1) << "link_" << link << " from direction " << dir;
+        right += touched.joint == link - 1;
+      }
+    }
+  std::cout << right << " of " << total << " touches named right\n";
 }

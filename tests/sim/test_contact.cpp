@@ -375,13 +375,11 @@ TEST(ContactSafety, NoFalseDetectionInTwentyUndisturbedNoisyRuns) {
 // Issue 29's clamping case: a rigid body (infinite mass and stiffness, MuJoCo's kinematic sphere) comes down
 // from above at 0.3 m/s onto where links 5-6 pass at 45% of the run and stays there 5 s, with the task's model
 // and defaults. The arm must not be pressed against it: the contact is answered by the observer's reaction
-// (the wrist loop cannot feel a force on link 5), no contact force stays above the rigid region's 140 N for
-// more than 0.5 s, each contact is relieved within 0.5 s, the arm stops bumping into it after the third time
-// (ContactParams::repeat_limit) and waits for it to leave, and the run ends at the goal. The isolated link is
-// printed, not asserted: by the joint torques alone it is link_4 for this touch on link_5 (docs/arm.md,
-// "Isolation"). The impact's own
-// transient (a rigid body at 0.3 m/s: 200-320 N within 30-40 ms, before any reaction can act) is printed, not
-// bounded: only not meeting the body at that speed could bound it.
+// (the wrist loop cannot feel a force on link 5), no contact force exceeds the rigid region's 140 N, each
+// contact is relieved within 0.5 s, once ContactParams::repeat_limit reactions have begun the next resume waits
+// repeat_backoff more (the arm waits for the body instead of bumping into it), and the run ends at the goal.
+// The reported link is the touched one, link_5: the torques alone name link_4 (link_5's side pushed toward
+// its axis gives joint 5 no torque), the fit of a normal force on each segment tells them apart.
 TEST(ContactSafety, ARigidBodyOnTheForearmDoesNotClampIt) {
   Scene s;
   s.task.avoid_obstacles = true;
@@ -415,12 +413,60 @@ TEST(ContactSafety, ARigidBodyOnTheForearmDoesNotClampIt) {
               << "', peak " << c.peak_force << " N, reaction " << c.reaction << "\n";
   std::cout << m.status << ", " << m.final_error << " mm; peak " << m.peak_contact_force << " N, longest above 140 N "
             << longest << " s\n";
+  EXPECT_LE(m.peak_contact_force, 140.0);
   EXPECT_LE(longest, 0.5);
   EXPECT_TRUE(m.reached_goal) << m.status << ", " << m.final_error << " mm";
-  // While it stays, the arm bumps into it at most ContactParams::repeat_limit times, then waits for it to leave.
-  EXPECT_LE(static_cast<int>(m.contacts.size()), robot::ContactParams{}.repeat_limit);
+  // Reactions that began within repeat_window of each other: from the repeat_limit-th on, the next contact
+  // comes no sooner than resume_after + repeat_backoff after it ended.
+  const robot::ContactParams cp;
+  for (size_t k = static_cast<size_t>(cp.repeat_limit); k < m.contacts.size(); ++k)
+    if (m.contacts[k - 1].start - m.contacts[k - static_cast<size_t>(cp.repeat_limit)].start <= cp.repeat_window)
+      EXPECT_GE(m.contacts[k].start - m.contacts[k - 1].end, cp.resume_after + cp.repeat_backoff) << "contact " << k;
   for (const auto& c : m.contacts) {
+    EXPECT_EQ(c.link, "link_5") << "touched " << c.touched;
     EXPECT_NE(c.reaction, "force loop") << "a contact on the forearm is not the wrist's";
     EXPECT_LT(c.end - c.start, 0.5) << "a contact is relieved, not held";
   }
+}
+// The same body along the forearm and the wrist (at a third and three fifths of the run; from the forearm's
+// middle to the wrist): never above the rigid region's 140 N, and every contact reported on a link that was
+// touched. Nearer the elbow the peak is the impact's own: a third along the forearm 140-360 N, on link_4
+// 3000-6000 N, within 2% of the same with a reaction that lets every joint run as fast as the contact drives
+// it: the body meets a point of large effective mass (the elbow cannot move along the upper arm), and no
+// reaction after the touch changes it (docs/arm.md, "Rigid bodies"). Those placements are printed, not bounded.
+TEST(ContactSafety, ARigidBodyAnywhereOnTheForearmStaysBelowTheRigidLimit) {
+  Scene s;
+  s.task.avoid_obstacles = true;
+  const robot::TaskFrame frame = sim::task_frame(s.task);
+  const sim::SimResult free_run = sim::simulate(s.arm, *s.model, s.task, {});
+  for (const double share : {0.3, 0.6})
+    for (const int seg : {4, 5})
+      for (const double u : {0.35, 0.5, 0.65}) {
+        const Origins o = origins_at(s, free_run, share);
+        const Vector3d to = (1 - u) * o.col(seg) + u * o.col(seg + 1) + Vector3d(0, 0, 0.06 + 0.05 - 0.02);
+        sim::SimOptions opt;
+        opt.intruder = sim::Intruder{};
+        opt.intruder->to = frame.to_task(to);
+        opt.intruder->from = frame.to_task(to + Vector3d(0, 0, 0.3));
+        opt.intruder->radius = 50;
+        opt.intruder->t0 = share * free_run.metrics.duration - 1.0;
+        opt.intruder->hold = 5.0;
+        opt.intruder->region = "rigid";
+        const sim::SimMetrics m = sim::simulate(s.arm, *s.model, s.task, opt).metrics;
+        const std::string where = "at " + std::to_string(share) + " of the run, " + std::to_string(u) +
+                                  " along segment " + std::to_string(seg);
+        std::cout << where << ": peak " << m.peak_contact_force << " N, " << m.contacts.size() << " contacts, "
+                  << m.status << "\n";
+        ASSERT_FALSE(m.contacts.empty()) << where;
+        if (seg == 4 && u < 0.5) continue;  // by the elbow: printed
+        EXPECT_LE(m.peak_contact_force, 140.0) << where;
+        EXPECT_TRUE(m.reached_goal) << where;
+        for (const auto& c : m.contacts) {
+          const bool named =
+              c.touched.find(c.link + "_geom") != std::string::npos ||
+              (!c.link_alternative.empty() && c.touched.find(c.link_alternative + "_geom") != std::string::npos);
+          EXPECT_TRUE(named) << where << ": touched " << c.touched << ", reported " << c.link << " / "
+                             << c.link_alternative;
+        }
+      }
 }

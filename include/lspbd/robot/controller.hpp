@@ -64,10 +64,10 @@ struct ContactParams {
   Eigen::VectorXd max_acceleration;  //!< rad/s^2 per joint during a reaction (empty: 30 for every joint)
   double reflex_speed = 0.3;         //!< rad/s: joint speed of the reflex (the largest joint, along r)
   double reflex_time = 0.15;         //!< s
-  //! N s/m: the compliant reaction moves the contact point along the estimated force F at (|F| - deadband) / D
-  double compliance_damping = 150;
-  double compliance_deadband = 10;  //!< N
-  double resume_after = 0.5;        //!< s without contact (and at rest) before the motion carries on
+  //! N m s/rad: the compliant reaction moves each joint along its external torque r_j at (|r_j| - the
+  //! observer's threshold_off_j) / D, until the torques fall below the observer's release thresholds
+  double compliance_damping = 10;
+  double resume_after = 0.5;  //!< s without contact (and at rest) before the motion carries on
   ResumeFrom resume = ResumeFrom::Auto;
   double return_speed = 0.05;         //!< m/s: the tool's top speed going back (ResumeFrom::Return)
   double return_acceleration = 0.25;  //!< m/s^2: and its acceleration
@@ -171,10 +171,10 @@ class ArmController {
   JointVector max_acc_;
   bool reacting_ = false;
   double react_t_ = 0, quiet_t_ = 0, pending_t_ = -1;
-  double clock_ = 0;                          // s of observed steps since reset
-  std::array<double, 8> reaction_starts_{};   // the latest reactions' start times (ring)
+  double clock_ = 0;                         // s of observed steps since reset
+  std::array<double, 8> reaction_starts_{};  // the latest reactions' start times (ring)
   int reaction_count_ = 0;
-  double resume_wait_ = 0;                    // s without contact this reaction needs before the resume
+  double resume_wait_ = 0;  // s without contact this reaction needs before the resume
   bool tool_contact_ = false;
   // ResumeFrom::Return: the point (base frame) where the first reaction of an episode began, and the
   // reference going back to it.
@@ -183,7 +183,7 @@ class ArmController {
   Eigen::Vector3d x_return_ = Eigen::Vector3d::Zero(), p_ret_ = Eigen::Vector3d::Zero(),
                   v_ret_ = Eigen::Vector3d::Zero();
   JointVector reflex_dir_;
-  JointVector qd_meas_;  // the measured joint speeds of this cycle (the reactions' yielding)
+  JointVector qd_meas_;    // the measured joint speeds of this cycle (the reactions' yielding)
   bool links_on_ = false;  // the links avoid the obstacles (avoid_links, and the options avoid)
   void set_link_obstacles(const std::vector<Obstacle>& task_obstacles);
   ControlStep react(const Eigen::Ref<const Eigen::VectorXd>& q, ControlStep out) noexcept;

@@ -28,6 +28,16 @@ struct ObserverParams {
 //! sensor noise on (docs/arm.md, "Contact safety"), and half of that to release.
 [[nodiscard]] Eigen::VectorXd default_threshold_on(int dof);
 
+//! The link a contact is on, as the joints that move it (-1: none). The torques name the last joint that feels
+//! the force (contact_joint()); the link after it is also possible when it is a roll link (its segment along
+//! its own joint's axis, as the iiwa's links 3, 5, 7): a normal force on its side meets that axis and gives
+//! its joint no torque. Of the two, the one whose segment carries a force normal to it (a capsule's contact
+//! normal) that explains r; `alternative` is the other when the torques cannot tell them apart.
+struct TouchedLink {
+  int joint = -1;
+  int alternative = -1;
+};
+
 class MomentumObserver {
  public:
   //! Throws InvalidArgument on a gain not in (0, 1/dt) or vectors of the wrong size / negative entries.
@@ -44,11 +54,14 @@ class MomentumObserver {
   [[nodiscard]] bool in_contact() const noexcept { return contact_; }
   //! The joint that isolates the contact (the last significant one; -1 without contact): the link it moves.
   [[nodiscard]] int contact_joint() const noexcept { return joint_; }
+  //! The link most likely touched (see TouchedLink). Allocates nothing.
+  [[nodiscard]] TouchedLink touched(const Eigen::Ref<const Eigen::VectorXd>& q) const noexcept;
   //! The estimated contact force (N, base frame) at the assumed point: the middle of the isolated link (the
   //! segment from its joint to the next joint, or the tool tip for the last).
   [[nodiscard]] Eigen::Vector3d contact_force(const Eigen::Ref<const Eigen::VectorXd>& q) const noexcept;
   //! The same with the linear Jacobian of the assumed contact point (3 x dof). Allocates nothing.
-  [[nodiscard]] Eigen::Vector3d contact_force(const Eigen::Ref<const Eigen::VectorXd>& q, PointJacobian& J) const noexcept;
+  [[nodiscard]] Eigen::Vector3d contact_force(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                              PointJacobian& J) const noexcept;
   [[nodiscard]] const ObserverParams& params() const noexcept { return p_; }
   [[nodiscard]] const JointVector& threshold_on() const noexcept { return on_; }
   [[nodiscard]] const JointVector& threshold_off() const noexcept { return off_; }

@@ -102,6 +102,7 @@ struct ContactEvent {
   double detected = -1;            //!< s: when the observer detected it (-1: never)
   double detection_delay = -1;     //!< s: detected - start (-1: never)
   std::string link;                //!< the link the observer isolated ("": not detected)
+  std::string link_alternative;    //!< the other link the joint torques also fit ("": they decide)
   std::string touched;             //!< the arm geoms that touched, from MuJoCo ("tool_geom, link_4_geom")
   double peak_force = 0;           //!< N: the largest summed normal force of the contact (MuJoCo)
   double peak_force_estimate = 0;  //!< N: the observer's largest estimate at the isolated link
