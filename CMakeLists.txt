@@ -131,6 +131,7 @@ if(LSPBD_BUILD_ROBOT)
     src/sim/simulation.cpp
     src/sim/human_contact.cpp
     src/sim/run.cpp
+    src/sim/tool_path_ik.cpp
   )
   add_library(lspbd::robot ALIAS lspbd_robot)
   target_link_libraries(lspbd_robot PUBLIC lspbd PRIVATE ${orocos_kdl_LIBRARIES} ${urdfdom_TARGETS} mujoco::mujoco

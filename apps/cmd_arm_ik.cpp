@@ -1,5 +1,5 @@
-// `lspbd arm ik`: a reproduced Cartesian trajectory to joints, with reachability, limit margins and
-// manipulability.
+// `lspbd arm ik`: a reproduced Cartesian trajectory to joints, with reachability, limit margins,
+// manipulability and, with the task's obstacles, every link kept clear of them.
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -8,6 +8,8 @@
 #include "lspbd/io/io.hpp"
 #include "lspbd/robot/arm.hpp"
 #include "lspbd/sim/run.hpp"
+#include "lspbd/sim/simulation.hpp"
+#include "lspbd/sim/tool_path_ik.hpp"
 #include "lspbd/task/task.hpp"
 
 namespace lspbd::cli {
@@ -17,6 +19,7 @@ constexpr double kDeg = 180.0 / M_PI;
 
 struct IkArgs {
   std::string traj, task, out, urdf;
+  bool no_avoid = false;
 };
 
 void run_ik(const IkArgs& a) {
@@ -31,52 +34,61 @@ void run_ik(const IkArgs& a) {
   };
   const auto t = col("t"), start = col("start");
   const robot::TaskFrame frame = sim::task_frame(task);
+  sim::ToolPathIkOptions o;
+  o.avoid_links = !a.no_avoid;
+  const sim::ToolPathIk r = sim::tool_path_ik(arm, X, frame, task.obstacles, t, start, o);
+  const bool clearance = o.avoid_links && !task.obstacles.empty();
   const int n = arm.dof();
   std::vector<std::string> names;
   if (start) names.push_back("start");
   if (t) names.push_back("t");
   for (int j = 0; j < n; ++j) names.push_back("q" + std::to_string(j + 1));
   for (const char* k : {"reachable", "position_error_mm", "limit_margin_deg", "manipulability"}) names.push_back(k);
+  if (clearance) names.push_back("link_clearance_mm");
   Eigen::MatrixXd out(X.rows(), static_cast<Eigen::Index>(names.size()));
-  Eigen::VectorXd q = sim::preferred_posture(arm);
   int reachable = 0;
   double min_margin = INFINITY, min_manip = INFINITY, worst_speed = 0;
-  Eigen::VectorXd prev_q;
   for (Eigen::Index i = 0; i < X.rows(); ++i) {
-    const bool new_run = i == 0 || (start && (*start)(i) != (*start)(i - 1));
-    const Eigen::Vector3d p = frame.to_base(X.row(i).transpose());
-    robot::IkOptions continuity;
-    continuity.restarts = 5;  // continuity first: from the previous sample's joints
-    const robot::IkResult r =
-        new_run ? sim::tool_down_ik(arm, p, std::nullopt) : sim::tool_down_ik(arm, p, q, continuity);
-    q = r.q;
+    const bool ok = r.reachable[static_cast<size_t>(i)];
     Eigen::Index c = 0;
     if (start) out(i, c++) = (*start)(i);
     if (t) out(i, c++) = (*t)(i);
-    out.row(i).segment(c, n) = q.transpose();
+    out.row(i).segment(c, n) = r.q.row(i);
     c += n;
-    const double margin = std::min((q - arm.limits().lower).minCoeff(), (arm.limits().upper - q).minCoeff());
-    const double manip = arm.manipulability(q);
-    out(i, c++) = r.ok;
-    out(i, c++) = 1000 * r.position_error;
-    out(i, c++) = kDeg * margin;
-    out(i, c++) = manip;
-    reachable += r.ok;
-    if (r.ok) min_margin = std::min(min_margin, margin), min_manip = std::min(min_manip, manip);
-    if (!new_run && t && prev_q.size() && r.ok) {
-      const double dt = (*t)(i) - (*t)(i - 1);
-      if (dt > 0)
-        worst_speed =
-            std::max(worst_speed, ((q - prev_q).cwiseAbs().array() / (dt * arm.limits().velocity.array())).maxCoeff());
+    out(i, c++) = ok;
+    out(i, c++) = 1000 * r.position_error(i);
+    out(i, c++) = kDeg * r.limit_margin(i);
+    out(i, c++) = r.manipulability(i);
+    if (clearance) out(i, c++) = 1000 * frame.unit * r.link_clearance(i);
+    reachable += ok;
+    if (ok) min_margin = std::min(min_margin, r.limit_margin(i)), min_manip = std::min(min_manip, r.manipulability(i));
+    const bool same_run = i > 0 && (!start || (*start)(i) == (*start)(i - 1));
+    if (same_run && t && ok && r.reachable[static_cast<size_t>(i - 1)]) {
+      if (const double dt = (*t)(i) - (*t)(i - 1); dt > 0)
+        worst_speed = std::max(worst_speed, ((r.q.row(i) - r.q.row(i - 1)).transpose().cwiseAbs().array() /
+                                             (dt * arm.limits().velocity.array()))
+                                                .maxCoeff());
     }
-    prev_q = r.ok ? q : Eigen::VectorXd();
   }
   write_matrix_csv(a.out, {names, out});
   std::cout << "arm ik: " << reachable << " of " << X.rows() << " samples reachable with the tool pointing down";
   if (reachable > 0)
     std::cout << "; smallest joint limit margin " << kDeg * min_margin << " deg, smallest manipulability " << min_manip
               << (t ? ", largest joint speed " + std::to_string(100 * worst_speed) + "% of its limit" : std::string());
-  std::cout << "\njoints: " << a.out << "\n";
+  std::cout << "\n";
+  if (clearance) {
+    const std::string unit = task.unit;
+    std::cout << "links kept clear of the task's obstacles; smallest clearance per link (" << unit << "):";
+    for (const auto& [link, c] : r.link_clearance_min) std::cout << " " << link << " " << c;
+    std::cout << "\n";
+    for (const auto& [link, c] : r.link_clearance_min)
+      if (c < 0)
+        std::cerr << "lspbd: warning: " << link << " enters an obstacle by " << -c << " " << unit << " (its capsule of "
+                  << 1000 * o.links.radius << " mm); the path needs the arm there\n";
+    if (r.slowed_steps > 0)
+      std::cout << "the tool was held back " << r.slowed_steps << " control steps to keep a link clear\n";
+  }
+  std::cout << "joints: " << a.out << "\n";
 }
 
 }  // namespace
@@ -91,11 +103,14 @@ void add_arm_commands(CLI::App& app) {
               "lspbd arm ik --traj runs3.csv --task examples/paper_task.yaml -o joints.csv   (runs3.csv: lspbd "
               "reproduce --task examples/paper_task.yaml --model model3.json --start 0,-600,-520 -o runs3.csv)");
   c->add_option("--traj", ik->traj, "trajectory CSV (lspbd reproduce's: start,t,<axes>,...)")->required();
-  c->add_option("--task", ik->task, "task file: the task frame's pose and the axes' columns")->required();
+  c->add_option("--task", ik->task, "task file: the task frame's pose, the axes' columns and the obstacles")
+      ->required();
   c->add_option("-o,--out", ik->out,
-                "joints CSV: [start,t,]q1..qn,reachable,position_error_mm,limit_margin_deg,manipulability")
+                "joints CSV: [start,t,]q1..qn,reachable,position_error_mm,limit_margin_deg,manipulability"
+                "[,link_clearance_mm with obstacles]")
       ->required();
   c->add_option("--urdf", ik->urdf, "the arm's URDF (default: models/iiwa14.urdf)");
+  c->add_flag("--no-avoid", ik->no_avoid, "the links are not kept clear of the task's obstacles");
   c->callback([ik] { run_ik(*ik); });
 }
 

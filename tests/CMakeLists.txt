@@ -58,7 +58,7 @@ gtest_discover_tests(lspbd_tests DISCOVERY_TIMEOUT 60)
 # The arm layer (kinematics, control loops, MuJoCo simulation).
 if(LSPBD_BUILD_ROBOT)
   add_executable(lspbd_robot_tests robot/test_arm.cpp robot/test_observer.cpp sim/test_sim.cpp sim/test_link_avoidance.cpp
-    sim/test_contact.cpp)
+    sim/test_contact.cpp sim/test_tool_path_ik.cpp)
   target_link_libraries(lspbd_robot_tests PRIVATE lspbd_test_support lspbd::robot mujoco::mujoco)
   target_include_directories(lspbd_robot_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)  # sim/human_contact.hpp
   target_compile_options(lspbd_robot_tests PRIVATE ${LSPBD_ARCH_FLAGS} -Wno-restrict -Wno-array-bounds)

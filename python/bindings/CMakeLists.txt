@@ -6,6 +6,11 @@ pybind11_add_module(lspbd_python MODULE
   module.cpp demonstrations.cpp lssvm.cpp motion_model.cpp velocity_field.cpp reproduction.cpp geometry.cpp
   task.cpp metrics.cpp experiment.cpp lasa.cpp registry.cpp)
 target_link_libraries(lspbd_python PRIVATE lspbd::lspbd)
+if(TARGET lspbd::robot)  # the arm's kinematics (lspbd.arm_ik) when the arm layer is built
+  target_sources(lspbd_python PRIVATE arm.cpp)
+  target_link_libraries(lspbd_python PRIVATE lspbd::robot)
+  target_compile_definitions(lspbd_python PRIVATE LSPBD_PYTHON_ARM=1)
+endif()
 target_compile_options(lspbd_python PRIVATE ${LSPBD_ARCH_FLAGS} -Wno-restrict)
 set(LSPBD_PYTHON_DIR ${PROJECT_BINARY_DIR}/python/lspbd)
 set_target_properties(lspbd_python PROPERTIES OUTPUT_NAME _lspbd LIBRARY_OUTPUT_DIRECTORY ${LSPBD_PYTHON_DIR})

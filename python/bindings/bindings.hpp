@@ -26,6 +26,7 @@ void bind_task(py::module_& m);            // kinesthetic.hpp, task.hpp
 void bind_metrics(py::module_& m);         // metrics.hpp
 void bind_experiment(py::module_& m);      // experiment.hpp
 void bind_lasa(py::module_& m);            // lasa.hpp, gmr.hpp, stable_ds.hpp, model_selection.hpp
+void bind_arm(py::module_& m);             // sim/tool_path_ik.hpp (with the arm layer: LSPBD_PYTHON_ARM)
 
 //! nlohmann::json -> a Python object (through the json module: exact for doubles, which it writes in
 //! their shortest round-trip form).
@@ -39,7 +40,8 @@ template <class Model>
 auto json_pickle() {
   return py::pickle([](const Model& s) { return s.to_json().dump(); },
                     [](const std::string& state) {
-                      std::unique_ptr<MotionModel> model = motion_model_from_json(nlohmann::json::parse(state), "pickle");
+                      std::unique_ptr<MotionModel> model =
+                          motion_model_from_json(nlohmann::json::parse(state), "pickle");
                       auto* typed = dynamic_cast<Model*>(model.get());
                       if (!typed) throw py::value_error("pickle: the state is a model of another class");
                       (void)model.release();

@@ -35,4 +35,7 @@ PYBIND11_MODULE(_lspbd, m) {
   lspbd::python::bind_metrics(m);
   lspbd::python::bind_experiment(m);
   lspbd::python::bind_lasa(m);
+#ifdef LSPBD_PYTHON_ARM
+  lspbd::python::bind_arm(m);
+#endif
 }

@@ -36,6 +36,11 @@ with tempfile.TemporaryDirectory() as tmp:
     check(np.all(j["position_error_mm"] < 1e-3), "IK position error < 1 um")
     check(np.all(j["limit_margin_deg"] > 0) and np.all(j["manipulability"] > 0), "inside the limits, not singular")
     check("reachable" in r.stdout and "manipulability" in r.stdout, "arm ik prints a summary")
+    # The task has obstacles: every link is kept clear of them, the clearance is a column and a summary line.
+    check(list(j)[-1] == "link_clearance_mm" and np.all(j["link_clearance_mm"] > 0), "arm ik: links clear")
+    check("smallest clearance per link (mm): link_1" in r.stdout, "arm ik reports each link's clearance")
+    r = run("arm", "ik", "--traj", traj, "--task", task, "-o", joints, "--no-avoid")
+    check(r.returncode == 0 and "link_clearance_mm" not in list(table(joints)), "arm ik --no-avoid: %s" % r.stderr)
 
     # A sphere (r 30) crossing the path at 40 mm/s, on the arm: avoiding it, the tool (the model's 120 mm
     # cylinder, the task's tool) never touches it and the run converges; recomputed from sim.csv's measured

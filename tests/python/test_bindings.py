@@ -268,3 +268,27 @@ def test_model_kinds_learn_and_pickle(examples):
         lspbd.learn("ds2", demos)
     with pytest.raises(lspbd.InvalidArgument, match="stable-ds1"):
         lspbd.learn("ds9", demos)
+
+
+@pytest.mark.skipif(not hasattr(lspbd, "arm_ik"), reason="built without the arm layer")
+def test_arm_ik_equals_the_cli_and_keeps_the_links_clear(tmp_path, examples, cli):
+    task_file = examples / "paper_task.yaml"
+    model = tmp_path / "m.json"
+    subprocess.run([cli, "train", "--demos", str(examples / "paper_demos.csv"), "--training-rate", "2", "-o",
+                    str(model)], check=True, capture_output=True)
+    subprocess.run([cli, "reproduce", "--model", str(model), "--task", str(task_file), "--start", "0,-600,-520",
+                    "-o", str(tmp_path / "traj.csv")], check=True, capture_output=True)
+    subprocess.run([cli, "arm", "ik", "--traj", str(tmp_path / "traj.csv"), "--task", str(task_file), "-o",
+                    str(tmp_path / "j.csv")], check=True, capture_output=True)
+    header, traj = read_csv(tmp_path / "traj.csv")
+    jheader, joints = read_csv(tmp_path / "j.csv")
+    task = lspbd.load_task(str(task_file))
+    r = lspbd.arm_ik(task, traj[:, 2:5], t=traj[:, 1], start=traj[:, 0])
+    np.testing.assert_array_equal(joints[:, 2:9], r.q)
+    np.testing.assert_array_equal(joints[:, jheader.index("link_clearance_mm")], r.link_clearance)  # mm task
+    assert all(r.reachable) and [name for name, _ in r.link_clearance_min][0] == "link_1"
+    assert min(c for _, c in r.link_clearance_min) > 0
+    off = lspbd.arm_ik(task, traj[:, 2:5], t=traj[:, 1], avoid_links=False)
+    assert np.all(np.isinf(off.link_clearance))
+    with pytest.raises(lspbd.InvalidArgument, match="more than ten times its reach"):
+        lspbd.arm_ik(task, np.array([[1e9, 0.0, 0.0]]))

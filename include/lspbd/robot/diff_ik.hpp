@@ -85,6 +85,12 @@ class DiffIk {
   //! The obstacles (base frame, m) every link keeps clear of from the next step on (empty: none). Allocates.
   void set_obstacles(std::vector<Obstacle> obstacles, const LinkAvoidanceParams& params);
   [[nodiscard]] const std::vector<Obstacle>& obstacles() const noexcept { return obstacles_; }
+  //! Each link's clearance at q (what the next step would start from). Allocates nothing, throws nothing.
+  const std::array<LinkClearance, kMaxJoints>& measure_link_clearances(
+      const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
+    measure_links(q);
+    return clear_;
+  }
   //! Each link's clearance at the joints of the last step (dof() entries; link j is the one joint j moves).
   [[nodiscard]] const std::array<LinkClearance, kMaxJoints>& link_clearances() const noexcept { return clear_; }
 
