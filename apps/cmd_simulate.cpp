@@ -139,9 +139,10 @@ void add_simulate_command(CLI::App& app) {
                  "stop, reflex, compliant or ignore: the reaction to a contact the joint-torque observer detects "
                  "(default: the task's robot.on_contact, else compliant)");
   sc->add_option("--resume", s->resume,
-                 "auto, here or return: where the motion carries on after a contact reaction, from where the arm "
-                 "is (here) or back where the contact was detected (return); auto: here for a stable model, else "
-                 "return (default: the task's robot.resume, else auto)");
+                 "auto, here, return or never: where the motion carries on after a contact reaction, from where "
+                 "the arm is (here) or back where the contact was detected (return), or not at all (never: the arm "
+                 "holds and the run ends stalled); auto: here for a stable model, else return (default: the "
+                 "task's robot.resume, else auto)");
   sc->add_flag("--sensor-noise", s->sensor_noise, "noise on the joint sensors (position, velocity, torque)");
   sc->add_option("--noise-seed", s->noise_seed, "seed of the sensor noise")->capture_default_str();
   sc->add_option("--t-max", s->t_max, "simulated seconds at most (default: the task's reproduction t_max)");

@@ -137,15 +137,17 @@ const char* to_string(ResumeFrom r) noexcept {
       return "here";
     case ResumeFrom::Return:
       return "return";
+    case ResumeFrom::Never:
+      return "never";
   }
   return "?";
 }
 
 ResumeFrom resume_from_string(const std::string& name, const std::string& where) {
-  for (ResumeFrom r : {ResumeFrom::Auto, ResumeFrom::Here, ResumeFrom::Return})
+  for (ResumeFrom r : {ResumeFrom::Auto, ResumeFrom::Here, ResumeFrom::Return, ResumeFrom::Never})
     if (name == to_string(r)) return r;
-  throw InvalidArgument(
-      cat(where, ": '", name, "' is not where a motion carries on after a contact; expected auto, here or return"));
+  throw InvalidArgument(cat(
+      where, ": '", name, "' is not where a motion carries on after a contact; expected auto, here, return or never"));
 }
 
 void ArmController::set_goal(const Eigen::Ref<const Eigen::VectorXd>& goal_task) {
@@ -305,7 +307,9 @@ ControlStep ArmController::react(const Eigen::Ref<const Eigen::VectorXd>& q, Con
   // Resume: the contact gone and the arm at rest for resume_after; the DS carries on from where it is.
   const bool at_rest = qdot_ref_.cwiseAbs().maxCoeff() < 1e-3;
   quiet_t_ = (!observer_->in_contact() && at_rest) ? quiet_t_ + dt_ : 0.0;
-  if (quiet_t_ >= resume_wait_) {
+  if (quiet_t_ >= resume_wait_ && c.resume == ResumeFrom::Never) {
+    out.status = Status::Stalled;  // held where the reaction left it: the motion ends here
+  } else if (quiet_t_ >= resume_wait_) {
     reacting_ = false;
     admittance_.reset();
     qdot_ref_.setZero();

@@ -452,7 +452,7 @@ static SimResult simulate_unchecked(const robot::Arm& arm, const MotionModel& mo
   std::vector<std::set<std::string>> touched;
   const robot::MomentumObserver* obs = ctrl.observer();
   mt.on_contact = observing ? robot::to_string(cp.contact.on_contact) : "ignore";
-  mt.resume = ctrl.returns_after_contact() ? "return" : "here";
+  mt.resume = ctrl.stops_after_contact() ? "never" : ctrl.returns_after_contact() ? "return" : "here";
   const auto track_contact = [&](double tm, bool physical, const std::string& pushed,
                                  const std::set<std::string>& geoms, double force, bool detected, bool reacting,
                                  const VectorXd& q_now) {

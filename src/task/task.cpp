@@ -276,9 +276,10 @@ void read_model(const Reader& rd, const YAML::Node& root, Task& t) {
 
 ReproductionOptions read_reproduction(const Reader& rd, const YAML::Node& r, Task& t) {
   ReproductionOptions o;
-  rd.keys(r, "reproduction",
-          {"dt", "t_max", "tol", "pace", "velocity_field", "time_scale", "max_acceleration", "acceleration_limit_duration",
-           "max_speed", "stall_speed", "stall_time", "avoid_obstacles", "safety_margin"});
+  rd.keys(
+      r, "reproduction",
+      {"dt", "t_max", "tol", "pace", "velocity_field", "time_scale", "max_acceleration", "acceleration_limit_duration",
+       "max_speed", "stall_speed", "stall_time", "avoid_obstacles", "safety_margin"});
   if (const auto a = r["avoid_obstacles"]) {
     bool on = false;
     if (!a.IsScalar() || !YAML::convert<bool>::decode(a, on))
@@ -395,10 +396,11 @@ Task read_task(const std::filesystem::path& path, TaskLoad mode) {
     }
     if (r["resume"]) {
       t.resume = rd.string(r, "robot", "resume");
-      if (t.resume != "auto" && t.resume != "here" && t.resume != "return")
+      if (t.resume != "auto" && t.resume != "here" && t.resume != "return" && t.resume != "never")
         rd.fail(r["resume"], "robot.resume",
                 "'" + t.resume +
-                    "' is not one of auto, here, return (where the motion carries on after a contact reaction)");
+                    "' is not one of auto, here, return, never (where the motion carries on after a contact "
+                    "reaction)");
     }
   }
   check_clear(rd, root, t);

@@ -428,6 +428,39 @@ TEST(ContactSafety, ARigidBodyOnTheForearmDoesNotClampIt) {
     EXPECT_LT(c.end - c.start, 0.5) << "a contact is relieved, not held";
   }
 }
+// Configured not to resume (ResumeFrom::Never): the same rigid body is met once, relieved the same way, and
+// then the arm holds where the reaction left it, clear of the body, and the run ends stalled short of the goal.
+TEST(ContactSafety, ARigidBodyEndsTheMotionWhenConfiguredNotToResume) {
+  Scene s;
+  s.task.avoid_obstacles = true;
+  const robot::TaskFrame frame = sim::task_frame(s.task);
+  const sim::SimResult free_run = sim::simulate(s.arm, *s.model, s.task, {});
+  const Origins o = origins_at(s, free_run, 0.45);
+  const Vector3d to = 0.5 * (o.col(4) + o.col(5)) + Vector3d(0, 0, 0.06 + 0.05 - 0.02);
+  sim::SimOptions opt;
+  opt.intruder = sim::Intruder{};
+  opt.intruder->to = frame.to_task(to);
+  opt.intruder->from = frame.to_task(to + Vector3d(0, 0, 0.3));
+  opt.intruder->radius = 50;
+  opt.intruder->t0 = 0.45 * free_run.metrics.duration - 1.0;
+  opt.intruder->hold = 5.0;
+  opt.intruder->region = "rigid";
+  opt.control.contact.resume = robot::ResumeFrom::Never;
+  const sim::SimResult r = sim::simulate(s.arm, *s.model, s.task, opt);
+  const sim::SimMetrics& m = r.metrics;
+  std::cout << m.status << " at " << m.duration << " s, " << m.final_error << " mm from the goal, " << m.contacts.size()
+            << " contact(s), peak " << m.peak_contact_force << " N\n";
+  ASSERT_EQ(m.contacts.size(), 1u);
+  EXPECT_EQ(m.resume, "never");
+  EXPECT_EQ(m.status, "stalled");
+  EXPECT_FALSE(m.reached_goal);
+  EXPECT_LE(m.peak_contact_force, 140.0);
+  // Held: the joints at the end are still (the last logged joint speeds), and the body left untouched.
+  const VectorXd qd_end = r.log.values.row(r.log.values.rows() - 1).segment(8, 7).transpose();
+  EXPECT_LT(qd_end.cwiseAbs().maxCoeff(), 1e-2);
+  EXPECT_LT(m.contacts.front().end - m.contacts.front().start, 0.5);
+}
+
 // The same body along the forearm and the wrist (at a third and three fifths of the run; from the forearm's
 // middle to the wrist): never above the rigid region's 140 N, and every contact reported on a link that was
 // touched. Nearer the elbow the peak is the impact's own: a third along the forearm 140-360 N, on link_4

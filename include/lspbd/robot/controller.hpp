@@ -52,9 +52,12 @@ enum class ResumeFrom {
   //! carries on from there: a model that converges only near its demonstrations (the paper's ds1, ds2) may not
   //! reach the goal from the displaced state
   Return,
+  //! the motion does not carry on: the arm holds where the reaction left it and the reproduction ends
+  //! stalled (a cell that wants a person to restart it)
+  Never,
 };
 [[nodiscard]] const char* to_string(ResumeFrom r) noexcept;
-//! "auto", "here", "return"; throws InvalidArgument naming `where` and the choices otherwise.
+//! "auto", "here", "return", "never"; throws InvalidArgument naming `where` and the choices otherwise.
 [[nodiscard]] ResumeFrom resume_from_string(const std::string& name, const std::string& where);
 
 struct ContactParams {
@@ -154,6 +157,8 @@ class ArmController {
   [[nodiscard]] double dt() const noexcept { return dt_; }
   //! Whether a reaction ends by going back to where the contact was detected (ResumeFrom resolved).
   [[nodiscard]] bool returns_after_contact() const noexcept { return return_to_path_; }
+  //! Whether a reaction ends the motion (ResumeFrom::Never).
+  [[nodiscard]] bool stops_after_contact() const noexcept { return params_.contact.resume == ResumeFrom::Never; }
 
  private:
   MotionGenerator gen_;
