@@ -50,6 +50,9 @@ add_library(lspbd
   src/core/detail/json.cpp
   src/core/detail/lapack.cpp
   src/core/parallel.cpp
+  src/perception/depth_camera.cpp
+  src/perception/obstacle_map.cpp
+  src/perception/obstacle_clusters.cpp
   src/io/cleanup.cpp
   src/io/demonstrations.cpp
   src/io/io.cpp

@@ -172,9 +172,10 @@ TEST(Task, ErrorsNameTheLineAndKey) {
             "does on a contact)");
   EXPECT_EQ(task_error(dir, std::string(kMinimal) + "robot: {on_contact: reflex}\n"), "no error");
   EXPECT_EQ(task_error(dir, std::string(kMinimal) + "robot: {resume: later}\n"),
-            " line 5, key 'robot.resume': 'later' is not one of auto, here, return (where the motion carries on "
-            "after a contact reaction)");
+            " line 5, key 'robot.resume': 'later' is not one of auto, here, return, never (where the motion carries "
+            "on after a contact reaction)");
   EXPECT_EQ(task_error(dir, std::string(kMinimal) + "robot: {on_contact: stop, resume: return}\n"), "no error");
+  EXPECT_EQ(task_error(dir, std::string(kMinimal) + "robot: {resume: never}\n"), "no error");
   EXPECT_EQ(task_error(dir, std::string(kMinimal) + "obstacles:\n  - {type: sphere, center: [0, 0, 0], radius: -5}\n"),
             " line 6, key 'obstacles[0].radius': must be > 0, got -5");
   EXPECT_EQ(task_error(dir, std::string(kMinimal) + "boundary: {min: [-10, -10, -10], max: [10, 10, 10]}\n"),
@@ -209,7 +210,7 @@ Task load_text(const lspbd::test::TempDir& dir, const std::string& yaml) {
 TEST(Task, ObstaclesMayMoveAndTheReproductionMayAvoidThem) {
   lspbd::test::TempDir dir;
   const Task plain = load_text(dir, kMinimal);
-  EXPECT_TRUE(plain.avoid_obstacles);  // safe by default
+  EXPECT_TRUE(plain.avoid_obstacles);                   // safe by default
   EXPECT_FALSE(plain.reproduction.modulation.enabled);  // the file's options, as written
   EXPECT_TRUE(task_reproduction(plain).modulation.enabled);
   EXPECT_DOUBLE_EQ(avoidance_margin(plain), 60.0);
