@@ -85,6 +85,7 @@ add_library(lspbd
   src/evaluate/fidelity.cpp
   src/task/task.cpp
   src/task/collisions.cpp
+  src/task/sensors.cpp
   src/task/task_data.cpp
   src/task/experiment.cpp
   src/task/paper_configs.cpp
@@ -190,7 +191,7 @@ if(LSPBD_QUICK_BUILD)
     src/evaluate/similarity.cpp src/evaluate/convergence_check.cpp src/evaluate/fidelity.cpp PROPERTIES UNITY_GROUP numerics)
   set_source_files_properties(src/core/parse.cpp src/core/detail/json.cpp src/io/cleanup.cpp
     src/io/demonstrations.cpp src/io/io.cpp src/io/kinesthetic.cpp src/io/lasa_mat.cpp src/io/model_file.cpp
-    src/learn/lssvm_file.cpp src/task/task.cpp src/task/collisions.cpp src/task/task_data.cpp src/task/experiment.cpp
+    src/learn/lssvm_file.cpp src/task/task.cpp src/task/collisions.cpp src/task/sensors.cpp src/task/task_data.cpp src/task/experiment.cpp
     src/task/paper_configs.cpp src/task/training.cpp src/task/tune.cpp src/task/view.cpp src/benchmark/lasa.cpp
     src/benchmark/lasa_methods.cpp src/benchmark/lasa_report.cpp ${CMAKE_CURRENT_BINARY_DIR}/generated/published.cpp
     PROPERTIES UNITY_GROUP files)

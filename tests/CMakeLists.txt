@@ -28,6 +28,7 @@ add_executable(lspbd_tests
   evaluate/test_convergence_check.cpp
   evaluate/test_fidelity.cpp
   task/test_task.cpp
+  task/test_sensors.cpp
   task/test_training.cpp
   task/test_real_recordings.cpp
   task/test_tune.cpp

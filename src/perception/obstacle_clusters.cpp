@@ -8,6 +8,19 @@
 namespace lspbd::perception {
 
 namespace {
+// How far the ray from c along the unit d runs inside the region (slab method), or `fallback` when the region
+// is unbounded along it.
+double shadow_length(const Boundary& region, const Eigen::Vector3d& c, const Eigen::Vector3d& d, double fallback) {
+  double exit = INFINITY;
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(d(i)) < 1e-12) continue;
+    const double bound = d(i) > 0 ? region.max(i) : region.min(i);
+    if (std::abs(bound) >= 1e299) continue;
+    exit = std::min(exit, (bound - c(i)) / d(i));
+  }
+  return std::isfinite(exit) ? std::max(exit, 0.0) : fallback;
+}
+
 // The least-squares slope of the centres over their times (zero with fewer than two).
 Eigen::Vector3d slope(const std::vector<std::pair<double, Eigen::Vector3d>>& h) {
   if (h.size() < 2) return Eigen::Vector3d::Zero();
@@ -53,10 +66,12 @@ void ObstacleMap::cluster(const DepthCamera& camera, double time, MapUpdate& u) 
     }
     if (n < p_.min_cluster_voxels) continue;
     lo.array() -= 0.5 * p_.voxel, hi.array() += 0.5 * p_.voxel;
-    // The camera sees the near side only: the hidden side is taken as half the visible width deep, away from
-    // the camera (a ball's visible half-shell becomes the ball's own depth).
+    // The camera sees the near side only, and what lies behind it is unknown: the box takes in its shadow,
+    // along the view to the region's far side (a post seen from above reaches down to the table; a ball seen
+    // from the side becomes a beam). In an unbounded region, half the visible width (a ball's half-shell
+    // becomes the ball's own depth).
     const Eigen::Vector3d centroid = sum / n, view = (centroid - camera.position).normalized();
-    const Eigen::Vector3d shift = view * (0.5 * (hi - lo).maxCoeff());
+    const Eigen::Vector3d shift = view * shadow_length(p_.region, centroid, view, 0.5 * (hi - lo).maxCoeff());
     lo = lo.cwiseMin(lo + shift), hi = hi.cwiseMax(hi + shift);
     // The track it continues: the nearest last-frame cluster within the reach of max_speed. Its centre is the
     // mean of this frame's returns in it (the voxels' own centres move in voxel steps).

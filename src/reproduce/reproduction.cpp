@@ -22,12 +22,15 @@ std::pair<double, int> nearest_distance(const VectorXd& x, const std::vector<Obs
 }
 
 // The run and its record. moving == nullptr: the plain open-loop step() (reproduce()'s motion, unchanged);
-// else each cycle's input carries the moving obstacles at the step's start.
+// else each cycle's input carries the moving obstacles at the step's start, or, with a feed, what the feed
+// gives (the clearance is still measured against the moving ones: the truth).
 Reproduction run(const MotionModel& model, const Eigen::Ref<const VectorXd>& start, const ReproductionOptions& options,
-                 const std::vector<Obstacle>* moving) {
+                 const std::vector<Obstacle>* moving, const ObstacleFeed* feed = nullptr) {
   MotionGenerator gen(model, options);
   const std::vector<Obstacle>& fixed = options.obstacles;
   GeneratorInput in;
+  std::vector<Obstacle> truth_now;
+  std::vector<Obstacle>& measured = feed ? truth_now : in.obstacles;
   GeneratorOutput out = gen.make_output();
   gen.reset(start);
   const Index n = model.dim();
@@ -44,13 +47,13 @@ Reproduction run(const MotionModel& model, const Eigen::Ref<const VectorXd>& sta
     x.insert(x.end(), gen.position().data(), gen.position().data() + n);
     v.insert(v.end(), gen.velocity().data(), gen.velocity().data() + n);
     a.insert(a.end(), gen.acceleration().data(), gen.acceleration().data() + n);
-    if (moving)
-      obstacles_at(*moving, gen.time(), in.obstacles);  // where they are now, for this record and the next step
-    const auto [d, k] = nearest_distance(gen.position(), moving ? in.obstacles : fixed);
+    if (moving) obstacles_at(*moving, gen.time(), measured);  // where they are now, for this record and the next step
+    const auto [d, k] = nearest_distance(gen.position(), moving ? measured : fixed);
     if (d < r.clearance) r.clearance = d, r.clearance_obstacle = k, r.clearance_time = gen.time();
   };
   record();
   while (gen.status() == Status::Running) {
+    if (feed) (*feed)(gen.time(), in.obstacles);
     if (moving && !in.obstacles.empty())
       gen.step(in, out);
     else
@@ -89,6 +92,12 @@ Reproduction reproduce_among(const MotionModel& model, const Eigen::Ref<const Ve
   o.obstacles = obstacles;  // their poses at t = 0: reset() refuses a start inside one, resolve() a goal
   for (Obstacle& ob : o.obstacles) ob.velocity.setZero();
   return run(model, start, o, &obstacles);
+}
+
+Reproduction reproduce_fed(const MotionModel& model, const Eigen::Ref<const VectorXd>& start,
+                           const ReproductionOptions& options, const std::vector<Obstacle>& truth,
+                           const ObstacleFeed& feed) {
+  return run(model, start, options, &truth, &feed);
 }
 
 nlohmann::json summary_json(const Reproduction& r, double tool_radius) {

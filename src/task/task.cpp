@@ -12,6 +12,8 @@
 #include "lspbd/core/error.hpp"
 #include "lspbd/io/io.hpp"
 #include "lspbd/motion/registry.hpp"
+#include "lspbd/task/sensors.hpp"
+#include "task/detail/read_sensors.hpp"
 #include "task/detail/yaml_reader.hpp"
 
 namespace lspbd {
@@ -33,7 +35,7 @@ Obstacle read_obstacle(const Reader& rd, const YAML::Node& n, const std::string&
   o.name = n["name"] ? rd.string(n, path, "name") : path;
   const std::string type = rd.string(n, path, "type");
   if (type == "cylinder") {
-    rd.keys(n, path, {"name", "type", "center", "axis", "radius", "height", "velocity"});
+    rd.keys(n, path, {"name", "type", "center", "axis", "radius", "height", "velocity", "known"});
     Cylinder c;
     c.center = rd.vec3(n["center"], path + ".center");
     c.axis = n["axis"] ? rd.vec3(n["axis"], path + ".axis") : Vector3d::UnitX();
@@ -43,7 +45,7 @@ Obstacle read_obstacle(const Reader& rd, const YAML::Node& n, const std::string&
     c.height = rd.positive(n, path, "height");
     o.shape = c;
   } else if (type == "cuboid") {
-    rd.keys(n, path, {"name", "type", "center", "size", "rpy", "velocity"});
+    rd.keys(n, path, {"name", "type", "center", "size", "rpy", "velocity", "known"});
     Cuboid b;
     b.center = rd.vec3(n["center"], path + ".center");
     b.size = rd.vec3(n["size"], path + ".size");
@@ -51,7 +53,7 @@ Obstacle read_obstacle(const Reader& rd, const YAML::Node& n, const std::string&
     if (n["rpy"]) b.rotation = rpy_deg(rd.vec3(n["rpy"], path + ".rpy"));
     o.shape = b;
   } else if (type == "sphere") {
-    rd.keys(n, path, {"name", "type", "center", "radius", "velocity"});
+    rd.keys(n, path, {"name", "type", "center", "radius", "velocity", "known"});
     Sphere s;
     s.center = rd.vec3(n["center"], path + ".center");
     s.radius = rd.positive(n, path, "radius");
@@ -223,8 +225,16 @@ std::vector<std::string> read_space(const Reader& rd, const YAML::Node& root, Ta
 void read_scene(const Reader& rd, const YAML::Node& root, Task& t) {
   if (const auto obs = root["obstacles"]) {
     if (!obs.IsSequence()) rd.fail(obs, "obstacles", "expected a list");
-    for (size_t i = 0; i < obs.size(); ++i) t.obstacles.push_back(read_obstacle(rd, obs[i], cat("obstacles[", i, "]")));
+    for (size_t i = 0; i < obs.size(); ++i) {
+      const std::string path = cat("obstacles[", i, "]");
+      t.obstacles.push_back(read_obstacle(rd, obs[i], path));
+      bool known = true;
+      if (const auto k = obs[i]["known"]; k && (!k.IsScalar() || !YAML::convert<bool>::decode(k, known)))
+        rd.fail(k, path + ".known", "expected true or false (false: only the sensors see it)");
+      t.obstacle_known.push_back(known);
+    }
   }
+  if (const auto s = root["sensors"]) t.cameras = read_sensors(rd, s);
   const auto starts = root["starts"];
   if (!starts) rd.fail(root, "starts", "is missing");
   t.starts = read_starts(rd, starts);
@@ -374,8 +384,8 @@ Task read_task(const std::filesystem::path& path, TaskLoad mode) {
   rd.no_duplicate_keys(root, "");
   if (!root.IsMap()) throw InputError(cat(file, ": a task file is a mapping of keys (name, obstacles, ...)"));
   rd.keys(root, "",
-          {"name", "frame", "axes", "tool", "limits", "boundary", "obstacles", "starts", "demonstrations", "model",
-           "reproduction", "experiment", "robot"});
+          {"name", "frame", "axes", "tool", "limits", "boundary", "obstacles", "sensors", "starts", "demonstrations",
+           "model", "reproduction", "experiment", "robot"});
   Task t;
   t.path = path;
   t.name = root["name"] ? rd.string(root, "", "name") : path.stem().string();
@@ -422,7 +432,7 @@ double avoidance_margin(const Task& task) noexcept { return 0.5 * task.tool_diam
 ReproductionOptions avoiding(const Task& task, ReproductionOptions options) {
   options.modulation.enabled = true;
   options.modulation.margin = avoidance_margin(task);
-  options.obstacles = task.obstacles;
+  options.obstacles = known_obstacles(task);  // the controller's: an unknown one only as the sensors see it
   for (Obstacle& o : options.obstacles) o.velocity.setZero();  // held still at t = 0; reproduce_among moves them
   // The workspace boundary guards the motion too (the reference slides along a wall instead of crossing it),
   // unless the options bring their own box.
@@ -440,6 +450,7 @@ ReproductionOptions task_reproduction(const Task& task) {
 
 Reproduction reproduce_task(const Task& task, const MotionModel& model, const Eigen::Ref<const Eigen::VectorXd>& start,
                             const ReproductionOptions& options) {
+  if (!task.cameras.empty() || has_unknown_obstacles(task)) return reproduce_sensed(task, model, start, options);
   return reproduce_among(model, start, options, task.obstacles);
 }
 

@@ -166,7 +166,7 @@ TEST(Task, ErrorsNameTheLineAndKey) {
   EXPECT_EQ(task_error(dir, kMinimal), "no error");
   EXPECT_EQ(task_error(dir, std::string(kMinimal) + "colour: red\n"),
             " line 5, key 'colour': unknown key (expected one of: axes, boundary, demonstrations, experiment, frame, "
-            "limits, model, name, obstacles, reproduction, robot, starts, tool)");
+            "limits, model, name, obstacles, reproduction, robot, sensors, starts, tool)");
   EXPECT_EQ(task_error(dir, std::string(kMinimal) + "robot: {on_contact: dodge}\n"),
             " line 5, key 'robot.on_contact': 'dodge' is not one of stop, reflex, compliant, ignore (what the arm "
             "does on a contact)");

@@ -2,6 +2,7 @@
 // Reproducing a motion from a new start (paper Phase 2): reproduce() runs a MotionGenerator (generator.hpp)
 // to its end and records the trajectory.
 #include <Eigen/Core>
+#include <functional>
 #include <limits>
 #include <nlohmann/json_fwd.hpp>
 #include <string>
@@ -31,9 +32,9 @@ struct Reproduction {
   //! Smallest signed distance from the recorded positions to the obstacles over the run, units (+inf: none):
   //! reproduce(), the options' static obstacles; reproduce_among(), each obstacle where it is at that time.
   double clearance = std::numeric_limits<double>::infinity();
-  int clearance_obstacle = -1;  //!< the obstacle of that smallest distance (index into the obstacles; -1: none)
+  int clearance_obstacle = -1;   //!< the obstacle of that smallest distance (index into the obstacles; -1: none)
   std::string nearest_obstacle;  //!< its name
-  double clearance_time = 0;    //!< s: when it was smallest
+  double clearance_time = 0;     //!< s: when it was smallest
   //! Steps the obstacle barrier changed (keep_outside: slid along an inflated surface, or held), with modulation on.
   long barrier_steps = 0;
 };
@@ -41,6 +42,17 @@ struct Reproduction {
 //! Runs a reproduction from `start` to its end (converged, stalled, diverged or timeout).
 [[nodiscard]] Reproduction reproduce(const MotionModel& model, const Eigen::Ref<const Eigen::VectorXd>& start,
                                      const ReproductionOptions& options = {});
+
+//! Gives the generator each cycle's obstacles: called before each step with the step's start time (s), it
+//! fills `obstacles` (task frame, where they are then; empty: the options' static ones).
+using ObstacleFeed = std::function<void(double t, std::vector<Obstacle>& obstacles)>;
+
+//! reproduce_among() whose generator sees, each cycle, the obstacles `feed` gives (e.g. the ones a camera
+//! perceives) while the clearance is measured against `truth` (their poses at t = 0, moving at their
+//! velocities): what a run among obstacles it must sense is judged by.
+[[nodiscard]] Reproduction reproduce_fed(const MotionModel& model, const Eigen::Ref<const Eigen::VectorXd>& start,
+                                         const ReproductionOptions& options, const std::vector<Obstacle>& truth,
+                                         const ObstacleFeed& feed);
 
 //! reproduce() among obstacles that move at constant velocity: `obstacles` are their poses at t = 0, the
 //! obstacle at time t is at its centre + velocity * t (obstacles_at). Each cycle's GeneratorInput carries

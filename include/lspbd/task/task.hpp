@@ -15,6 +15,7 @@
 #include "lspbd/io/kinesthetic.hpp"
 #include "lspbd/motion/motion_model.hpp"
 #include "lspbd/motion/registry.hpp"
+#include "lspbd/perception/depth_camera.hpp"
 #include "lspbd/reproduce/reproduction.hpp"
 
 namespace lspbd {
@@ -39,7 +40,12 @@ struct Task {
   std::string name;
   std::filesystem::path path;                              //!< the task file
   Eigen::Isometry3d X_BG = Eigen::Isometry3d::Identity();  //!< the goal frame's pose in the robot base (task units, mm)
-  std::vector<Obstacle> obstacles;
+  std::vector<Obstacle> obstacles;                         //!< the scene: every obstacle, known or not
+  //! Per obstacle: whether the controller is given it (`known`, default true); one that is not reaches the
+  //! reproduction only as the sensors see it (reproduce_sensed).
+  std::vector<bool> obstacle_known;
+  //! `sensors`: the depth cameras over the workspace (task frame, task units).
+  std::vector<perception::DepthCamera> cameras;
   Boundary boundary;
   double tool_diameter = 0;  //!< obstacles are inflated by half of it
   //! The task file's length unit, as its messages print it: mm (the robot layer reads task lengths x 0.001).

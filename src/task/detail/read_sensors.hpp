@@ -1,0 +1,17 @@
+#pragma once
+// The task file's `sensors` list (task.cpp reads the rest of the file).
+#include <yaml-cpp/yaml.h>
+
+#include <vector>
+
+#include "lspbd/perception/depth_camera.hpp"
+#include "task/detail/yaml_reader.hpp"
+
+namespace lspbd::detail {
+
+//! `sensors: [{type: depth_camera, position, look_at, up, resolution: [w, h], fov (deg), rate (Hz), noise,
+//! noise_quadratic, dropout, latency (s), range: [min, max]}]`; the defaults are a RealSense D435's at
+//! 160 x 120 (87 deg, 30 Hz, 2 mm noise, 2% dropouts, 33 ms latency, 200-4000 mm).
+[[nodiscard]] std::vector<perception::DepthCamera> read_sensors(const Reader& rd, const YAML::Node& n);
+
+}  // namespace lspbd::detail

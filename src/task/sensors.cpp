@@ -1,0 +1,152 @@
+#include "lspbd/task/sensors.hpp"
+
+#include <cmath>
+#include <deque>
+#include <random>
+
+#include "core/detail/format.hpp"
+#include "lspbd/core/error.hpp"
+#include "task/detail/read_sensors.hpp"
+
+namespace lspbd {
+using detail::cat;
+using Eigen::Vector3d;
+
+namespace detail {
+
+std::vector<perception::DepthCamera> read_sensors(const Reader& rd, const YAML::Node& n) {
+  if (!n.IsSequence()) rd.fail(n, "sensors", "expected a list of sensors");
+  std::vector<perception::DepthCamera> cams;
+  for (size_t i = 0; i < n.size(); ++i) {
+    const YAML::Node s = n[i];
+    const std::string path = cat("sensors[", i, "]");
+    rd.keys(s, path,
+            {"type", "position", "look_at", "up", "resolution", "fov", "rate", "noise", "noise_quadratic", "dropout",
+             "latency", "range"});
+    const std::string type = rd.string(s, path, "type");
+    if (type != "depth_camera")
+      rd.fail(s["type"], path + ".type", "'" + type + "' is not a sensor type (depth_camera)");
+    perception::DepthCamera c;
+    c.position = rd.vec3(s["position"], path + ".position");
+    c.look_at = rd.vec3(s["look_at"], path + ".look_at");
+    if (s["up"]) c.up = rd.vec3(s["up"], path + ".up");
+    if (const auto r = s["resolution"]) {
+      if (!r.IsSequence() || r.size() != 2) rd.fail(r, path + ".resolution", "expected [width, height] in pixels");
+      const double w = rd.to_number(r[0], path + ".resolution"), h = rd.to_number(r[1], path + ".resolution");
+      if (!(w >= 1 && w <= 4096 && h >= 1 && h <= 4096 && w == std::floor(w) && h == std::floor(h)))
+        rd.fail(r, path + ".resolution", cat("expected whole pixels from 1 to 4096, got ", w, " x ", h));
+      c.width = static_cast<int>(w), c.height = static_cast<int>(h);
+    }
+    c.fov_x = rd.positive(s, path, "fov", 87.0) * M_PI / 180.0;
+    c.rate = rd.positive(s, path, "rate", 30.0);
+    c.noise = rd.non_negative(s, path, "noise", 2.0);
+    c.noise_quadratic = rd.non_negative(s, path, "noise_quadratic", 0.0);
+    c.dropout = rd.non_negative(s, path, "dropout", 0.02);
+    c.latency = rd.non_negative(s, path, "latency", 0.033);
+    c.min_range = 200, c.max_range = 4000;
+    if (const auto r = s["range"]) {
+      if (!r.IsSequence() || r.size() != 2) rd.fail(r, path + ".range", "expected [min, max] in task units");
+      c.min_range = rd.to_number(r[0], path + ".range"), c.max_range = rd.to_number(r[1], path + ".range");
+    }
+    try {
+      perception::validate(c);
+    } catch (const InvalidArgument& e) {
+      rd.fail(s, path, e.what());
+    }
+    cams.push_back(c);
+  }
+  return cams;
+}
+
+}  // namespace detail
+
+std::vector<Obstacle> known_obstacles(const Task& task) {
+  std::vector<Obstacle> out;
+  for (size_t i = 0; i < task.obstacles.size(); ++i)
+    if (i >= task.obstacle_known.size() || task.obstacle_known[i]) out.push_back(task.obstacles[i]);
+  return out;
+}
+
+bool has_unknown_obstacles(const Task& task) noexcept {
+  for (size_t i = 0; i < task.obstacles.size() && i < task.obstacle_known.size(); ++i)
+    if (!task.obstacle_known[i]) return true;
+  return false;
+}
+
+perception::ObstacleMapParams perception_defaults(const Task& task, const perception::DepthCamera& camera) {
+  perception::ObstacleMapParams p;
+  const bool bounded = (task.boundary.min.array() > -1e300).all() && (task.boundary.max.array() < 1e300).all();
+  const Vector3d centre = bounded ? Vector3d(0.5 * (task.boundary.min + task.boundary.max)) : Vector3d::Zero();
+  const double pixel = (centre - camera.position).norm() * camera.fov_x / camera.width;
+  p.voxel = 1.5 * pixel;
+  if (bounded) p.region = task.boundary;
+  return p;
+}
+
+namespace {
+// The cameras' side of a sensed reproduction: frames of the true scene at each camera's rate, one obstacle
+// map per camera, each map's obstacles usable after the camera's latency.
+struct Perceiver {
+  struct Camera {
+    Camera(const perception::DepthCamera& c, const perception::ObstacleMapParams& p) : camera(c), map(p) {}
+    perception::DepthCamera camera;
+    perception::ObstacleMap map;
+    double next = 0;
+    std::deque<std::pair<double, std::vector<Obstacle>>> pending;  // (usable at, obstacles seen at frame time)
+    std::vector<Obstacle> usable;
+    double usable_frame = 0;  // when the usable obstacles were seen
+  };
+  std::vector<Camera> cams;
+  std::vector<Obstacle> truth_now;
+  std::mt19937_64 rng;
+  SensedRun report;
+
+  Perceiver(const Task& task, unsigned seed) : rng(seed) {
+    for (const auto& c : task.cameras) cams.emplace_back(c, perception_defaults(task, c));
+  }
+  // The perceived obstacles at time t (task frame), moved on by their velocities since their frame.
+  void at(double t, const std::vector<Obstacle>& truth, std::vector<Obstacle>& out) {
+    for (Camera& c : cams) {
+      while (t + 1e-12 >= c.next) {
+        obstacles_at(truth, c.next, truth_now);
+        const perception::DepthFrame f = perception::capture(c.camera, truth_now, c.next, rng);
+        (void)c.map.update(f, c.camera);
+        c.pending.emplace_back(c.next + c.camera.latency, c.map.obstacles());
+        report.frames++, report.returns += f.points.rows();
+        c.next += 1 / c.camera.rate;
+      }
+      while (!c.pending.empty() && c.pending.front().first <= t + 1e-12) {
+        c.usable_frame = c.pending.front().first - c.camera.latency;
+        c.usable = std::move(c.pending.front().second);
+        c.pending.pop_front();
+      }
+      for (Obstacle o : c.usable) {
+        std::visit([&](auto& s) { s.center += o.velocity * (t - c.usable_frame); }, o.shape);
+        out.push_back(std::move(o));
+      }
+      report.most_obstacles = std::max(report.most_obstacles, static_cast<int>(c.usable.size()));
+    }
+  }
+};
+}  // namespace
+
+Reproduction reproduce_sensed(const Task& task, const MotionModel& model,
+                              const Eigen::Ref<const Eigen::VectorXd>& start, const ReproductionOptions& options,
+                              unsigned seed, SensedRun* report) {
+  const std::vector<Obstacle> known = known_obstacles(task);
+  Perceiver perceiver(task, seed);
+  std::vector<Obstacle> known_now;
+  const ObstacleFeed feed = [&](double t, std::vector<Obstacle>& out) {
+    obstacles_at(known, t, known_now);
+    out = known_now;
+    if (options.modulation.enabled) perceiver.at(t, task.obstacles, out);
+  };
+  ReproductionOptions o = options;
+  o.obstacles = known;  // the start and goal checks: only what the controller knows
+  for (Obstacle& ob : o.obstacles) ob.velocity.setZero();
+  Reproduction r = reproduce_fed(model, start, o, task.obstacles, feed);
+  if (report) *report = perceiver.report;
+  return r;
+}
+
+}  // namespace lspbd
