@@ -10,6 +10,7 @@
 #include "lspbd/sim/run.hpp"
 #include "lspbd/sim/simulation.hpp"
 #include "lspbd/sim/tool_path_ik.hpp"
+#include "lspbd/task/sensors.hpp"
 #include "lspbd/task/task.hpp"
 
 namespace lspbd::cli {
@@ -36,8 +37,9 @@ void run_ik(const IkArgs& a) {
   const robot::TaskFrame frame = sim::task_frame(task);
   sim::ToolPathIkOptions o;
   o.avoid_links = !a.no_avoid;
-  const sim::ToolPathIk r = sim::tool_path_ik(arm, X, frame, task.obstacles, t, start, o);
-  const bool clearance = o.avoid_links && !task.obstacles.empty();
+  const std::vector<Obstacle> known = known_obstacles(task);  // the controller's: not the unknown ones
+  const sim::ToolPathIk r = sim::tool_path_ik(arm, X, frame, known, t, start, o);
+  const bool clearance = o.avoid_links && !known.empty();
   const int n = arm.dof();
   std::vector<std::string> names;
   if (start) names.push_back("start");

@@ -4,7 +4,7 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.10 CONFIG REQUIRED)
 pybind11_add_module(lspbd_python MODULE
   module.cpp demonstrations.cpp lssvm.cpp motion_model.cpp velocity_field.cpp reproduction.cpp geometry.cpp
-  task.cpp metrics.cpp experiment.cpp lasa.cpp registry.cpp)
+  task.cpp metrics.cpp experiment.cpp lasa.cpp registry.cpp perception.cpp)
 target_link_libraries(lspbd_python PRIVATE lspbd::lspbd)
 if(TARGET lspbd::robot)  # the arm's kinematics (lspbd.arm_ik) when the arm layer is built
   target_sources(lspbd_python PRIVATE arm.cpp)

@@ -2,6 +2,7 @@
 #include "lspbd/sim/run.hpp"
 #include "lspbd/sim/simulation.hpp"
 #include "lspbd/sim/tool_path_ik.hpp"
+#include "lspbd/task/sensors.hpp"
 #include "lspbd/task/task.hpp"
 
 namespace lspbd::python {
@@ -27,7 +28,7 @@ void bind_arm(py::module_& m) {
         sim::ToolPathIkOptions o;
         o.avoid_links = avoid_links;
         py::gil_scoped_release release;
-        return sim::tool_path_ik(arm, x, sim::task_frame(task), task.obstacles, t, start, o);
+        return sim::tool_path_ik(arm, x, sim::task_frame(task), known_obstacles(task), t, start, o);
       },
       py::arg("task"), py::arg("x"), py::arg("t") = py::none(), py::arg("start") = py::none(),
       py::arg("avoid_links") = true, py::arg("urdf") = py::none(),

@@ -26,6 +26,7 @@ void bind_task(py::module_& m);            // kinesthetic.hpp, task.hpp
 void bind_metrics(py::module_& m);         // metrics.hpp
 void bind_experiment(py::module_& m);      // experiment.hpp
 void bind_lasa(py::module_& m);            // lasa.hpp, gmr.hpp, stable_ds.hpp, model_selection.hpp
+void bind_perception(py::module_& m);      // perception/*.hpp, task/sensors.hpp
 void bind_arm(py::module_& m);             // sim/tool_path_ik.hpp (with the arm layer: LSPBD_PYTHON_ARM)
 
 //! nlohmann::json -> a Python object (through the json module: exact for doubles, which it writes in

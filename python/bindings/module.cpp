@@ -35,6 +35,7 @@ PYBIND11_MODULE(_lspbd, m) {
   lspbd::python::bind_metrics(m);
   lspbd::python::bind_experiment(m);
   lspbd::python::bind_lasa(m);
+  lspbd::python::bind_perception(m);
 #ifdef LSPBD_PYTHON_ARM
   lspbd::python::bind_arm(m);
 #endif

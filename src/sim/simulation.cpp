@@ -418,6 +418,7 @@ static SimResult simulate_unchecked(const robot::Arm& arm, const MotionModel& mo
   const Reproduction offline =
       ro.modulation.enabled ? reproduce_task(task, model, start, ro) : reproduce(model, start, ro);
   std::vector<Obstacle> obstacles_now;  // the task's obstacles at the motion's time (moving ones moved)
+  std::vector<Obstacle> known_now;      // of them, the ones the controller knows
   std::vector<Vector3d> executed;       // the tool every 10 ms, task frame
   VectorXd q(n), qd(n), q_hold = q0, qd_zero = VectorXd::Zero(n), tau_applied = VectorXd::Zero(n), tau_meas(n);
   std::vector<std::string> names = {"t"};
@@ -555,7 +556,12 @@ static SimResult simulate_unchecked(const robot::Arm& arm, const MotionModel& mo
     const double tm = t - o.settle;  // motion time
     if (any_moving) {  // the obstacles where they are now, for the controller (clearance, avoidance) and MuJoCo
       obstacles_at(task.obstacles, std::max(tm, 0.0), obstacles_now);
-      if (step >= settle_steps) ctrl.set_obstacles(obstacles_now);
+      // The controller is given the known ones only (an unknown one is for a sensor to find: not yet in
+      // simulate, which has no camera; docs/design.md, "Perception").
+      known_now.clear();
+      for (size_t k = 0; k < obstacles_now.size(); ++k)
+        if (k >= task.obstacle_known.size() || task.obstacle_known[k]) known_now.push_back(obstacles_now[k]);
+      if (step >= settle_steps) ctrl.set_obstacles(known_now);
       for (size_t k = 0; k < obstacles_now.size(); ++k)
         if (obstacle_mocap[k] >= 0) {
           const Vector3d p = frame.to_base(reference_point(obstacles_now[k]));

@@ -292,3 +292,35 @@ def test_arm_ik_equals_the_cli_and_keeps_the_links_clear(tmp_path, examples, cli
     assert np.all(np.isinf(off.link_clearance))
     with pytest.raises(lspbd.InvalidArgument, match="more than ten times its reach"):
         lspbd.arm_ik(task, np.array([[1e9, 0.0, 0.0]]))
+
+
+def test_depth_camera_and_obstacle_map_give_arrays_and_obstacles():
+    cam = lspbd.DepthCamera()
+    cam.position, cam.look_at, cam.noise = np.array([0.0, -1200, 600]), np.array([0.0, 0, 0]), 2.0
+    ball = lspbd.Obstacle("ball", lspbd.Sphere(np.array([100.0, 0, 50]), 60.0))
+    frame = lspbd.capture(cam, [ball], 0.0, 3)
+    assert frame.depth.shape == (120, 160) and frame.points.shape[1] == 3 and len(frame.points) > 20
+    # The returns lie on the ball, to the noise (2 mm along the ray).
+    r = np.linalg.norm(frame.points - [100, 0, 50], axis=1)
+    assert np.all(np.abs(r - 60) < 15)
+    p = lspbd.ObstacleMapParams()
+    p.voxel = 20.0
+    m = lspbd.ObstacleMap(p)
+    for k in range(10):
+        m.update(lspbd.capture(cam, [ball], k / 30.0, k), cam)
+    assert len(m.obstacles) == 1 and m.voxel_centres().shape[1] == 3
+
+
+def test_unknown_obstacles_reach_the_reproduction_through_the_camera(examples):
+    task = lspbd.load_task(str(examples / "paper_task.yaml"))
+    assert task.obstacle_known == [True, True] and task.cameras == []
+    task.obstacle_known = [False, False]
+    assert lspbd.known_obstacles(task) == []
+    cam = lspbd.DepthCamera()
+    cam.position, cam.look_at, cam.up = np.array([1100.0, -350, -450]), np.array([0.0, -350, -450]), np.array([0.0, 0, 1])
+    cam.noise, cam.dropout = 2.0, 0.02
+    task.cameras = [cam]
+    model = lspbd.train(lspbd.task_demonstrations(task), type="ds2", sigma=300, C=16)
+    run = lspbd.reproduce_sensed(task, model, np.array([0.0, -600, -520]))
+    assert str(run.status) == "converged"
+    assert run.clearance - 60 >= 0  # against the true obstacles, the tool's radius off
