@@ -22,25 +22,38 @@ double shadow_length(const Boundary& region, const Eigen::Vector3d& c, const Eig
 }
 
 // The least-squares slope of the centres over their times (zero with fewer than two).
-Eigen::Vector3d slope(const std::vector<std::pair<double, Eigen::Vector3d>>& h) {
+template <class Samples>
+Eigen::Vector3d slope(const Samples& h) {
   if (h.size() < 2) return Eigen::Vector3d::Zero();
   double tm = 0;
   Eigen::Vector3d cm = Eigen::Vector3d::Zero();
-  for (const auto& [t, c] : h) tm += t, cm += c;
+  for (const auto& s : h) tm += s.time, cm += s.centre;
   tm /= static_cast<double>(h.size()), cm /= static_cast<double>(h.size());
   double stt = 0;
   Eigen::Vector3d stc = Eigen::Vector3d::Zero();
-  for (const auto& [t, c] : h) stt += (t - tm) * (t - tm), stc += (t - tm) * (c - cm);
+  for (const auto& s : h) stt += (s.time - tm) * (s.time - tm), stc += (s.time - tm) * (s.centre - cm);
   return stt > 0 ? Eigen::Vector3d(stc / stt) : Eigen::Vector3d::Zero();
+}
+// A track's velocity: the least-squares slope of its centres over velocity_window, once the track spans half
+// the window (a new cluster's centre moves while the map fills in its voxels: two frames' difference would
+// send the modulation off at hundreds of mm/s), and only when it moved the centre half a voxel over that
+// span (below, it is the returns' own jitter: a box at rest drifting at a few mm/s would pull the reference).
+template <class Samples, class Params>
+Eigen::Vector3d track_velocity(const Samples& history, double time, const Params& p) {
+  Samples recent;
+  for (const auto& h : history)
+    if (time - h.time <= p.velocity_window) recent.push_back(h);
+  const double span = recent.size() >= 2 ? recent.back().time - recent.front().time : 0.0;
+  const Eigen::Vector3d v = span >= 0.5 * p.velocity_window ? slope(recent) : Eigen::Vector3d::Zero();
+  return v.norm() * span >= 0.5 * p.voxel ? v : Eigen::Vector3d::Zero();
 }
 }  // namespace
 
-void ObstacleMap::cluster(const DepthCamera& camera, double time, MapUpdate& u) {
+std::vector<ObstacleMap::Found> ObstacleMap::find_clusters(const DepthCamera& camera, double time) {
+  std::vector<Found> found;
   std::unordered_map<std::uint64_t, int> label;
   label.reserve(voxels_.size());
   std::vector<std::uint64_t> stack;
-  std::vector<Track> tracks;
-  std::vector<Obstacle> out;
   for (const auto& [seed, v] : voxels_) {
     if (label.count(seed)) continue;
     // One component by depth-first search over the neighbours within 1 + cluster_gap voxels.
@@ -50,13 +63,13 @@ void ObstacleMap::cluster(const DepthCamera& camera, double time, MapUpdate& u) 
     int n = 0;
     stack.assign(1, seed);
     label[seed] = 1;
+    const int r = 1 + p_.cluster_gap;
     while (!stack.empty()) {
       const std::uint64_t k = stack.back();
       stack.pop_back();
       const Eigen::Vector3d c = centre(k);
       lo = lo.cwiseMin(c), hi = hi.cwiseMax(c), sum += c, ++n;
       if (const Voxel& vx = voxels_.at(k); vx.last_seen == time) seen_sum += vx.sum, seen += vx.returns;
-      const int r = 1 + p_.cluster_gap;
       for (int dx = -r; dx <= r; ++dx)
         for (int dy = -r; dy <= r; ++dy)
           for (int dz = -r; dz <= r; ++dz) {
@@ -73,37 +86,62 @@ void ObstacleMap::cluster(const DepthCamera& camera, double time, MapUpdate& u) 
     const Eigen::Vector3d centroid = sum / n, view = (centroid - camera.position).normalized();
     const Eigen::Vector3d shift = view * shadow_length(p_.region, centroid, view, 0.5 * (hi - lo).maxCoeff());
     lo = lo.cwiseMin(lo + shift), hi = hi.cwiseMax(hi + shift);
-    // The track it continues: the nearest last-frame cluster within the reach of max_speed. Its centre is the
-    // mean of this frame's returns in it (the voxels' own centres move in voxel steps).
-    const Eigen::Vector3d at = seen > 0 ? Eigen::Vector3d(seen_sum / static_cast<double>(seen)) : centroid;
-    Track t;
-    double best = INFINITY;
-    Track* prev = nullptr;
-    for (Track& old : tracks_) {
-      const auto& [t_old, c_old] = old.history.back();
-      const double dt = time - t_old;
-      const double gate = (p_.max_speed > 0 ? p_.max_speed * dt : 20 * p_.voxel) + 2 * p_.voxel;
-      if (const double d = (c_old - at).norm(); old.id > 0 && dt > 0 && d <= gate && d < best) best = d, prev = &old;
+    // Its centre: the mean of this frame's returns in it (the voxels' own centres move in voxel steps).
+    found.push_back({lo, hi, seen > 0 ? Eigen::Vector3d(seen_sum / static_cast<double>(seen)) : centroid, seen});
+  }
+  return found;
+}
+
+// Each cluster continues the track whose last centre is nearest, pairs taken nearest first (one track per
+// cluster), within the gate: 2 voxels plus max_speed over the frame's time (default 5 voxels a frame). A new
+// cluster needs min_cluster_returns in this frame (stray returns that happen to neighbour each other make a
+// few voxels of one return each); a tracked one is kept while its voxels are (occluded, held).
+void ObstacleMap::track(const std::vector<Found>& found, double time, MapUpdate& u) {
+  struct Pair {
+    double d;
+    size_t cluster, track;
+  };
+  std::vector<Pair> pairs;
+  for (size_t c = 0; c < found.size(); ++c)
+    for (size_t k = 0; k < tracks_.size(); ++k) {
+      const Sample& last = tracks_[k].history.back();
+      const double dt = time - last.time;
+      const double gate = 2 * p_.voxel + (p_.max_speed > 0 ? p_.max_speed * dt : 5 * p_.voxel);
+      if (const double d = (last.centre - found[c].at).norm(); dt > 0 && d <= gate) pairs.push_back({d, c, k});
     }
-    // A new cluster needs min_cluster_returns in this frame (stray returns that happen to neighbour each other
-    // make a few voxels of one return each); a tracked one is kept while its voxels are (occluded, held).
-    if (!prev && seen < p_.min_cluster_returns) continue;
-    if (prev) {
-      t.id = prev->id;
-      prev->id = -prev->id;  // taken: one cluster continues each track
-      for (const auto& h : prev->history)
-        if (time - h.first <= p_.velocity_window) t.history.push_back(h);
+  std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.d < b.d; });
+  std::vector<int> of(found.size(), -1);
+  std::vector<bool> taken(tracks_.size(), false);
+  for (const Pair& p : pairs)
+    if (of[p.cluster] < 0 && !taken[p.track]) of[p.cluster] = static_cast<int>(p.track), taken[p.track] = true;
+  std::vector<Track> tracks;
+  std::vector<Obstacle> out;
+  for (size_t c = 0; c < found.size(); ++c) {
+    const Found& f = found[c];
+    if (of[c] < 0 && f.seen < p_.min_cluster_returns) continue;
+    Track t;
+    if (of[c] >= 0) {
+      const Track& prev = tracks_[static_cast<size_t>(of[c])];
+      t.id = prev.id;
+      for (const Sample& h : prev.history)
+        if (time - h.time <= std::max(p_.velocity_window, p_.box_memory)) t.history.push_back(h);
     } else {
       t.id = next_id_++;
     }
-    t.history.emplace_back(time, at);
-    t.velocity = slope(t.history);
-    tracks.push_back(t);
+    t.history.push_back({time, f.at, f.lo, f.hi});
+    t.velocity = track_velocity(t.history, time, p_);
+    Eigen::Vector3d lo = f.lo, hi = f.hi;
+    for (const Sample& h : t.history)
+      if (time - h.time <= p_.box_memory) {
+        const Eigen::Vector3d moved = t.velocity * (time - h.time);
+        lo = lo.cwiseMin(h.lo + moved), hi = hi.cwiseMax(h.hi + moved);
+      }
     Obstacle o;
     o.name = "seen " + std::to_string(t.id);
     o.shape = Cuboid{0.5 * (lo + hi), hi - lo, Eigen::Matrix3d::Identity()};
     o.velocity = t.velocity;
     out.push_back(std::move(o));
+    tracks.push_back(std::move(t));
   }
   tracks_ = std::move(tracks);
   obstacles_ = std::move(out);

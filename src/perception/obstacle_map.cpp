@@ -50,8 +50,10 @@ ObstacleMap::ObstacleMap(const ObstacleMapParams& p) : p_(p) {
   if (!(p.self_margin >= 0) || !std::isfinite(p.self_margin) || !(p.max_speed >= 0) || !std::isfinite(p.max_speed))
     throw InvalidArgument(cat("obstacle map: self_margin and max_speed must be finite and >= 0, got ", p.self_margin,
                               " and ", p.max_speed));
-  if (!(p.velocity_window > 0) || !std::isfinite(p.velocity_window))
-    throw InvalidArgument(cat("obstacle map: velocity_window must be finite and > 0 s, got ", p.velocity_window));
+  if (!(p.velocity_window > 0) || !std::isfinite(p.velocity_window) || !(p.box_memory >= 0) ||
+      !std::isfinite(p.box_memory))
+    throw InvalidArgument(cat("obstacle map: velocity_window must be finite and > 0 s and box_memory >= 0 s, got ",
+                              p.velocity_window, " and ", p.box_memory));
 }
 
 std::uint64_t ObstacleMap::key(const Eigen::Vector3d& p) const noexcept {
@@ -132,7 +134,7 @@ MapUpdate ObstacleMap::update(const DepthFrame& frame, const DepthCamera& camera
     v.sum = c.sum, v.returns = c.n;
   }
   clear_seen_through(frame, camera, u);
-  cluster(camera, frame.time, u);
+  track(find_clusters(camera, frame.time), frame.time, u);
   return u;
 }
 

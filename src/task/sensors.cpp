@@ -33,12 +33,14 @@ std::vector<perception::DepthCamera> read_sensors(const Reader& rd, const YAML::
     if (const auto r = s["resolution"]) {
       if (!r.IsSequence() || r.size() != 2) rd.fail(r, path + ".resolution", "expected [width, height] in pixels");
       const double w = rd.to_number(r[0], path + ".resolution"), h = rd.to_number(r[1], path + ".resolution");
-      if (!(w >= 1 && w <= 4096 && h >= 1 && h <= 4096 && w == std::floor(w) && h == std::floor(h)))
-        rd.fail(r, path + ".resolution", cat("expected whole pixels from 1 to 4096, got ", w, " x ", h));
+      // Limit: a depth camera's largest image (1280 x 1024); each frame is ray cast in full.
+      if (!(w >= 1 && w <= 1280 && h >= 1 && h <= 1024 && w == std::floor(w) && h == std::floor(h)))
+        rd.fail(r, path + ".resolution", cat("expected whole pixels, at most 1280 x 1024, got ", w, " x ", h));
       c.width = static_cast<int>(w), c.height = static_cast<int>(h);
     }
     c.fov_x = rd.positive(s, path, "fov", 87.0) * M_PI / 180.0;
     c.rate = rd.positive(s, path, "rate", 30.0);
+    if (c.rate > 120) rd.fail(s["rate"], path + ".rate", cat("at most 120 Hz (a depth camera's), got ", c.rate));
     c.noise = rd.non_negative(s, path, "noise", 2.0);
     c.noise_quadratic = rd.non_negative(s, path, "noise_quadratic", 0.0);
     c.dropout = rd.non_negative(s, path, "dropout", 0.02);

@@ -39,6 +39,9 @@ struct ObstacleMapParams {
   double self_margin = 0;  //!< task units added to each self capsule's radius (0: one voxel)
   //! s: the velocity is the slope of the cluster's centre (the mean of its returns) over this much of its track
   double velocity_window = 0.5;
+  //! s: a tracked cluster's box is the union of its boxes over this much of its track, each moved on by the
+  //! track's velocity: a box that changed with each frame's returns would jolt the modulation
+  double box_memory = 0.2;
   double max_speed =
       0;  //!< task units/s: the fastest a cluster may move to match the last frame's (0: 20 voxels/frame)
 };
@@ -80,9 +83,13 @@ class ObstacleMap {
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();  // its returns in the last frame that saw it
     int returns = 0;
   };
+  struct Sample {
+    double time = 0;
+    Eigen::Vector3d centre, lo, hi;  // the mean of its returns, and its box
+  };
   struct Track {
     int id = 0;
-    std::vector<std::pair<double, Eigen::Vector3d>> history;  // (time, centre) over velocity_window
+    std::vector<Sample> history;  // over velocity_window (and box_memory)
     Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
   };
   ObstacleMapParams p_;
@@ -95,7 +102,12 @@ class ObstacleMap {
   [[nodiscard]] std::uint64_t key(const Eigen::Vector3d& p) const noexcept;
   [[nodiscard]] Eigen::Vector3d centre(std::uint64_t key) const noexcept;
   void clear_seen_through(const DepthFrame& frame, const DepthCamera& camera, MapUpdate& u);
-  void cluster(const DepthCamera& camera, double time, MapUpdate& u);
+  struct Found {  // one frame's cluster: its box, the mean of its returns, their count
+    Eigen::Vector3d lo, hi, at;
+    long seen = 0;
+  };
+  [[nodiscard]] std::vector<Found> find_clusters(const DepthCamera& camera, double time);
+  void track(const std::vector<Found>& found, double time, MapUpdate& u);
 };
 
 }  // namespace lspbd::perception
