@@ -82,6 +82,9 @@ add_test(NAME consumer_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer
   ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${CMAKE_COMMAND})
 set_tests_properties(consumer_package PROPERTIES RUN_SERIAL TRUE)
 
+# Obstacles only a depth camera sees (examples/paper_task_seen.yaml): reproduce --task end to end.
+add_test(NAME cli_sensors COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_sensors.py
+  $<TARGET_FILE:lspbd_cli> ${PROJECT_SOURCE_DIR}/examples)
 # End to end on the bundled synthetic demonstrations: train, predict, reproduce.
 add_test(NAME cli_models COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_models.sh $<TARGET_FILE:lspbd_cli>
   ${PROJECT_SOURCE_DIR}/examples)
