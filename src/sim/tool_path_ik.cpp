@@ -53,7 +53,7 @@ ToolPathIk tool_path_ik(const robot::Arm& arm, const Eigen::MatrixXd& X, const r
   double reach = 0;
   for (int j = 0; j < n; ++j) reach += (org.col(j + 1) - org.col(j)).norm();
   for (Eigen::Index i = 0; i < rows; ++i)
-    if (const double d = (frame.to_base(X.row(i).transpose()) - org.col(0)).norm(); !(d <= 10 * reach))
+    if (const double d = (frame.to_base(X.row(i).transpose()) - org.col(0)).stableNorm(); !(d <= 10 * reach))
       throw InvalidArgument(cat("arm ik: row ", i + 1, " of the tool path is ", d,
                                 " m from the arm's base, more than ten "
                                 "times its reach (",
