@@ -372,6 +372,27 @@ TEST(ContactSafety, NoFalseDetectionInTwentyUndisturbedNoisyRuns) {
   std::cout << "20 noisy undisturbed runs: largest |r_j| " << worst << " N m, no false detection\n";
 }
 
+namespace {
+// A rigid sphere (radius 50 mm) coming down from 0.3 m above at 0.3 m/s onto the point u along segment `seg`
+// (joint seg's origin to the next) where the free run has it at `share` of its duration, its path ending 20 mm
+// into the forearm's capsule (0.06 m), held 5 s there.
+sim::SimOptions rigid_from_above(const Scene& s, const sim::SimResult& free_run, double share, int seg, double u) {
+  const robot::TaskFrame frame = sim::task_frame(s.task);
+  const Origins o = origins_at(s, free_run, share);
+  const Vector3d to = (1 - u) * o.col(seg) + u * o.col(seg + 1) + Vector3d(0, 0, 0.06 + 0.05 - 0.02);
+  sim::SimOptions opt;
+  opt.intruder = sim::Intruder{};
+  opt.intruder->to = frame.to_task(to);
+  opt.intruder->from = frame.to_task(to + Vector3d(0, 0, 0.3));
+  opt.intruder->radius = 50;
+  opt.intruder->duration = 1.0;
+  opt.intruder->t0 = share * free_run.metrics.duration - 1.0;
+  opt.intruder->hold = 5.0;
+  opt.intruder->region = "rigid";
+  return opt;
+}
+}  // namespace
+
 // Issue 29's clamping case: a rigid body (infinite mass and stiffness, MuJoCo's kinematic sphere) comes down
 // from above at 0.3 m/s onto where links 5-6 pass at 45% of the run and stays there 5 s, with the task's model
 // and defaults. The arm must not be pressed against it: the contact is answered by the observer's reaction
@@ -383,22 +404,8 @@ TEST(ContactSafety, NoFalseDetectionInTwentyUndisturbedNoisyRuns) {
 TEST(ContactSafety, ARigidBodyOnTheForearmDoesNotClampIt) {
   Scene s;
   s.task.avoid_obstacles = true;
-  const robot::TaskFrame frame = sim::task_frame(s.task);
   const sim::SimResult free_run = sim::simulate(s.arm, *s.model, s.task, {});
-  const double t_at = 0.45 * free_run.metrics.duration;
-  const Origins o = origins_at(s, free_run, 0.45);
-  // A 50 mm sphere whose path ends 20 mm into the forearm's capsule (0.06 m) from above.
-  const Vector3d to = 0.5 * (o.col(4) + o.col(5)) + Vector3d(0, 0, 0.06 + 0.05 - 0.02);
-  sim::SimOptions opt;
-  opt.intruder = sim::Intruder{};
-  opt.intruder->to = frame.to_task(to);
-  opt.intruder->from = frame.to_task(to + Vector3d(0, 0, 0.3));
-  opt.intruder->radius = 50;
-  opt.intruder->duration = 1.0;
-  opt.intruder->t0 = t_at - 1.0;
-  opt.intruder->hold = 5.0;
-  opt.intruder->region = "rigid";
-  const sim::SimResult r = sim::simulate(s.arm, *s.model, s.task, opt);
+  const sim::SimResult r = sim::simulate(s.arm, *s.model, s.task, rigid_from_above(s, free_run, 0.45, 4, 0.5));
   const sim::SimMetrics& m = r.metrics;
   ASSERT_FALSE(m.contacts.empty()) << "the scene must make contact";
   // The longest stretch above 140 N, from the log's summed contact force (every 10 ms).
@@ -433,18 +440,8 @@ TEST(ContactSafety, ARigidBodyOnTheForearmDoesNotClampIt) {
 TEST(ContactSafety, ARigidBodyEndsTheMotionWhenConfiguredNotToResume) {
   Scene s;
   s.task.avoid_obstacles = true;
-  const robot::TaskFrame frame = sim::task_frame(s.task);
   const sim::SimResult free_run = sim::simulate(s.arm, *s.model, s.task, {});
-  const Origins o = origins_at(s, free_run, 0.45);
-  const Vector3d to = 0.5 * (o.col(4) + o.col(5)) + Vector3d(0, 0, 0.06 + 0.05 - 0.02);
-  sim::SimOptions opt;
-  opt.intruder = sim::Intruder{};
-  opt.intruder->to = frame.to_task(to);
-  opt.intruder->from = frame.to_task(to + Vector3d(0, 0, 0.3));
-  opt.intruder->radius = 50;
-  opt.intruder->t0 = 0.45 * free_run.metrics.duration - 1.0;
-  opt.intruder->hold = 5.0;
-  opt.intruder->region = "rigid";
+  sim::SimOptions opt = rigid_from_above(s, free_run, 0.45, 4, 0.5);
   opt.control.contact.resume = robot::ResumeFrom::Never;
   const sim::SimResult r = sim::simulate(s.arm, *s.model, s.task, opt);
   const sim::SimMetrics& m = r.metrics;
@@ -470,22 +467,12 @@ TEST(ContactSafety, ARigidBodyEndsTheMotionWhenConfiguredNotToResume) {
 TEST(ContactSafety, ARigidBodyAnywhereOnTheForearmStaysBelowTheRigidLimit) {
   Scene s;
   s.task.avoid_obstacles = true;
-  const robot::TaskFrame frame = sim::task_frame(s.task);
   const sim::SimResult free_run = sim::simulate(s.arm, *s.model, s.task, {});
   for (const double share : {0.3, 0.6})
     for (const int seg : {4, 5})
       for (const double u : {0.35, 0.5, 0.65}) {
-        const Origins o = origins_at(s, free_run, share);
-        const Vector3d to = (1 - u) * o.col(seg) + u * o.col(seg + 1) + Vector3d(0, 0, 0.06 + 0.05 - 0.02);
-        sim::SimOptions opt;
-        opt.intruder = sim::Intruder{};
-        opt.intruder->to = frame.to_task(to);
-        opt.intruder->from = frame.to_task(to + Vector3d(0, 0, 0.3));
-        opt.intruder->radius = 50;
-        opt.intruder->t0 = share * free_run.metrics.duration - 1.0;
-        opt.intruder->hold = 5.0;
-        opt.intruder->region = "rigid";
-        const sim::SimMetrics m = sim::simulate(s.arm, *s.model, s.task, opt).metrics;
+        const sim::SimMetrics m =
+            sim::simulate(s.arm, *s.model, s.task, rigid_from_above(s, free_run, share, seg, u)).metrics;
         const std::string where = "at " + std::to_string(share) + " of the run, " + std::to_string(u) +
                                   " along segment " + std::to_string(seg);
         std::cout << where << ": peak " << m.peak_contact_force << " N, " << m.contacts.size() << " contacts, "
