@@ -89,6 +89,23 @@ std::vector<ObstacleMap::Found> ObstacleMap::find_clusters(const DepthCamera& ca
     // Its centre: the mean of this frame's returns in it (the voxels' own centres move in voxel steps).
     found.push_back({lo, hi, seen > 0 ? Eigen::Vector3d(seen_sum / static_cast<double>(seen)) : centroid, seen});
   }
+  // Clusters whose boxes overlap are one obstacle seen in parts (a box's top and its side, apart by more than
+  // the gap, each with its shadow): merged, they make one box and one track, instead of a part that comes and
+  // goes as its returns cross min_cluster_returns.
+  for (bool merged = true; merged;) {
+    merged = false;
+    for (size_t a = 0; a < found.size() && !merged; ++a)
+      for (size_t b = a + 1; b < found.size() && !merged; ++b)
+        if ((found[a].lo.array() <= found[b].hi.array()).all() && (found[b].lo.array() <= found[a].hi.array()).all()) {
+          Found& f = found[a];
+          const Found& g = found[b];
+          const double wa = static_cast<double>(std::max(f.seen, 1L)), wb = static_cast<double>(std::max(g.seen, 1L));
+          f.at = (wa * f.at + wb * g.at) / (wa + wb);
+          f.lo = f.lo.cwiseMin(g.lo), f.hi = f.hi.cwiseMax(g.hi), f.seen += g.seen;
+          found.erase(found.begin() + static_cast<std::ptrdiff_t>(b));
+          merged = true;
+        }
+  }
   return found;
 }
 
