@@ -14,16 +14,18 @@ namespace {
 constexpr std::int64_t kOffset = 1 << 20;
 constexpr std::uint64_t kMask = (1u << 21) - 1;
 
+std::int64_t index(std::uint64_t key, int axis) noexcept {
+  return static_cast<std::int64_t>((key >> (21 * axis)) & kMask) - kOffset;
+}
+std::uint64_t pack(const std::int64_t (&i)[3]) noexcept {
+  std::uint64_t k = 0;
+  for (int a = 0; a < 3; ++a) k |= (static_cast<std::uint64_t>(i[a] + kOffset) & kMask) << (21 * a);
+  return k;
+}
 }  // namespace
 
-std::uint64_t offset(std::uint64_t k, int dx, int dy, int dz) noexcept {
-  std::uint64_t out = 0;
-  const int d[3] = {dx, dy, dz};
-  for (int i = 0; i < 3; ++i) {
-    const auto v = static_cast<std::int64_t>((k >> (21 * i)) & kMask) + d[i];
-    out |= (static_cast<std::uint64_t>(v) & kMask) << (21 * i);
-  }
-  return out;
+std::uint64_t ObstacleMap::offset(std::uint64_t k, int dx, int dy, int dz) noexcept {
+  return pack({index(k, 0) + dx, index(k, 1) + dy, index(k, 2) + dz});
 }
 
 namespace {
@@ -57,18 +59,14 @@ ObstacleMap::ObstacleMap(const ObstacleMapParams& p) : p_(p) {
 }
 
 std::uint64_t ObstacleMap::key(const Eigen::Vector3d& p) const noexcept {
-  std::uint64_t k = 0;
-  for (int i = 0; i < 3; ++i) {
-    const auto v = static_cast<std::int64_t>(std::floor(p(i) / p_.voxel)) + kOffset;
-    k |= (static_cast<std::uint64_t>(v) & kMask) << (21 * i);
-  }
-  return k;
+  std::int64_t i[3];
+  for (int a = 0; a < 3; ++a) i[a] = static_cast<std::int64_t>(std::floor(p(a) / p_.voxel));
+  return pack(i);
 }
 
 Eigen::Vector3d ObstacleMap::centre(std::uint64_t k) const noexcept {
   Eigen::Vector3d c;
-  for (int i = 0; i < 3; ++i)
-    c(i) = (static_cast<double>(static_cast<std::int64_t>((k >> (21 * i)) & kMask) - kOffset) + 0.5) * p_.voxel;
+  for (int a = 0; a < 3; ++a) c(a) = (static_cast<double>(index(k, a)) + 0.5) * p_.voxel;
   return c;
 }
 
@@ -88,7 +86,7 @@ Eigen::Matrix<double, Eigen::Dynamic, 3> ObstacleMap::voxel_centres() const {
 MapUpdate ObstacleMap::update(const DepthFrame& frame, const DepthCamera& camera) {
   MapUpdate u;
   u.returns = frame.points.rows();
-  const double reach = std::abs(static_cast<double>(kOffset - 1)) * p_.voxel;
+  const double reach = static_cast<double>(kOffset - 1) * p_.voxel;
   const double self_margin = p_.self_margin > 0 ? p_.self_margin : p_.voxel;
   // Returns per voxel this frame, the robot's own and those outside the map's index range left out.
   struct Count {

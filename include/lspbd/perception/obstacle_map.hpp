@@ -56,9 +56,6 @@ struct MapUpdate {
   int clusters = 0;           //!< obstacles out
 };
 
-//! The key of the voxel (dx, dy, dz) voxels from the one of `key` (21 bits per index, as ObstacleMap keys).
-[[nodiscard]] std::uint64_t offset(std::uint64_t key, int dx, int dy, int dz) noexcept;
-
 class ObstacleMap {
  public:
   //! Throws InvalidArgument naming a bad parameter.
@@ -100,6 +97,8 @@ class ObstacleMap {
   int next_id_ = 1;
 
   [[nodiscard]] std::uint64_t key(const Eigen::Vector3d& p) const noexcept;
+  //! The key of the voxel (dx, dy, dz) voxels from the one of `key` (21 bits per index).
+  [[nodiscard]] static std::uint64_t offset(std::uint64_t key, int dx, int dy, int dz) noexcept;
   [[nodiscard]] Eigen::Vector3d centre(std::uint64_t key) const noexcept;
   void clear_seen_through(const DepthFrame& frame, const DepthCamera& camera, MapUpdate& u);
   struct Found {  // one frame's cluster: its box, the mean of its returns, their count
