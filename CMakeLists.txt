@@ -53,6 +53,8 @@ add_library(lspbd
   src/perception/depth_camera.cpp
   src/perception/obstacle_map.cpp
   src/perception/obstacle_clusters.cpp
+  src/perception/map_thread.cpp
+  src/perception/camera_feed.cpp
   src/io/cleanup.cpp
   src/io/demonstrations.cpp
   src/io/io.cpp

@@ -45,7 +45,7 @@ add_executable(lspbd_tests
   benchmark/test_lasa.cpp
   core/test_vexp.cpp
   core/test_parallel.cpp
-  perception/test_depth_camera.cpp perception/test_obstacle_map.cpp
+  perception/test_depth_camera.cpp perception/test_obstacle_map.cpp perception/test_map_thread.cpp
 )
 target_link_libraries(lspbd_tests PRIVATE lspbd_test_support PkgConfig::MATIO_T)
 target_include_directories(lspbd_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)  # test_vexp: the private kernels

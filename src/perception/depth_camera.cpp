@@ -178,16 +178,11 @@ double ray_hit(const Obstacle& o, const Vector3d& origin, const Vector3d& dir) n
   return std::visit([&](const auto& shape) { return ray_hit(shape, origin, dir); }, o.shape);
 }
 
-DepthFrame capture(const DepthCamera& camera, const std::vector<Obstacle>& scene, double time, std::mt19937_64& rng,
-                   const std::vector<Capsule>& occluders) {
+DepthFrame capture(const DepthCamera& camera, const RayCast& hit, double time, std::mt19937_64& rng) {
   if (!std::isfinite(time)) refuse(cat("capture time = ", time, " s must be finite"));
-  validate(occluders);
   const Eigen::Matrix3d R = camera_axes(camera);
   const double f = focal_length(camera);
   const Vector3d view = R.col(2);
-  std::vector<Obstacle> now;
-  obstacles_at(scene, time, now);
-
   DepthFrame frame;
   frame.time = time;
   frame.depth.setConstant(camera.height, camera.width, std::numeric_limits<double>::quiet_NaN());
@@ -195,9 +190,7 @@ DepthFrame capture(const DepthCamera& camera, const std::vector<Obstacle>& scene
   for (int v = 0; v < camera.height; ++v) {
     for (int u = 0; u < camera.width; ++u) {
       const Vector3d d = ray(camera, R, f, u + 0.5, v + 0.5);
-      double t = kInf;
-      for (const Obstacle& o : now) t = std::min(t, ray_hit(o, camera.position, d));
-      for (const Capsule& k : occluders) t = std::min(t, ray_hit(k, camera.position, d));
+      const double t = hit(camera.position, d);
       if (!std::isfinite(t)) continue;
       const double cos_view = d.dot(view);
       const double z_true = t * cos_view;
@@ -213,6 +206,21 @@ DepthFrame capture(const DepthCamera& camera, const std::vector<Obstacle>& scene
   frame.points.resize(static_cast<Eigen::Index>(points.size()), 3);
   for (size_t i = 0; i < points.size(); ++i) frame.points.row(static_cast<Eigen::Index>(i)) = points[i].transpose();
   return frame;
+}
+
+DepthFrame capture(const DepthCamera& camera, const std::vector<Obstacle>& scene, double time, std::mt19937_64& rng,
+                   const std::vector<Capsule>& occluders) {
+  if (!std::isfinite(time)) refuse(cat("capture time = ", time, " s must be finite"));
+  validate(occluders);
+  std::vector<Obstacle> now;
+  obstacles_at(scene, time, now);
+  const RayCast hit = [&](const Vector3d& origin, const Vector3d& d) {
+    double t = kInf;
+    for (const Obstacle& o : now) t = std::min(t, ray_hit(o, origin, d));
+    for (const Capsule& k : occluders) t = std::min(t, ray_hit(k, origin, d));
+    return t;
+  };
+  return capture(camera, hit, time, rng);
 }
 
 }  // namespace lspbd::perception

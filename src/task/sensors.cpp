@@ -1,11 +1,11 @@
 #include "lspbd/task/sensors.hpp"
 
+#include <algorithm>
 #include <cmath>
-#include <deque>
-#include <random>
 
 #include "core/detail/format.hpp"
 #include "lspbd/core/error.hpp"
+#include "lspbd/perception/camera_feed.hpp"
 #include "task/detail/read_sensors.hpp"
 
 namespace lspbd {
@@ -86,48 +86,38 @@ perception::ObstacleMapParams perception_defaults(const Task& task, const percep
 }
 
 namespace {
-// The cameras' side of a sensed reproduction: frames of the true scene at each camera's rate, one obstacle
-// map per camera, each map's obstacles usable after the camera's latency.
+// The cameras' side of a sensed reproduction: each camera's frames of the true scene, cast exactly.
 struct Perceiver {
-  struct Camera {
-    Camera(const perception::DepthCamera& c, const perception::ObstacleMapParams& p) : camera(c), map(p) {}
-    perception::DepthCamera camera;
-    perception::ObstacleMap map;
-    double next = 0;
-    std::deque<std::pair<double, std::vector<Obstacle>>> pending;  // (usable at, obstacles seen at frame time)
-    std::vector<Obstacle> usable;
-    double usable_frame = 0;  // when the usable obstacles were seen
-  };
-  std::vector<Camera> cams;
+  std::vector<perception::CameraFeed> feeds;
   std::vector<Obstacle> truth_now;
-  std::mt19937_64 rng;
-  SensedRun report;
 
-  Perceiver(const Task& task, unsigned seed) : rng(seed) {
-    for (const auto& c : task.cameras) cams.emplace_back(c, perception_defaults(task, c));
+  Perceiver(const Task& task, unsigned seed) {
+    feeds.reserve(task.cameras.size());
+    for (size_t k = 0; k < task.cameras.size(); ++k)
+      feeds.emplace_back(task.cameras[k], perception_defaults(task, task.cameras[k]), seed + static_cast<unsigned>(k));
   }
   // The perceived obstacles at time t (task frame), moved on by their velocities since their frame.
   void at(double t, const std::vector<Obstacle>& truth, std::vector<Obstacle>& out) {
-    for (Camera& c : cams) {
-      while (t + 1e-12 >= c.next) {
-        obstacles_at(truth, c.next, truth_now);
-        const perception::DepthFrame f = perception::capture(c.camera, truth_now, c.next, rng);
-        (void)c.map.update(f, c.camera);
-        c.pending.emplace_back(c.next + c.camera.latency, c.map.obstacles());
-        report.frames++, report.returns += f.points.rows();
-        c.next += 1 / c.camera.rate;
+    for (perception::CameraFeed& f : feeds) {
+      while (t + 1e-12 >= f.next_frame()) {
+        obstacles_at(truth, f.next_frame(), truth_now);
+        f.take_frame([&](const Vector3d& origin, const Vector3d& dir) {
+          double hit = INFINITY;
+          for (const Obstacle& o : truth_now) hit = std::min(hit, perception::ray_hit(o, origin, dir));
+          return hit;
+        });
       }
-      while (!c.pending.empty() && c.pending.front().first <= t + 1e-12) {
-        c.usable_frame = c.pending.front().first - c.camera.latency;
-        c.usable = std::move(c.pending.front().second);
-        c.pending.pop_front();
-      }
-      for (Obstacle o : c.usable) {
-        std::visit([&](auto& s) { s.center += o.velocity * (t - c.usable_frame); }, o.shape);
-        out.push_back(std::move(o));
-      }
-      report.most_obstacles = std::max(report.most_obstacles, static_cast<int>(c.usable.size()));
+      f.perceived_at(t, out);
     }
+  }
+  SensedRun report() const {
+    SensedRun r;
+    for (const perception::CameraFeed& f : feeds) {
+      const perception::FeedStats s = f.stats();
+      r.frames += s.frames, r.returns += s.returns;
+      r.most_obstacles = std::max(r.most_obstacles, s.most_obstacles);
+    }
+    return r;
   }
 };
 }  // namespace
@@ -147,7 +137,7 @@ Reproduction reproduce_sensed(const Task& task, const MotionModel& model,
   o.obstacles = known;  // the start and goal checks: only what the controller knows
   for (Obstacle& ob : o.obstacles) ob.velocity.setZero();
   Reproduction r = reproduce_fed(model, start, o, task.obstacles, feed);
-  if (report) *report = perceiver.report;
+  if (report) *report = perceiver.report();
   return r;
 }
 

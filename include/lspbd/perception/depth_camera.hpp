@@ -4,6 +4,7 @@
 // tested against a scene whose truth is known.
 #include <Eigen/Core>
 #include <cmath>
+#include <functional>
 #include <optional>
 #include <random>
 #include <vector>
@@ -87,5 +88,11 @@ struct Capsule {
 //! reproduces a frame. Throws InvalidArgument for an invalid camera or occluder.
 [[nodiscard]] DepthFrame capture(const DepthCamera& camera, const std::vector<Obstacle>& scene, double time,
                                  std::mt19937_64& rng, const std::vector<Capsule>& occluders = {});
+
+//! The distance along the ray (origin, unit direction, task frame) to the first surface it meets, +inf if none.
+using RayCast = std::function<double(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir)>;
+//! The same camera model over any scene `hit` casts (a physics engine's, say): one ray per pixel's centre, in
+//! row-major order, then the noise, dropout and range of capture() above, drawn alike from `rng`.
+[[nodiscard]] DepthFrame capture(const DepthCamera& camera, const RayCast& hit, double time, std::mt19937_64& rng);
 
 }  // namespace lspbd::perception
