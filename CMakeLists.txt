@@ -94,6 +94,7 @@ add_library(lspbd
   src/task/training.cpp
   src/task/tune.cpp
   src/task/view.cpp
+  src/task/view_perception.cpp
   src/benchmark/lasa.cpp
   src/benchmark/lasa_methods.cpp
   src/benchmark/lasa_report.cpp
@@ -138,6 +139,7 @@ if(LSPBD_BUILD_ROBOT)
     src/sim/human_contact.cpp
     src/sim/run.cpp
     src/sim/tool_path_ik.cpp
+    src/sim/sim_camera.cpp
   )
   add_library(lspbd::robot ALIAS lspbd_robot)
   target_link_libraries(lspbd_robot PUBLIC lspbd PRIVATE ${orocos_kdl_LIBRARIES} ${urdfdom_TARGETS} mujoco::mujoco

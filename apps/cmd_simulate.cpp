@@ -90,6 +90,7 @@ void run_sim(const SimArgs& a) {
     o.intruder->clamped = a.intruder_clamped;
   }
   if (a.view) (void)viewer_bundle();  // before the simulation: a missing script costs nothing
+  o.record_perception = a.view;       // what the cameras saw, for the page
   const sim::SimRun run = sim::simulate_run(arm, *model, task, o);
   std::vector<std::pair<std::string, std::string>> extra;
   if (a.view) {  // the run's page, staged with its files
@@ -98,6 +99,7 @@ void run_sim(const SimArgs& a) {
     const std::filesystem::path urdf = a.urdf.empty() ? default_urdf() : std::filesystem::path(a.urdf);
     add_simulation_log(scene, run.result.log, arm.limits().names, task, ViewArm{urdf});
     if (o.intruder) add_intruder_log(scene, run.result.log, o.intruder->radius);
+    add_perception_log(scene, task, run.result.perception);
     scene["note"] = "status " + run.result.metrics.status;
     extra.emplace_back("view.html",
                        view_page(view_document(nlohmann::json::array({scene})), "lspbd simulate: " + task.name));

@@ -59,7 +59,7 @@ gtest_discover_tests(lspbd_tests DISCOVERY_TIMEOUT 60)
 
 # The arm layer (kinematics, control loops, MuJoCo simulation).
 if(LSPBD_BUILD_ROBOT)
-  add_executable(lspbd_robot_tests robot/test_arm.cpp robot/test_observer.cpp sim/test_sim.cpp sim/test_link_avoidance.cpp
+  add_executable(lspbd_robot_tests robot/test_arm.cpp robot/test_observer.cpp sim/test_sim.cpp sim/test_link_avoidance.cpp sim/test_sensed_sim.cpp
     sim/test_contact.cpp sim/test_tool_path_ik.cpp)
   target_link_libraries(lspbd_robot_tests PRIVATE lspbd_test_support lspbd::robot mujoco::mujoco)
   target_include_directories(lspbd_robot_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)  # sim/human_contact.hpp
@@ -195,4 +195,11 @@ if(LSPBD_BUILD_APPS AND LSPBD_BUILD_ROBOT)
       $<TARGET_FILE:lspbd_cli> ${PROJECT_SOURCE_DIR}/examples ${PROJECT_SOURCE_DIR}/viewer ${LSPBD_VIEWER_BUNDLE} ${mode})
     set_tests_properties(viewer_browser_${mode} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)
   endforeach()
+endif()
+# The viewer's drawing of the depth cameras' perception, on a hand-made scene (needs no CLI).
+if(LSPBD_HAVE_VIEWER)
+  add_test(NAME viewer_browser_perception COMMAND ${LSPBD_NODE} ${PROJECT_SOURCE_DIR}/viewer/test/check-perception.mjs
+    ${LSPBD_VIEWER_BUNDLE} ${PROJECT_SOURCE_DIR}/viewer/test/perception-scene.json
+    ${CMAKE_CURRENT_BINARY_DIR}/viewer_perception.html ${CMAKE_CURRENT_BINARY_DIR}/viewer_perception.png)
+  set_tests_properties(viewer_browser_perception PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
 endif()

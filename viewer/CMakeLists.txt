@@ -18,6 +18,7 @@ if(LSPBD_NPM AND LSPBD_NODE)
     COMMAND ${here}/node_modules/.bin/esbuild src/main.js --bundle --minify --format=iife --target=es2020
             --log-level=warning --outfile=${bundle}
     DEPENDS ${here}/node_modules/.package-lock.json ${here}/src/main.js ${here}/src/series.js
+            ${here}/src/geom.js ${here}/src/perception.js
     WORKING_DIRECTORY ${here}
     COMMENT "viewer: esbuild -> lspbd-viewer.js")
   add_custom_target(lspbd_viewer ALL DEPENDS ${bundle})

@@ -45,7 +45,8 @@ void bind_perception(py::module_& m) {
       .def_readwrite("forget_after", &ObstacleMapParams::forget_after)
       .def_readwrite("hold", &ObstacleMapParams::hold)
       .def_readwrite("velocity_window", &ObstacleMapParams::velocity_window)
-      .def_readwrite("max_speed", &ObstacleMapParams::max_speed);
+      .def_readwrite("max_speed", &ObstacleMapParams::max_speed)
+      .def_readwrite("shadow_depth", &ObstacleMapParams::shadow_depth);
   py::class_<perception::ObstacleMap>(m, "ObstacleMap", "Depth frames in, obstacles (boxes with velocities) out.")
       .def(py::init<const ObstacleMapParams&>(), py::arg("params"))
       .def(
@@ -56,8 +57,12 @@ void bind_perception(py::module_& m) {
           py::arg("frame"), py::arg("camera"))
       .def_property_readonly("obstacles", &perception::ObstacleMap::obstacles)
       .def("voxel_centres", &perception::ObstacleMap::voxel_centres, "the occupied voxels' centres, task frame");
-  m.def("perception_defaults", &perception_defaults, py::arg("task"), py::arg("camera"),
+  m.def("perception_defaults", py::overload_cast<const Task&, const perception::DepthCamera&>(&perception_defaults),
+        py::arg("task"), py::arg("camera"),
         "The obstacle map's settings for a task's camera (voxel from the pixel footprint, the boundary as region).");
+  m.def("perception_defaults", py::overload_cast<const Task&, size_t>(&perception_defaults), py::arg("task"),
+        py::arg("index"),
+        "The obstacle map's settings for the task's camera `index`, over its own region (sensors[k].region) if any.");
   m.def("known_obstacles", &known_obstacles, py::arg("task"), "The obstacles the controller is given.");
   m.def(
       "reproduce_sensed",

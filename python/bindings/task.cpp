@@ -30,6 +30,11 @@ void bind_task(py::module_& m) {
       .def_readonly("columns", &DemoSource::columns)
       .def_readonly("training_rate", &DemoSource::training_rate)
       .def_readonly("generator", &DemoSource::generator);
+  py::class_<CameraWatch>(m, "CameraWatch", "What a camera's obstacle map watches (sensors[k].region, .shadow).")
+      .def(py::init<>())
+      .def_readwrite("region", &CameraWatch::region, "the box (task frame) whose returns may be obstacles")
+      .def_readwrite("shadow", &CameraWatch::shadow,
+                     "how deep an obstacle may reach behind what is seen (0: far side)");
   py::class_<Task>(m, "Task", "A task file (YAML): obstacles, boundary, tool, limits, starts, demos, model.")
       .def_readonly("name", &Task::name)
       .def_readonly("path", &Task::path)
@@ -37,6 +42,7 @@ void bind_task(py::module_& m) {
       .def_readonly("obstacles", &Task::obstacles, "the scene: every obstacle, known or not")
       .def_readwrite("obstacle_known", &Task::obstacle_known, "per obstacle: given to the controller (known)")
       .def_readwrite("cameras", &Task::cameras, "the task's depth cameras (sensors)")
+      .def_readwrite("camera_watch", &Task::camera_watch, "per camera: the region its map watches, and its shadow")
       .def_readonly("boundary", &Task::boundary)
       .def_readonly("tool_diameter", &Task::tool_diameter)
       .def_readonly("limits", &Task::limits)

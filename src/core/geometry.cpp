@@ -97,6 +97,22 @@ double characteristic_radius(const Obstacle& o) noexcept {
   return std::visit(size, o.shape);
 }
 
+SegmentDistance segment_distance(const Obstacle& o, const Eigen::Vector3d& a, const Eigen::Vector3d& b) noexcept {
+  auto f = [&](double t) { return signed_distance(o, Eigen::Vector3d(a + t * (b - a))); };
+  constexpr double g = 0.6180339887498949;
+  double lo = 0, hi = 1, t1 = hi - g, t2 = g, f1 = f(t1), f2 = f(t2);
+  for (int i = 0; i < 18; ++i) {  // to 0.618^18 = 2e-4 of the length
+    if (f1 < f2)
+      hi = t2, t2 = t1, f2 = f1, t1 = hi - g * (hi - lo), f1 = f(t1);
+    else
+      lo = t1, t1 = t2, f1 = f2, t2 = lo + g * (hi - lo), f2 = f(t2);
+  }
+  SegmentDistance best{f(0.5 * (lo + hi)), 0.5 * (lo + hi)};
+  if (const double d0 = f(0); d0 < best.distance) best = {d0, 0};  // the ends, which the search only approaches
+  if (const double d1 = f(1); d1 < best.distance) best = {d1, 1};
+  return best;
+}
+
 double bounding_radius(const Obstacle& o) noexcept {
   struct {
     double operator()(const Cylinder& c) const noexcept { return std::hypot(c.radius, 0.5 * c.height); }

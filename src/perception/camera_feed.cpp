@@ -26,7 +26,8 @@ void CameraFeed::perceived_at(double t, std::vector<Obstacle>& out) {
     map_->wait(map_->submit(std::move(f.frame), std::move(f.self)));
     in_flight_.pop_front();
     (void)map_->take(seen_);
-    if (record_) records_.push_back({time, time + camera_.latency, seen_.obstacles, map_->voxel_centres()});
+    if (record_)
+      records_.push_back({0, time, time + camera_.latency, seen_.obstacles, map_->voxel_centres(), map_->stats().last});
   }
   extrapolate(seen_, t, out);
   stats_.most_obstacles = std::max(stats_.most_obstacles, static_cast<int>(seen_.obstacles.size()));

@@ -84,7 +84,9 @@ std::vector<ObstacleMap::Found> ObstacleMap::find_clusters(const DepthCamera& ca
     // from the side becomes a beam). In an unbounded region, half the visible width (a ball's half-shell
     // becomes the ball's own depth).
     const Eigen::Vector3d centroid = sum / n, view = (centroid - camera.position).normalized();
-    const Eigen::Vector3d shift = view * shadow_length(p_.region, centroid, view, 0.5 * (hi - lo).maxCoeff());
+    double depth = shadow_length(p_.region, centroid, view, 0.5 * (hi - lo).maxCoeff());
+    if (p_.shadow_depth > 0) depth = std::min(depth, p_.shadow_depth);
+    const Eigen::Vector3d shift = view * depth;
     lo = lo.cwiseMin(lo + shift), hi = hi.cwiseMax(hi + shift);
     // Its centre: the mean of this frame's returns in it (the voxels' own centres move in voxel steps).
     found.push_back({lo, hi, seen > 0 ? Eigen::Vector3d(seen_sum / static_cast<double>(seen)) : centroid, seen});

@@ -49,9 +49,10 @@ ObstacleMap::ObstacleMap(const ObstacleMapParams& p) : p_(p) {
   if (!(p.forget_after >= 0) || !(p.hold >= 0) || !std::isfinite(p.forget_after) || !std::isfinite(p.hold))
     throw InvalidArgument(
         cat("obstacle map: forget_after and hold must be finite and >= 0 s, got ", p.forget_after, " and ", p.hold));
-  if (!(p.self_margin >= 0) || !std::isfinite(p.self_margin) || !(p.max_speed >= 0) || !std::isfinite(p.max_speed))
-    throw InvalidArgument(cat("obstacle map: self_margin and max_speed must be finite and >= 0, got ", p.self_margin,
-                              " and ", p.max_speed));
+  if (!(p.self_margin >= 0) || !std::isfinite(p.self_margin) || !(p.max_speed >= 0) || !std::isfinite(p.max_speed) ||
+      !(p.shadow_depth >= 0) || !std::isfinite(p.shadow_depth))
+    throw InvalidArgument(cat("obstacle map: self_margin, max_speed and shadow_depth must be finite and >= 0, got ",
+                              p.self_margin, ", ", p.max_speed, " and ", p.shadow_depth));
   if (!(p.velocity_window > 0) || !std::isfinite(p.velocity_window) || !(p.box_memory >= 0) ||
       !std::isfinite(p.box_memory))
     throw InvalidArgument(cat("obstacle map: velocity_window must be finite and > 0 s and box_memory >= 0 s, got ",
@@ -87,7 +88,13 @@ MapUpdate ObstacleMap::update(const DepthFrame& frame, const DepthCamera& camera
   MapUpdate u;
   u.returns = frame.points.rows();
   const double reach = static_cast<double>(kOffset - 1) * p_.voxel;
-  const double self_margin = p_.self_margin > 0 ? p_.self_margin : p_.voxel;
+  // The robot's own returns lie on its capsules within the depth noise: three of its std-devs (at the return's
+  // range) by default. A wider margin hides an obstacle the arm passes close by, just when it matters.
+  const auto self_margin = [&](const Eigen::Vector3d& p) {
+    if (p_.self_margin > 0) return p_.self_margin;
+    const double z = (p - camera.position).norm();
+    return 3 * (camera.noise + camera.noise_quadratic * z * z) + 0.1 * p_.voxel;
+  };
   // Returns per voxel this frame, the robot's own and those outside the map's index range left out.
   struct Count {
     int n = 0;
@@ -102,7 +109,10 @@ MapUpdate ObstacleMap::update(const DepthFrame& frame, const DepthCamera& camera
       continue;
     }
     bool own = false;
-    for (const Capsule& c : self_) own = own || segment_distance(c, p) <= c.radius + self_margin;
+    if (!self_.empty()) {
+      const double margin = self_margin(p);
+      for (const Capsule& c : self_) own = own || segment_distance(c, p) <= c.radius + margin;
+    }
     if (own) {
       ++u.self_returns;
       continue;
@@ -137,8 +147,9 @@ MapUpdate ObstacleMap::update(const DepthFrame& frame, const DepthCamera& camera
 }
 
 // A voxel the frame did not see: if its pixel sees beyond it (or sees nothing within the range), the view
-// passes through it; after forget_after of that it is forgotten. One the view does not reach (outside the
-// image, behind a nearer return) is kept, at most `hold` after it was last seen.
+// passes through it; after forget_after of that it is forgotten. One behind a nearer return is kept while it
+// is hidden (an arm passing in front of an obstacle for seconds must not make it vanish); one outside the
+// image or the range, at most `hold` after it was last seen.
 void ObstacleMap::clear_seen_through(const DepthFrame& frame, const DepthCamera& camera, MapUpdate& u) {
   const Eigen::Matrix3d axes = camera_axes(camera);
   const double f = focal_length(camera);
@@ -148,7 +159,7 @@ void ObstacleMap::clear_seen_through(const DepthFrame& frame, const DepthCamera&
       ++it;
       continue;
     }
-    bool through = false;
+    bool through = false, hidden = false;
     if (const auto px = project(camera, axes, f, centre(it->first))) {
       const auto col = static_cast<Eigen::Index>(std::floor((*px)(0))),
                  row = static_cast<Eigen::Index>(std::floor((*px)(1)));
@@ -157,12 +168,13 @@ void ObstacleMap::clear_seen_through(const DepthFrame& frame, const DepthCamera&
           z <= camera.max_range) {
         const double d = frame.depth(row, col);
         through = std::isnan(d) ? true : d > z + p_.voxel;
+        hidden = !through;
       }
     }
     if (through && v.seen_free < 0) v.seen_free = frame.time;
     if (!through) v.seen_free = -1;
-    const bool forget =
-        (v.seen_free >= 0 && frame.time - v.seen_free >= p_.forget_after) || frame.time - v.last_seen > p_.hold;
+    const bool forget = (v.seen_free >= 0 && frame.time - v.seen_free >= p_.forget_after) ||
+                        (!hidden && frame.time - v.last_seen > p_.hold);
     if (forget) {
       it = voxels_.erase(it);
       ++u.cleared;

@@ -31,13 +31,14 @@ void DiffIk::set_obstacles(std::vector<Obstacle> obstacles, const LinkAvoidanceP
       !(p.gain >= 0) || !std::isfinite(p.gain) || !(p.approach_speed > 0) || !std::isfinite(p.approach_speed))
     throw InvalidArgument(
         cat("link avoidance: need radius, margin, gain >= 0, influence > margin and approach speed > 0 (finite), "
-            "got radius ", p.radius, ", margin ", p.margin, ", influence ", p.influence, ", gain ", p.gain,
-            ", approach speed ", p.approach_speed));
+            "got radius ",
+            p.radius, ", margin ", p.margin, ", influence ", p.influence, ", gain ", p.gain, ", approach speed ",
+            p.approach_speed));
   bool radii_ok = p.radii.empty() || static_cast<int>(p.radii.size()) == arm_.dof();
   for (double r : p.radii) radii_ok = radii_ok && r >= 0 && std::isfinite(r);
   if (!radii_ok)
-    throw InvalidArgument(cat("link avoidance: ", p.radii.size(), " link radii for ", arm_.dof(),
-                              " links (each >= 0 m), or none"));
+    throw InvalidArgument(
+        cat("link avoidance: ", p.radii.size(), " link radii for ", arm_.dof(), " links (each >= 0 m), or none"));
   obstacles_ = std::move(obstacles);
   links_ = p;
 }
@@ -65,20 +66,8 @@ void DiffIk::measure_links(const Eigen::Ref<const Eigen::VectorXd>& q) noexcept 
         if (bound < c.clearance) c = {bound, static_cast<int>(k)};
         continue;
       }
-      // The signed distance along the segment is convex (the shapes are): golden-section search for its minimum.
-      auto f = [&](double t) { return signed_distance(o, Eigen::Vector3d(a + t * (b - a))); };
-      constexpr double g = 0.6180339887498949;
-      double lo = 0, hi = 1, t1 = hi - g, t2 = g, f1 = f(t1), f2 = f(t2);
-      for (int i = 0; i < 18; ++i) {  // to 0.618^18 = 2e-4 of the link's length
-        if (f1 < f2)
-          hi = t2, t2 = t1, f2 = f1, t1 = hi - g * (hi - lo), f1 = f(t1);
-        else
-          lo = t1, t1 = t2, f1 = f2, t2 = lo + g * (hi - lo), f2 = f(t2);
-      }
-      double t = 0.5 * (lo + hi), d = f(t);
-      if (const double d0 = f(0); d0 < d) t = 0, d = d0;  // the ends, which the search only approaches
-      if (const double d1 = f(1); d1 < d) t = 1, d = d1;
-      if (d - radius < c.clearance) c = {d - radius, static_cast<int>(k)}, best_t = t;
+      const SegmentDistance sd = segment_distance(o, a, b);
+      if (sd.distance - radius < c.clearance) c = {sd.distance - radius, static_cast<int>(k)}, best_t = sd.t;
     }
     if (!(c.clearance < links_.influence)) continue;
     const Eigen::Vector3d p = a + best_t * (b - a);
@@ -190,9 +179,9 @@ DiffIkEvents DiffIk::step_measured(const Eigen::Vector3d& x_ref, const Eigen::Ve
   measure_links(q_meas);
   double proximity = 0;
   for (int k = 0; k < near_count_; ++k)
-    proximity = std::max(proximity, std::clamp((links_.influence - near_[static_cast<size_t>(k)].d) /
-                                                   (links_.influence - links_.margin),
-                                               0.0, 1.0));
+    proximity = std::max(
+        proximity, std::clamp((links_.influence - near_[static_cast<size_t>(k)].d) / (links_.influence - links_.margin),
+                              0.0, 1.0));
   // Null space: toward the preferred posture, and away from the limits (a cubic push, strong near them). The
   // posture is let go of as a link nears an obstacle (gone a quarter of the way in): it would hold the
   // self-motion against the escape below.

@@ -2,6 +2,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -18,6 +19,7 @@
 #include "lspbd/core/error.hpp"
 #include "lspbd/task/task.hpp"
 #include "sim/human_contact.hpp"
+#include "sim/sim_camera.hpp"
 
 namespace lspbd::sim {
 using detail::cat;
@@ -418,8 +420,11 @@ static SimResult simulate_unchecked(const robot::Arm& arm, const MotionModel& mo
   const Reproduction offline =
       ro.modulation.enabled ? reproduce_task(task, model, start, ro) : reproduce(model, start, ro);
   std::vector<Obstacle> obstacles_now;  // the task's obstacles at the motion's time (moving ones moved)
-  std::vector<Obstacle> known_now;      // of them, the ones the controller knows
-  std::vector<Vector3d> executed;       // the tool every 10 ms, task frame
+  std::vector<Obstacle> known_now;      // what the controller is given: the known ones, and those it sees
+  camera::SimCameras cameras(task, frame, o.camera_seed, o.record_perception);
+  const bool sensing = !cameras.empty();
+  Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, robot::kMaxJoints + 1> origins;
+  std::vector<Vector3d> executed;  // the tool every 10 ms, task frame
   VectorXd q(n), qd(n), q_hold = q0, qd_zero = VectorXd::Zero(n), tau_applied = VectorXd::Zero(n), tau_meas(n);
   std::vector<std::string> names = {"t"};
   for (int j = 0; j < n; ++j) names.push_back("q" + std::to_string(j + 1));
@@ -554,15 +559,17 @@ static SimResult simulate_unchecked(const robot::Arm& arm, const MotionModel& mo
     const VectorXd* qdr = &qd_zero;
     if (step == settle_steps) ctrl.reset(q, qd);
     const double tm = t - o.settle;  // motion time
-    if (any_moving) {  // the obstacles where they are now, for the controller (clearance, avoidance) and MuJoCo
-      obstacles_at(task.obstacles, std::max(tm, 0.0), obstacles_now);
-      // The controller is given the known ones only (an unknown one is for a sensor to find: not yet in
-      // simulate, which has no camera; docs/design.md, "Perception").
+    if (any_moving || sensing) {     // the obstacles now, for the controller (clearance, avoidance) and MuJoCo
+      if (any_moving) obstacles_at(task.obstacles, std::max(tm, 0.0), obstacles_now);
+      // The controller is given the known ones, and the unknown ones only as the cameras perceive them
+      // (from the first step: the map fills while the arm settles).
+      const std::vector<Obstacle>& truth = any_moving ? obstacles_now : task.obstacles;
       known_now.clear();
-      for (size_t k = 0; k < obstacles_now.size(); ++k)
-        if (k >= task.obstacle_known.size() || task.obstacle_known[k]) known_now.push_back(obstacles_now[k]);
+      for (size_t k = 0; k < truth.size(); ++k)
+        if (k >= task.obstacle_known.size() || task.obstacle_known[k]) known_now.push_back(truth[k]);
+      if (sensing) cameras.at(t, m.get(), d.get(), known_now);
       if (step >= settle_steps) ctrl.set_obstacles(known_now);
-      for (size_t k = 0; k < obstacles_now.size(); ++k)
+      for (size_t k = 0; any_moving && k < obstacles_now.size(); ++k)
         if (obstacle_mocap[k] >= 0) {
           const Vector3d p = frame.to_base(reference_point(obstacles_now[k]));
           for (int i = 0; i < 3; ++i) d->mocap_pos[3 * obstacle_mocap[k] + i] = p(i);
@@ -578,11 +585,19 @@ static SimResult simulate_unchecked(const robot::Arm& arm, const MotionModel& mo
       mt.speed_clamps += cs.events.speed_clamped;
       mt.limit_clamps += cs.events.limit_clamped;
       mt.link_slowed_steps += cs.events.link_slowed;
-      for (int j = 0; j < n; ++j) {
+      for (int j = 0; j < n; ++j)
         mt.limit_clamps_per_joint[static_cast<size_t>(j)] += (cs.events.limit_joints >> j) & 1u;
-        double& c = mt.link_clearance[static_cast<size_t>(j)].second;
-        c = std::min(c, ctrl.link_clearances()[static_cast<size_t>(j)].clearance / frame.unit);
-      }
+      // Each link's clearance from the true scene (the controller's own is from what it knows and sees).
+      Eigen::Map<const VectorXd> q_true(d->qpos, n);
+      arm.joint_origins(q_true, origins);
+      for (const Obstacle& ob : any_moving ? obstacles_now : task.obstacles)
+        for (int j = 0; j < n; ++j) {
+          const double r = cp.links.radii[static_cast<size_t>(j)] / frame.unit;
+          const double c =
+              segment_distance(ob, frame.to_task(origins.col(j)), frame.to_task(origins.col(j + 1))).distance - r;
+          double& best = mt.link_clearance[static_cast<size_t>(j)].second;
+          best = std::min(best, c);
+        }
       qr = &ctrl.q_ref();
       qdr = &ctrl.qdot_ref();
       if (status != Status::Running && !finished) {
@@ -719,6 +734,19 @@ static SimResult simulate_unchecked(const robot::Arm& arm, const MotionModel& mo
     mt.contacts[k].touched = list;
     if (mt.contacts[k].reaction.empty()) mt.contacts[k].reaction = "none";
   }
+  for (size_t k = 0; k < cameras.feeds().size(); ++k) {
+    const perception::CameraFeed& f = cameras.feeds()[k];
+    const perception::FeedStats fs = f.stats();
+    mt.camera_frames += fs.frames;
+    mt.most_perceived = std::max(mt.most_perceived, fs.most_obstacles);
+    mt.perception_update_ms_max = std::max(mt.perception_update_ms_max, 1e3 * fs.update_seconds_max);
+    for (perception::PerceptionRecord r : f.records()) {  // the cameras' clock starts with the settling
+      r.camera = static_cast<int>(k), r.time -= o.settle, r.arrived -= o.settle;
+      res.perception.push_back(std::move(r));
+    }
+  }
+  std::sort(res.perception.begin(), res.perception.end(),
+            [](const auto& a, const auto& b) { return a.arrived < b.arrived; });
   mt.steps = static_cast<int>(step);
   mt.duration = step * dt - o.settle;
   mt.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

@@ -14,7 +14,8 @@ using Eigen::Vector3d;
 
 namespace detail {
 
-std::vector<perception::DepthCamera> read_sensors(const Reader& rd, const YAML::Node& n) {
+std::vector<perception::DepthCamera> read_sensors(const Reader& rd, const YAML::Node& n,
+                                                  std::vector<CameraWatch>& watch) {
   if (!n.IsSequence()) rd.fail(n, "sensors", "expected a list of sensors");
   std::vector<perception::DepthCamera> cams;
   for (size_t i = 0; i < n.size(); ++i) {
@@ -22,7 +23,7 @@ std::vector<perception::DepthCamera> read_sensors(const Reader& rd, const YAML::
     const std::string path = cat("sensors[", i, "]");
     rd.keys(s, path,
             {"type", "position", "look_at", "up", "resolution", "fov", "rate", "noise", "noise_quadratic", "dropout",
-             "latency", "range"});
+             "latency", "range", "region", "shadow"});
     const std::string type = rd.string(s, path, "type");
     if (type != "depth_camera")
       rd.fail(s["type"], path + ".type", "'" + type + "' is not a sensor type (depth_camera)");
@@ -50,6 +51,16 @@ std::vector<perception::DepthCamera> read_sensors(const Reader& rd, const YAML::
       if (!r.IsSequence() || r.size() != 2) rd.fail(r, path + ".range", "expected [min, max] in task units");
       c.min_range = rd.to_number(r[0], path + ".range"), c.max_range = rd.to_number(r[1], path + ".range");
     }
+    CameraWatch w;
+    if (const auto r = s["region"]) {
+      rd.keys(r, path + ".region", {"min", "max"});
+      w.region.min = rd.vec3(r["min"], path + ".region.min");
+      w.region.max = rd.vec3(r["max"], path + ".region.max");
+      if (!(w.region.min.array() < w.region.max.array()).all())
+        rd.fail(r, path + ".region", "expected min < max on every axis (the box the camera watches, task frame)");
+    }
+    w.shadow = rd.non_negative(s, path, "shadow", 0.0);
+    watch.push_back(w);
     try {
       perception::validate(c);
     } catch (const InvalidArgument& e) {
@@ -75,13 +86,29 @@ bool has_unknown_obstacles(const Task& task) noexcept {
   return false;
 }
 
-perception::ObstacleMapParams perception_defaults(const Task& task, const perception::DepthCamera& camera) {
+namespace {
+bool bounded(const Boundary& b) noexcept { return (b.min.array() > -1e300).all() && (b.max.array() < 1e300).all(); }
+
+perception::ObstacleMapParams defaults_for(const Boundary& region, const perception::DepthCamera& camera) {
   perception::ObstacleMapParams p;
-  const bool bounded = (task.boundary.min.array() > -1e300).all() && (task.boundary.max.array() < 1e300).all();
-  const Vector3d centre = bounded ? Vector3d(0.5 * (task.boundary.min + task.boundary.max)) : Vector3d::Zero();
+  const Vector3d centre = bounded(region) ? Vector3d(0.5 * (region.min + region.max)) : Vector3d::Zero();
   const double pixel = (centre - camera.position).norm() * camera.fov_x / camera.width;
   p.voxel = 1.5 * pixel;
-  if (bounded) p.region = task.boundary;
+  if (bounded(region)) p.region = region;
+  return p;
+}
+}  // namespace
+
+perception::ObstacleMapParams perception_defaults(const Task& task, const perception::DepthCamera& camera) {
+  return defaults_for(task.boundary, camera);
+}
+
+perception::ObstacleMapParams perception_defaults(const Task& task, size_t k) {
+  if (k >= task.cameras.size())
+    throw InvalidArgument(cat("perception: camera ", k, " of a task with ", task.cameras.size()));
+  const CameraWatch w = k < task.camera_watch.size() ? task.camera_watch[k] : CameraWatch{};
+  perception::ObstacleMapParams p = defaults_for(bounded(w.region) ? w.region : task.boundary, task.cameras[k]);
+  p.shadow_depth = w.shadow;
   return p;
 }
 
@@ -94,7 +121,7 @@ struct Perceiver {
   Perceiver(const Task& task, unsigned seed) {
     feeds.reserve(task.cameras.size());
     for (size_t k = 0; k < task.cameras.size(); ++k)
-      feeds.emplace_back(task.cameras[k], perception_defaults(task, task.cameras[k]), seed + static_cast<unsigned>(k));
+      feeds.emplace_back(task.cameras[k], perception_defaults(task, k), seed + static_cast<unsigned>(k));
   }
   // The perceived obstacles at time t (task frame), moved on by their velocities since their frame.
   void at(double t, const std::vector<Obstacle>& truth, std::vector<Obstacle>& out) {

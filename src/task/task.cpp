@@ -234,7 +234,7 @@ void read_scene(const Reader& rd, const YAML::Node& root, Task& t) {
       t.obstacle_known.push_back(known);
     }
   }
-  if (const auto s = root["sensors"]) t.cameras = read_sensors(rd, s);
+  if (const auto s = root["sensors"]) t.cameras = read_sensors(rd, s, t.camera_watch);
   const auto starts = root["starts"];
   if (!starts) rd.fail(root, "starts", "is missing");
   t.starts = read_starts(rd, starts);

@@ -263,7 +263,10 @@ json task_scene(const Task& task) {
   }
   const json geometry = geometry_json(task);
   json obstacles = geometry["obstacles"];
-  for (size_t i = 0; i < obstacles.size(); ++i) obstacles[i]["velocity"] = v3(task.obstacles[i].velocity);
+  for (size_t i = 0; i < obstacles.size(); ++i) {
+    obstacles[i]["velocity"] = v3(task.obstacles[i].velocity);
+    if (i < task.obstacle_known.size() && !task.obstacle_known[i]) obstacles[i]["known"] = false;
+  }
   scene["obstacles"] = obstacles;
   scene["workspace"] = geometry["boundary"];
   scene["starts"] = geometry["starts"];

@@ -1,12 +1,15 @@
 // The lspbd run viewer: reads the run's data from <script id="lspbd-data"> (written by `lspbd view`) and draws
 // it with three.js -- the arm from its URDF animated by the logged joint angles, obstacles (moving ones
-// moving), demonstrations, reproductions, goal, contact events and the workspace box. 2-D data get a
-// top-down orthographic view. window.lspbdViewer exposes the state the browser test checks.
+// moving; those the controller was not told about fainter), what the depth cameras perceived
+// (perception.js), demonstrations, reproductions, goal, contact events and the workspace box. 2-D data get a
+// top-down orthographic view. window.lspbdViewer exposes the state the browser tests check.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { STLLoader } from 'three/addons/loaders/STLLoader.js';
 import URDFLoader from 'urdf-loader';
 import { interpolate, timeRange } from './series.js';
+import { v3, quaternionOfRows } from './geom.js';
+import { Perception } from './perception.js';
 
 const COLORS = [0x1f77b4, 0xff7f0e, 0x2ca02c, 0xd62728, 0x9467bd, 0x8c564b, 0xe377c2, 0x17becf, 0xbcbd22];
 const DEMO_COLOR = 0x7f7f7f;
@@ -18,16 +21,19 @@ function el(tag, attrs = {}, text) {
   return e;
 }
 
-// A point of the data as a 3-vector (2-D data lie in z = 0).
-const v3 = (p) => new THREE.Vector3(p[0], p[1], p.length > 2 ? p[2] : 0);
-
 function polyline(points, color, opacity = 1) {
   const g = new THREE.BufferGeometry().setFromPoints(points.map(v3));
   return new THREE.Line(g, new THREE.LineBasicMaterial({ color, transparent: opacity < 1, opacity }));
 }
 
+const OBSTACLE_COLOR = 0xb03030;
+
 function obstacleMesh(o) {
-  const mat = new THREE.MeshStandardMaterial({ color: 0xb03030, transparent: true, opacity: 0.45 });
+  // An unknown obstacle (the controller could only see it through the camera): a faint body under a
+  // wireframe, so that it differs from the known ones and from the perceived boxes (orange edges).
+  const known = o.known !== false;
+  const mat = new THREE.MeshStandardMaterial({ color: OBSTACLE_COLOR, transparent: true, opacity: known ? 0.45 : 0.15,
+                                               depthWrite: known });
   let mesh;
   if (o.type === 'sphere') {
     mesh = new THREE.Mesh(new THREE.SphereGeometry(o.radius, 32, 16), mat);
@@ -37,13 +43,12 @@ function obstacleMesh(o) {
     mesh.quaternion.setFromUnitVectors(new THREE.Vector3(0, 1, 0), v3(o.axis).normalize());
   } else if (o.type === 'cuboid') {
     mesh = new THREE.Mesh(new THREE.BoxGeometry(o.size[0], o.size[1], o.size[2]), mat);
-    const R = o.rotation;  // rows
-    const m = new THREE.Matrix4().set(R[0][0], R[0][1], R[0][2], 0, R[1][0], R[1][1], R[1][2], 0,
-                                      R[2][0], R[2][1], R[2][2], 0, 0, 0, 0, 1);
-    mesh.quaternion.setFromRotationMatrix(m);
+    mesh.quaternion.copy(quaternionOfRows(o.rotation));
   } else {
     throw new Error(`obstacle '${o.name}': unknown type '${o.type}'`);
   }
+  if (!known) mesh.add(new THREE.Mesh(mesh.geometry, new THREE.MeshBasicMaterial(
+    { color: OBSTACLE_COLOR, wireframe: true, transparent: true, opacity: 0.5 })));
   mesh.name = o.name;
   return mesh;
 }
@@ -145,15 +150,23 @@ class SceneView {
       g.add(m);
       if (i === 0) this.legend.push(['starts', '#333333']);
     });
-    (d.obstacles || []).forEach((o, i) => {
+    const obstacleLegend = new Set();
+    (d.obstacles || []).forEach((o) => {
       const mesh = obstacleMesh(o);
       const c = v3(o.center), vel = v3(o.velocity || [0, 0, 0]);
       mesh.update = (t) => { mesh.position.copy(c).addScaledVector(vel, Math.max(t, 0)); };
       g.add(mesh);
       this.movers.push(mesh);
       this.obstacles.push(mesh);
-      if (i === 0) this.legend.push(['obstacles', '#b03030']);
+      const entry = o.known === false ? ['unknown obstacles (true)', 'rgba(176,48,48,0.35)'] : ['obstacles', '#b03030'];
+      if (!obstacleLegend.has(entry[0])) { obstacleLegend.add(entry[0]); this.legend.push(entry); }
     });
+    if (d.perception) {
+      this.perception = new Perception(d.perception, 12 * this.markerSize());
+      g.add(this.perception.group);
+      this.movers.push(this.perception);
+      this.legend.push(...this.perception.legend);
+    }
     (d.contacts || []).forEach((c, i) => {
       // Drawn over everything (the contact is at the tool, inside its own shape), about the tool's size.
       const r = Math.max(this.markerSize() * 1.3, 1.15 * (d.tool_radius || 0));
@@ -288,6 +301,7 @@ function main() {
     view = new SceneView(doc.scenes[index], scene);
     const b = view.bounds();
     if (view.robot) b.expandByObject(view.group);
+    if (view.perception) b.union(view.perception.bounds());  // the cameras stand outside the workspace
     const centre = b.getCenter(new THREE.Vector3()), size = b.getSize(new THREE.Vector3()).length() || 1;
     if (view.dim === 2) {
       camera = new THREE.OrthographicCamera(-1, 1, 1, -1, -10 * size, 10 * size);
@@ -356,6 +370,13 @@ function main() {
     jointNames: () => (view.data.arm ? view.data.arm.joints.slice() : []),
     // Where the page draws each obstacle's centre at time tt (task frame): moving ones move.
     obstacleCentres: (tt) => { setTime(tt); return view.obstacles.map((m) => m.position.toArray()); },
+    // What the page draws of the depth cameras' frames at time tt: the frame shown per camera (index into
+    // perception.frames, -1 before its first arrives), the perceived boxes [cx, cy, cz, sx, sy, sz] and the
+    // number of voxel cubes.
+    perceivedAt: (tt) => {
+      setTime(tt);
+      return view.perception ? view.perception.state() : { frames: [], boxes: [], voxels: 0 };
+    },
     // Where the page draws the intruder's centre at time tt (task frame), null without one.
     intruderCentre: (tt) => { setTime(tt); return view.intruder ? view.intruder.position.toArray() : null; },
     // The arm's box in the task frame ([min, max], task units) and its mesh count, for checks and debugging.

@@ -16,11 +16,13 @@ export function interpolate(ts, values, t) {
   return values[lo].map((a, i) => a + w * (values[hi][i] - a));
 }
 
-// [first, last] time over the arm's log and the timed reproductions ([0, 0] when nothing is timed).
+// [first, last] time over the arm's log, the timed reproductions and the depth cameras' frame arrivals ([0, 0]
+// when nothing is timed).
 export function timeRange(scene) {
   let a = Infinity, b = -Infinity;
   const take = (ts) => { if (ts && ts.length) { a = Math.min(a, ts[0]); b = Math.max(b, ts[ts.length - 1]); } };
   if (scene.arm) take(scene.arm.t);
   (scene.reproductions || []).forEach((r) => take(r.t));
+  if (scene.perception) take((scene.perception.frames || []).map((f) => f.arrived).sort((x, y) => x - y));
   return Number.isFinite(a) ? [a, b] : [0, 0];
 }

@@ -4,9 +4,7 @@
 // file), and a screenshot that is not blank. Exit 0 when every check holds, 1 otherwise (the reasons on
 // stderr). Usage: node check-page.mjs PAGE.html SIM.csv TIME SCREENSHOT.png
 import fs from 'node:fs';
-import path from 'node:path';
-import puppeteer from 'puppeteer-core';
-import { PNG } from 'pngjs';
+import { withPage, checkScreenshot } from './browser.mjs';
 
 // OBSTACLES (optional): a JSON file of where each obstacle's centre must be at TIME (moving ones moved).
 const [page_file, sim_file, time_arg, shot_file, obstacles_file] = process.argv.slice(2);
@@ -29,77 +27,35 @@ function expectedAngles(file, t, re = /^q\d+$/) {
   return qi.map((i) => a[i] + w * (b[i] - a[i]));
 }
 
-const executablePath = process.env.CHROMIUM || '/usr/bin/chromium';
-const browser = await puppeteer.launch({
-  executablePath,
-  headless: true,
-  args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--window-size=1000,700'],
-  defaultViewport: { width: 1000, height: 700 },
-});
-try {
-  const page = await browser.newPage();
-  const url = 'file://' + path.resolve(page_file);
-  page.on('console', (m) => { if (m.type() === 'error') fail(`console error: ${m.text()}`); });
-  let crashed;
-  const crash = new Promise((resolve) => { crashed = resolve; });
-  page.on('pageerror', (e) => { fail(`page error: ${e.message}`); crashed(false); });
-  page.on('request', (r) => {
-    const u = r.url();
-    if (u !== url && !u.startsWith('data:') && !u.startsWith('blob:')) fail(`the page asked for ${u} (it must need nothing else)`);
-  });
-  await page.goto(url, { waitUntil: 'load' });
-  // Ready, or a script error first (then waiting longer would only delay the failure).
-  const ready = await Promise.race([
-    page.waitForFunction(() => window.lspbdViewer && window.lspbdViewer.ready, { timeout: 30000 }).then(() => true, () => false),
-    crash]);
-  if (!ready) {
-    fail('window.lspbdViewer never became ready');
+await withPage(page_file, fail, async (page) => {
+  const names = await page.evaluate(() => window.lspbdViewer.jointNames());
+  const got = await page.evaluate((t) => window.lspbdViewer.jointAngles(t), T);
+  const want = expectedAngles(sim_file, T);
+  if (!got || names.length !== want.length) {
+    fail(`the page reports ${names.length} joints, sim.csv has ${want.length}`);
   } else {
-    const names = await page.evaluate(() => window.lspbdViewer.jointNames());
-    const got = await page.evaluate((t) => window.lspbdViewer.jointAngles(t), T);
-    const want = expectedAngles(sim_file, T);
-    if (!got || names.length !== want.length) {
-      fail(`the page reports ${names.length} joints, sim.csv has ${want.length}`);
-    } else {
-      let worst = 0;
-      names.forEach((n, j) => { worst = Math.max(worst, Math.abs(got[n] - want[j])); });
-      console.log(`joint angles at t = ${T} s: page ${names.map((n) => got[n].toFixed(6)).join(' ')}`);
-      console.log(`                     sim.csv ${want.map((v) => v.toFixed(6)).join(' ')}  (worst |diff| ${worst.toExponential(2)} rad)`);
-      if (!(worst <= 1e-9)) fail(`joint angles differ from sim.csv by ${worst} rad at t = ${T} s`);
-    }
-    // With an intruder (sim.csv's intruder_x/y/z): the page draws its body where the log says it was.
-    const wantIntruder = expectedAngles(sim_file, T, /^intruder_[xyz]$/);
-    if (wantIntruder) {
-      const got = await page.evaluate((t) => window.lspbdViewer.intruderCentre(t), T);
-      const worst = got ? Math.max(...wantIntruder.map((v, i) => Math.abs(v - got[i]))) : Infinity;
-      console.log(`intruder at t = ${T} s: page ${JSON.stringify(got)}, sim.csv ${JSON.stringify(wantIntruder)}`);
-      if (!(worst <= 1e-9)) fail(`intruder drawn at ${JSON.stringify(got)}, not at sim.csv's ${JSON.stringify(wantIntruder)}`);
-    }
-    if (obstacles_file) {
-      const want = JSON.parse(fs.readFileSync(obstacles_file, 'utf8'));
-      const got = await page.evaluate((t) => window.lspbdViewer.obstacleCentres(t), T);
-      const worst = Math.max(...want.map((c, k) => Math.max(...c.map((v, i) => Math.abs(v - got[k][i])))));
-      console.log(`obstacle centres at t = ${T} s: page ${JSON.stringify(got)}, expected ${JSON.stringify(want)}`);
-      if (got.length !== want.length || !(worst <= 1e-9)) fail(`obstacles drawn at ${JSON.stringify(got)}, not ${JSON.stringify(want)}`);
-    }
-    await page.evaluate((t) => window.lspbdViewer.setTime(t), T);
-    // Only the WebGL canvas counts: the HTML controls and legend are hidden for the screenshot.
-    await page.evaluate(() => { document.getElementById('lspbd-ui').style.display = 'none'; });
-    await new Promise((r) => setTimeout(r, 300));
-    const png = PNG.sync.read(await page.screenshot({ path: shot_file }));
-    let drawn = 0;
-    const colours = new Set();
-    for (let i = 0; i < png.data.length; i += 4) {
-      const [r, g, b] = [png.data[i], png.data[i + 1], png.data[i + 2]];
-      if (r < 245 || g < 245 || b < 245) drawn++;
-      colours.add((r >> 3) << 10 | (g >> 3) << 5 | (b >> 3));
-    }
-    const share = drawn / (png.width * png.height);
-    console.log(`screenshot ${shot_file}: ${png.width}x${png.height}, ${(100 * share).toFixed(1)}% drawn, ${colours.size} colours`);
-    if (share < 0.01 || colours.size < 16) fail(`the screenshot is blank (${(100 * share).toFixed(2)}% drawn, ${colours.size} colours)`);
+    let worst = 0;
+    names.forEach((n, j) => { worst = Math.max(worst, Math.abs(got[n] - want[j])); });
+    console.log(`joint angles at t = ${T} s: page ${names.map((n) => got[n].toFixed(6)).join(' ')}`);
+    console.log(`                     sim.csv ${want.map((v) => v.toFixed(6)).join(' ')}  (worst |diff| ${worst.toExponential(2)} rad)`);
+    if (!(worst <= 1e-9)) fail(`joint angles differ from sim.csv by ${worst} rad at t = ${T} s`);
   }
-} finally {
-  await browser.close();
-}
+  // With an intruder (sim.csv's intruder_x/y/z): the page draws its body where the log says it was.
+  const wantIntruder = expectedAngles(sim_file, T, /^intruder_[xyz]$/);
+  if (wantIntruder) {
+    const got = await page.evaluate((t) => window.lspbdViewer.intruderCentre(t), T);
+    const worst = got ? Math.max(...wantIntruder.map((v, i) => Math.abs(v - got[i]))) : Infinity;
+    console.log(`intruder at t = ${T} s: page ${JSON.stringify(got)}, sim.csv ${JSON.stringify(wantIntruder)}`);
+    if (!(worst <= 1e-9)) fail(`intruder drawn at ${JSON.stringify(got)}, not at sim.csv's ${JSON.stringify(wantIntruder)}`);
+  }
+  if (obstacles_file) {
+    const want = JSON.parse(fs.readFileSync(obstacles_file, 'utf8'));
+    const got = await page.evaluate((t) => window.lspbdViewer.obstacleCentres(t), T);
+    const worst = Math.max(...want.map((c, k) => Math.max(...c.map((v, i) => Math.abs(v - got[k][i])))));
+    console.log(`obstacle centres at t = ${T} s: page ${JSON.stringify(got)}, expected ${JSON.stringify(want)}`);
+    if (got.length !== want.length || !(worst <= 1e-9)) fail(`obstacles drawn at ${JSON.stringify(got)}, not ${JSON.stringify(want)}`);
+  }
+  await checkScreenshot(page, T, shot_file, fail);
+});
 if (failures.length) { console.error(`${failures.length} check(s) failed`); process.exit(1); }
 console.log('page ok');

@@ -66,6 +66,16 @@ void obstacles_at(const std::vector<Obstacle>& initial, double t, std::vector<Ob
 //! Radius of the smallest sphere about reference_point() holding the solid (for cheap overlap tests).
 [[nodiscard]] double bounding_radius(const Obstacle& o) noexcept;
 
+//! The smallest signed distance from the segment a-b to the solid, and where on it (a + t (b - a), t in
+//! [0, 1]). The distance along the segment is convex (every shape here is): a golden-section search to
+//! 2e-4 of the segment's length, and its ends.
+struct SegmentDistance {
+  double distance = 0;
+  double t = 0;
+};
+[[nodiscard]] SegmentDistance segment_distance(const Obstacle& o, const Eigen::Vector3d& a,
+                                               const Eigen::Vector3d& b) noexcept;
+
 //! The distance function Gamma of the obstacle inflated by `margin` (Khansari-Zadeh & Billard 2012):
 //! Gamma = 1 + (signed_distance - margin) / (characteristic_radius + margin): 1 on the inflated surface,
 //! > 1 outside, growing linearly with the distance (for a sphere exactly |p - c| / (r + margin)), < 1 inside.

@@ -23,10 +23,12 @@ struct FeedStats {
 
 //! One arrived frame's result, kept for drawing when recording.
 struct PerceptionRecord {
+  int camera = 0;      //!< which of the run's cameras (set by the run that has several)
   double time = 0;     //!< s: when the frame was taken
   double arrived = 0;  //!< s: when its obstacles reached the controller (time + latency)
   std::vector<Obstacle> obstacles;
   Eigen::Matrix<double, Eigen::Dynamic, 3> voxels;  //!< the map's occupied voxels' centres
+  MapUpdate update{};                               //!< the frame's bookkeeping
 };
 
 class CameraFeed {

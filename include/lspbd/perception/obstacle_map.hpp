@@ -33,15 +33,23 @@ struct ObstacleMapParams {
   //! returns more than a voxel apart (0: 26-connected voxels only)
   int cluster_gap = 1;
   //! s: a voxel that a view passes through (its pixel sees farther, or nothing, for this long) is forgotten;
-  //! one its pixel does not reach (occluded, outside the view) is kept this much longer at most, `hold`
+  //! one behind a nearer return is kept while it is hidden; one outside the view or the camera's range is
+  //! kept `hold` after it was last seen at most
   double forget_after = 0.1;
   double hold = 2.0;
-  double self_margin = 0;  //!< task units added to each self capsule's radius (0: one voxel)
+  //! task units added to each self capsule's radius (0: three std-devs of the camera's depth noise at the
+  //! return's range, plus a tenth of a voxel)
+  double self_margin = 0;
   //! s: the velocity is the slope of the cluster's centre (the mean of its returns) over this much of its track
   double velocity_window = 0.5;
   //! s: a tracked cluster's box is the union of its boxes over this much of its track, each moved on by the
   //! track's velocity: a box that changed with each frame's returns would jolt the modulation
   double box_memory = 0.2;
+  //! task units: how deep an obstacle may reach behind what the camera sees of it (the box takes in this much
+  //! of its shadow along the view); 0: to the region's far side (a post seen from above reaches the table).
+  //! Over a region as large as the arm's reach, the far side makes one beam of every obstacle an oblique
+  //! camera sees.
+  double shadow_depth = 0;
   double max_speed =
       0;  //!< task units/s: the fastest a cluster may move to match the last frame's (0: 20 voxels/frame)
 };

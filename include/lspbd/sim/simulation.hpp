@@ -11,6 +11,7 @@
 
 #include "lspbd/io/io.hpp"
 #include "lspbd/motion/motion_model.hpp"
+#include "lspbd/perception/camera_feed.hpp"
 #include "lspbd/robot/arm.hpp"
 #include "lspbd/robot/controller.hpp"
 #include "lspbd/task/task.hpp"
@@ -93,6 +94,10 @@ struct SimOptions {
   //! The task's obstacles avoided as its reproduction.avoid_obstacles says (task_reproduction); false: the
   //! model's own motion through them, whatever the task says.
   bool avoid = true;
+  //! Seeds the task's depth cameras' noise (task key `sensors`; each camera k draws from camera_seed + k).
+  unsigned camera_seed = 1;
+  //! Keep each camera frame's perceived obstacles and occupied voxels (SimResult::perception), for drawing.
+  bool record_perception = false;
 };
 
 //! One contact of the arm with the scene (or one push): from MuJoCo's contacts, with what the joint-torque
@@ -135,8 +140,8 @@ struct SimMetrics {
   std::vector<long> limit_clamps_per_joint;  //!< control steps each joint's reference was held at its limit
   std::vector<ContactEvent> contacts;
   //! Per link (the one joint j moves, named as the URDF's child link): its smallest clearance from the task's
-  //! obstacles over the run, task units (the capsule of LinkAvoidanceParams::radius around its segment; +inf
-  //! without obstacles or link avoidance)
+  //! obstacles over the run, known or not, where they truly are, task units (the capsule of the link's radius
+  //! around its segment from its joint to the next; +inf without obstacles)
   std::vector<std::pair<std::string, double>> link_clearance;
   long link_slowed_steps = 0;  //!< control steps the tip task was slowed (or stopped) to keep a link clear
   //! The tool's smallest clearance over the run (its centre's signed distance to an obstacle where it is then,
@@ -150,7 +155,12 @@ struct SimMetrics {
   std::string resume;                //!< where the motion carried on after a reaction: "here" or "return"
   double observer_residual_max = 0;  //!< N m, largest |r_j| over the run outside contacts
   long accel_clamps = 0;             //!< control steps where a reaction's joint acceleration was held
-  double duration = 0;               //!< simulated s
+  //! The task's depth cameras: frames taken (all cameras), the most obstacles perceived at once, and the
+  //! longest map update (wall time on the map's thread, ms)
+  long camera_frames = 0;
+  int most_perceived = 0;
+  double perception_update_ms_max = 0;
+  double duration = 0;  //!< simulated s
   double wall_seconds = 0;
   int steps = 0;
 };
@@ -159,6 +169,8 @@ struct SimResult {
   NamedMatrix log;  //!< t, q*, qd*, ref_*, tool_* (task frame), f_* (N, base), contact
   SimMetrics metrics;
   Eigen::Vector3d goal = Eigen::Vector3d::Zero();  //!< the goal the run went to (task frame): the model's or options'
+  //! With SimOptions::record_perception: each camera frame's result, its times in motion time (s)
+  std::vector<perception::PerceptionRecord> perception;
 };
 
 //! The task frame of a task (its X_BG, task units to metres by `unit`).

@@ -19,6 +19,9 @@ namespace lspbd {
 //! distance from the camera (the boundary's centre, else the goal), the boundary as the region.
 [[nodiscard]] perception::ObstacleMapParams perception_defaults(const Task& task,
                                                                 const perception::DepthCamera& camera);
+//! The same for the task's camera k, over its own region when it has one (Task::camera_regions), the voxels
+//! sized at that region's centre. Throws InvalidArgument for k out of range.
+[[nodiscard]] perception::ObstacleMapParams perception_defaults(const Task& task, size_t k);
 
 //! What the cameras saw during one sensed reproduction.
 struct SensedRun {

@@ -36,6 +36,15 @@ struct DemoSource {
 };
 
 //! A task, as read from a task file.
+//! What a camera's obstacle map watches. `region`: the box (task frame) whose returns may be obstacles;
+//! unbounded (the default): the task's boundary. For whole-arm avoidance, the space the links pass through
+//! above the table. `shadow`: task units an obstacle may reach behind what is seen of it (0: to the region's
+//! far side; ObstacleMapParams::shadow_depth).
+struct CameraWatch {
+  Boundary region;
+  double shadow = 0;
+};
+
 struct Task {
   std::string name;
   std::filesystem::path path;                              //!< the task file
@@ -46,6 +55,8 @@ struct Task {
   std::vector<bool> obstacle_known;
   //! `sensors`: the depth cameras over the workspace (task frame, task units).
   std::vector<perception::DepthCamera> cameras;
+  //! Per camera: what its obstacle map watches (`sensors[k].region`, `sensors[k].shadow`).
+  std::vector<CameraWatch> camera_watch;
   Boundary boundary;
   double tool_diameter = 0;  //!< obstacles are inflated by half of it
   //! The task file's length unit, as its messages print it: mm (the robot layer reads task lengths x 0.001).

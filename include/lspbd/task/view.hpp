@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "lspbd/io/io.hpp"
+#include "lspbd/perception/camera_feed.hpp"
 #include "lspbd/task/task.hpp"
 
 namespace lspbd {
@@ -46,6 +47,11 @@ void add_simulation_log(nlohmann::json& scene, const NamedMatrix& log, const std
 //! for a body region that yields is not its planned path): a sphere of `radius` (task units) moved with the
 //! time. Nothing when the log has no such columns (no intruder, or a log before them).
 void add_intruder_log(nlohmann::json& scene, const NamedMatrix& log, double radius);
+//! Adds what the task's depth cameras perceived (scene key `perception`: the cameras, the voxel edge, and per
+//! frame its times, perceived boxes with their velocities and occupied voxels' centres), for the viewer to
+//! draw beside the true obstacles. Nothing without records.
+void add_perception_log(nlohmann::json& scene, const Task& task,
+                        const std::vector<perception::PerceptionRecord>& records);
 
 //! The view of a run folder: `lspbd simulate`'s (sim.csv, metrics.json), `lspbd experiment`'s (results.json,
 //! training_demos.csv, trajectories/) or `lspbd lasa`'s (rollouts/, one 2-D scene per shape). The task file
