@@ -105,7 +105,7 @@ perception::ObstacleMapParams perception_defaults(const Task& task, const percep
 
 perception::ObstacleMapParams perception_defaults(const Task& task, size_t k) {
   if (k >= task.cameras.size())
-    throw InvalidArgument(cat("perception: camera ", k, " of a task with ", task.cameras.size()));
+    throw InvalidArgument(cat("perception: no camera ", k, ": the task has ", task.cameras.size(), " (sensors, from 0)"));
   const CameraWatch w = k < task.camera_watch.size() ? task.camera_watch[k] : CameraWatch{};
   perception::ObstacleMapParams p = defaults_for(bounded(w.region) ? w.region : task.boundary, task.cameras[k]);
   p.shadow_depth = w.shadow;

@@ -51,12 +51,20 @@ obstacles:
   - {name: box, type: cuboid, center: [0, -71, -420], size: [200, 40, 80]}
 sensors:
   - {type: depth_camera, position: [1100, -350, -450], look_at: [0, -350, -450], resolution: [160, 120], rate: 30}
+  - {type: depth_camera, position: [0, 900, -450], look_at: [0, -350, -450], region: {min: [-200, -800, -900], max: [600, 200, 100]}, shadow: 150}
 )");
   const Task t = load_task(p);
+  ASSERT_EQ(t.camera_watch.size(), 2u);
+  // The first camera watches the boundary (none given: unbounded), the second its own region, 150 deep.
+  EXPECT_EQ(perception_defaults(t, size_t{0}).region.max, t.boundary.max);
+  EXPECT_EQ(perception_defaults(t, size_t{0}).shadow_depth, 0.0);
+  EXPECT_EQ(perception_defaults(t, size_t{1}).region.min, Eigen::Vector3d(-200, -800, -900));
+  EXPECT_EQ(perception_defaults(t, size_t{1}).shadow_depth, 150.0);
+  EXPECT_THROW((void)perception_defaults(t, size_t{2}), InvalidArgument);
   ASSERT_EQ(t.obstacle_known.size(), 2u);
   EXPECT_FALSE(t.obstacle_known[0]);
   EXPECT_TRUE(t.obstacle_known[1]);
-  ASSERT_EQ(t.cameras.size(), 1u);
+  ASSERT_EQ(t.cameras.size(), 2u);
   EXPECT_EQ(t.cameras[0].width, 160);
   EXPECT_NEAR(t.cameras[0].fov_x, 87 * M_PI / 180, 1e-12);  // a D435's defaults
   EXPECT_EQ(t.cameras[0].noise, 2.0);
