@@ -79,6 +79,9 @@ nlohmann::json metrics_json(const SimMetrics& m) {
           {"false_detections", m.false_detections},
           {"observer_residual_max_nm", m.observer_residual_max},
           {"accel_clamp_steps", m.accel_clamps},
+          {"camera_frames", m.camera_frames},
+          {"most_perceived_obstacles", m.most_perceived},
+          {"perception_update_ms_max", m.perception_update_ms_max},
           {"simulated_seconds", m.duration},
           {"wall_seconds", m.wall_seconds},
           {"realtime_factor", m.wall_seconds > 0 ? m.duration / m.wall_seconds : 0.0}};
