@@ -63,7 +63,8 @@ void bind_perception(py::module_& m) {
   m.def("perception_defaults", py::overload_cast<const Task&, size_t>(&perception_defaults), py::arg("task"),
         py::arg("index"),
         "The obstacle map's settings for the task's camera `index`, over its own region (sensors[k].region) if any.");
-  m.def("known_obstacles", &known_obstacles, py::arg("task"), "The obstacles the controller is given.");
+  m.def("known_obstacles", py::overload_cast<const Task&>(&known_obstacles), py::arg("task"),
+        "The obstacles the controller is given.");
   m.def(
       "reproduce_sensed",
       [](const Task& task, const MotionModel& model, const Eigen::VectorXd& start,

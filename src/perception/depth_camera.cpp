@@ -208,19 +208,22 @@ DepthFrame capture(const DepthCamera& camera, const RayCast& hit, double time, s
   return frame;
 }
 
+RayCast solids_cast(const std::vector<Obstacle>& solids, const std::vector<Capsule>& occluders) {
+  return [solids, occluders](const Vector3d& origin, const Vector3d& d) {
+    double t = kInf;
+    for (const Obstacle& o : solids) t = std::min(t, ray_hit(o, origin, d));
+    for (const Capsule& k : occluders) t = std::min(t, ray_hit(k, origin, d));
+    return t;
+  };
+}
+
 DepthFrame capture(const DepthCamera& camera, const std::vector<Obstacle>& scene, double time, std::mt19937_64& rng,
                    const std::vector<Capsule>& occluders) {
   if (!std::isfinite(time)) refuse(cat("capture time = ", time, " s must be finite"));
   validate(occluders);
   std::vector<Obstacle> now;
   obstacles_at(scene, time, now);
-  const RayCast hit = [&](const Vector3d& origin, const Vector3d& d) {
-    double t = kInf;
-    for (const Obstacle& o : now) t = std::min(t, ray_hit(o, origin, d));
-    for (const Capsule& k : occluders) t = std::min(t, ray_hit(k, origin, d));
-    return t;
-  };
-  return capture(camera, hit, time, rng);
+  return capture(camera, solids_cast(now, occluders), time, rng);
 }
 
 }  // namespace lspbd::perception

@@ -17,6 +17,7 @@
 #include "core/detail/files.hpp"
 #include "core/detail/format.hpp"
 #include "lspbd/core/error.hpp"
+#include "lspbd/task/sensors.hpp"
 #include "lspbd/task/task.hpp"
 #include "sim/human_contact.hpp"
 #include "sim/sim_camera.hpp"
@@ -564,9 +565,7 @@ static SimResult simulate_unchecked(const robot::Arm& arm, const MotionModel& mo
       // The controller is given the known ones, and the unknown ones only as the cameras perceive them
       // (from the first step: the map fills while the arm settles).
       const std::vector<Obstacle>& truth = any_moving ? obstacles_now : task.obstacles;
-      known_now.clear();
-      for (size_t k = 0; k < truth.size(); ++k)
-        if (k >= task.obstacle_known.size() || task.obstacle_known[k]) known_now.push_back(truth[k]);
+      known_obstacles(task, truth, known_now);
       if (sensing) cameras.at(t, m.get(), d.get(), known_now);
       if (step >= settle_steps) ctrl.set_obstacles(known_now);
       for (size_t k = 0; any_moving && k < obstacles_now.size(); ++k)

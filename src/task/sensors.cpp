@@ -73,10 +73,15 @@ std::vector<perception::DepthCamera> read_sensors(const Reader& rd, const YAML::
 
 }  // namespace detail
 
+void known_obstacles(const Task& task, const std::vector<Obstacle>& now, std::vector<Obstacle>& out) {
+  out.clear();
+  for (size_t i = 0; i < now.size(); ++i)
+    if (i >= task.obstacle_known.size() || task.obstacle_known[i]) out.push_back(now[i]);
+}
+
 std::vector<Obstacle> known_obstacles(const Task& task) {
   std::vector<Obstacle> out;
-  for (size_t i = 0; i < task.obstacles.size(); ++i)
-    if (i >= task.obstacle_known.size() || task.obstacle_known[i]) out.push_back(task.obstacles[i]);
+  known_obstacles(task, task.obstacles, out);
   return out;
 }
 
@@ -105,7 +110,8 @@ perception::ObstacleMapParams perception_defaults(const Task& task, const percep
 
 perception::ObstacleMapParams perception_defaults(const Task& task, size_t k) {
   if (k >= task.cameras.size())
-    throw InvalidArgument(cat("perception: no camera ", k, ": the task has ", task.cameras.size(), " (sensors, from 0)"));
+    throw InvalidArgument(
+        cat("perception: no camera ", k, ": the task has ", task.cameras.size(), " (sensors, from 0)"));
   const CameraWatch w = k < task.camera_watch.size() ? task.camera_watch[k] : CameraWatch{};
   perception::ObstacleMapParams p = defaults_for(bounded(w.region) ? w.region : task.boundary, task.cameras[k]);
   p.shadow_depth = w.shadow;
@@ -128,11 +134,7 @@ struct Perceiver {
     for (perception::CameraFeed& f : feeds) {
       while (t + 1e-12 >= f.next_frame()) {
         obstacles_at(truth, f.next_frame(), truth_now);
-        f.take_frame([&](const Vector3d& origin, const Vector3d& dir) {
-          double hit = INFINITY;
-          for (const Obstacle& o : truth_now) hit = std::min(hit, perception::ray_hit(o, origin, dir));
-          return hit;
-        });
+        f.take_frame(perception::solids_cast(truth_now));
       }
       f.perceived_at(t, out);
     }

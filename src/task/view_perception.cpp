@@ -39,10 +39,11 @@ void add_perception_log(json& scene, const Task& task, const std::vector<percept
     }
     json voxels = json::array();
     for (Eigen::Index i = 0; i < r.voxels.rows(); ++i) voxels.push_back(v3(r.voxels.row(i).transpose()));
-    frames.push_back({{"camera", r.camera}, {"taken", r.time}, {"arrived", r.arrived}, {"obstacles", boxes},
-                      {"voxels", voxels}});
+    frames.push_back(
+        {{"camera", r.camera}, {"taken", r.time}, {"arrived", r.arrived}, {"obstacles", boxes}, {"voxels", voxels}});
   }
-  scene["perception"] = {{"voxel", perception_defaults(task, size_t{0}).voxel}, {"cameras", cameras}, {"frames", frames}};
+  scene["perception"] = {
+      {"voxel", perception_defaults(task, size_t{0}).voxel}, {"cameras", cameras}, {"frames", frames}};
 }
 
 }  // namespace lspbd

@@ -10,6 +10,7 @@
 #include "lspbd/perception/map_thread.hpp"
 #include "lspbd/reproduce/generator.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/perception_scene.hpp"
 #include "support/test_models.hpp"
 
 using namespace lspbd;
@@ -17,21 +18,8 @@ using namespace lspbd::perception;
 using Eigen::Vector3d;
 
 namespace {
-DepthCamera camera() {
-  DepthCamera c;
-  c.position = Vector3d(0, -1200, 600);
-  c.look_at = Vector3d(0, 0, 0);
-  c.noise = 2;
-  c.dropout = 0.02;
-  c.max_range = 4000;
-  return c;
-}
-
-ObstacleMapParams params() {
-  ObstacleMapParams p;
-  p.voxel = 20;
-  return p;
-}
+DepthCamera camera() { return test::workspace_camera(); }
+ObstacleMapParams params() { return test::workspace_map(); }
 
 // A ball crossing the view at 40 mm/s.
 Obstacle ball() {

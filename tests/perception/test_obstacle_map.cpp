@@ -8,28 +8,15 @@
 
 #include "lspbd/core/error.hpp"
 #include "lspbd/perception/obstacle_map.hpp"
+#include "support/perception_scene.hpp"
 
 using namespace lspbd;
 using namespace lspbd::perception;
 using Eigen::Vector3d;
 
 namespace {
-// A camera 1.2 m from the workspace (mm), looking down at it at 30 Hz, 2 mm noise and 2% dropouts.
-DepthCamera camera() {
-  DepthCamera c;
-  c.position = Vector3d(0, -1200, 600);
-  c.look_at = Vector3d(0, 0, 0);
-  c.noise = 2;
-  c.dropout = 0.02;
-  c.max_range = 4000;
-  return c;
-}
-
-ObstacleMapParams params() {
-  ObstacleMapParams p;
-  p.voxel = 20;
-  return p;
-}
+DepthCamera camera() { return test::workspace_camera(); }
+ObstacleMapParams params() { return test::workspace_map(); }
 
 // Whether the box holds p (within tol).
 bool holds(const Obstacle& o, const Vector3d& p, double tol = 0) {

@@ -9,6 +9,7 @@
 #include "lspbd/robot/controller.hpp"
 #include "lspbd/sim/simulation.hpp"
 #include "lspbd/task/task.hpp"
+#include "support/paper_arm.hpp"
 
 using namespace lspbd;
 using Eigen::Vector3d;
@@ -16,26 +17,8 @@ using Eigen::VectorXd;
 
 namespace {
 
-struct Scene {
-  Task task = load_task(std::filesystem::path(LSPBD_EXAMPLES_DIR) / "paper_task.yaml");
-  robot::Arm arm = robot::Arm::from_urdf(std::filesystem::path(LSPBD_MODELS_DIR) / "iiwa14.urdf", "tool_tip");
-  std::unique_ptr<MotionModel> model;
-  Scene() {
-    TrainOptions o = task.model;
-    model = train(task_demonstrations(task), o);
-  }
-};
-
-using Origins = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, robot::kMaxJoints + 1>;
-
-// Where the joints' origins (base frame, m) are at `share` of a run's duration.
-Origins origins_at(const Scene& s, const sim::SimResult& run, double share) {
-  const auto row = static_cast<Eigen::Index>(share * run.metrics.duration / 0.01);
-  const VectorXd q = run.log.values.row(row).segment(1, 7).transpose();
-  Origins o;
-  s.arm.joint_origins(q, o);
-  return o;
-}
+using Scene = test::PaperArmScene;
+using test::Origins;
 
 double tool_path_distance(const sim::SimResult& r, const Vector3d& p) {
   const auto& names = r.log.names;
@@ -52,7 +35,7 @@ TEST(LinkAvoidance, AnObstacleOnlyTheElbowWouldMeetIsKeptClear) {
   Scene s;
   // A ball of radius 50 mm centred 30 mm above (base z) where the elbow (joint 4's origin) passes mid-run.
   const robot::TaskFrame frame = sim::task_frame(s.task);
-  const Origins mid = origins_at(s, sim::simulate(s.arm, *s.model, s.task, {}), 0.5);
+  const Origins mid = test::origins_at(s.arm, sim::simulate(s.arm, *s.model, s.task, {}), 0.5);
   const Vector3d above = frame.to_task(Vector3d(mid.col(3)) + Vector3d(0, 0, 0.03));
   s.task.obstacles.push_back({"shelf", Sphere{above, 50}});
 
@@ -99,7 +82,7 @@ TEST(LinkAvoidance, PlacementsAboutTheElbowAndWhereTheNullSpaceIsNotEnough) {
   for (const Case c : {Case{0.7, 3, {0, 0, 0.02}, 60, true}, Case{0.45, 3, {0.03, -0.03, 0.05}, 45, true},
                        Case{0.55, 4, {0, 0, 0.09}, 40, true}, Case{0.5, 4, {0, 0, 0.05}, 50, false}}) {
     Scene s;
-    const Origins o = origins_at(s, free_run, c.share);
+    const Origins o = test::origins_at(s.arm, free_run, c.share);
     const Vector3d at = frame.to_task(Vector3d(o.col(c.joint)) + c.offset);
     s.task.obstacles.push_back({"shelf", Sphere{at, c.radius}});
     sim::SimOptions opt;

@@ -3,11 +3,11 @@
 // Judged by MuJoCo's contacts and each link's clearance from the true ball.
 #include <gtest/gtest.h>
 
-#include "lspbd/motion/lssvm_model.hpp"
 #include "lspbd/robot/controller.hpp"
 #include "lspbd/sim/simulation.hpp"
 #include "lspbd/task/sensors.hpp"
 #include "lspbd/task/task.hpp"
+#include "support/paper_arm.hpp"
 
 using namespace lspbd;
 using Eigen::Vector3d;
@@ -15,15 +15,7 @@ using Eigen::VectorXd;
 
 namespace {
 
-struct Scene {
-  Task task = load_task(std::filesystem::path(LSPBD_EXAMPLES_DIR) / "paper_task.yaml");
-  robot::Arm arm = robot::Arm::from_urdf(std::filesystem::path(LSPBD_MODELS_DIR) / "iiwa14.urdf", "tool_tip");
-  std::unique_ptr<MotionModel> model;
-  Scene() {
-    TrainOptions o = task.model;
-    model = train(task_demonstrations(task), o);
-  }
-};
+using Scene = test::PaperArmScene;
 
 // The base-frame box (m) as the smallest task-frame box that holds it.
 Boundary task_box(const robot::TaskFrame& frame, const Vector3d& lo, const Vector3d& hi) {
@@ -45,9 +37,7 @@ TEST(SensedSimulation, AnUnknownObstacleOnlyTheElbowWouldMeetIsNeverTouched) {
   const robot::TaskFrame frame = sim::task_frame(s.task);
   // A ball of radius 50 mm centred 30 mm above (base z) where the elbow (joint 4's origin) passes mid-run.
   const sim::SimResult free_run = sim::simulate(s.arm, *s.model, s.task, {});
-  const auto row = static_cast<Eigen::Index>(0.5 * free_run.metrics.duration / 0.01);
-  Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, robot::kMaxJoints + 1> o;
-  s.arm.joint_origins(free_run.log.values.row(row).segment(1, 7).transpose(), o);
+  const test::Origins o = test::origins_at(s.arm, free_run, 0.5);
   const Vector3d ball_base = Vector3d(o.col(3)) + Vector3d(0, 0, 0.03);
   s.task.obstacles.push_back({"shelf", Sphere{frame.to_task(ball_base), 50}});
   s.task.obstacle_known.assign(s.task.obstacles.size(), true);

@@ -91,6 +91,9 @@ struct Capsule {
 
 //! The distance along the ray (origin, unit direction, task frame) to the first surface it meets, +inf if none.
 using RayCast = std::function<double(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir)>;
+//! The exact ray cast of `solids` (where they are: not moved) and `occluders` (both copied into it), for
+//! capture().
+[[nodiscard]] RayCast solids_cast(const std::vector<Obstacle>& solids, const std::vector<Capsule>& occluders = {});
 //! The same camera model over any scene `hit` casts (a physics engine's, say): one ray per pixel's centre, in
 //! row-major order, then the noise, dropout and range of capture() above, drawn alike from `rng`.
 [[nodiscard]] DepthFrame capture(const DepthCamera& camera, const RayCast& hit, double time, std::mt19937_64& rng);

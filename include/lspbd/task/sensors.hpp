@@ -12,6 +12,8 @@ namespace lspbd {
 
 //! The obstacles the controller is given: those the task declares known (their poses at t = 0).
 [[nodiscard]] std::vector<Obstacle> known_obstacles(const Task& task);
+//! The known ones of `now` (the task's obstacles in their order, moved: obstacles_at()) into `out`.
+void known_obstacles(const Task& task, const std::vector<Obstacle>& now, std::vector<Obstacle>& out);
 //! Whether the task has an obstacle only a sensor can reveal.
 [[nodiscard]] bool has_unknown_obstacles(const Task& task) noexcept;
 
