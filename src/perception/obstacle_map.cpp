@@ -146,8 +146,11 @@ MapUpdate ObstacleMap::update(const DepthFrame& frame, const DepthCamera& camera
   return u;
 }
 
-// A voxel the frame did not see: if its pixel sees beyond it (or sees nothing within the range), the view
-// passes through it; after forget_after of that it is forgotten. One behind a nearer return is kept while it
+// A voxel the frame did not see: if the pixels about its centre's (the 3 x 3 its 1.5-pixel footprint
+// spans) all see beyond it (or nothing within the range), the view passes through it; after forget_after of
+// that it is forgotten. One pixel would do at the voxel's centre only: a voxel on an obstacle's rim has its
+// centre beside the obstacle's outline, and its pixel sees the background once the rim's own returns are
+// hidden (an arm in front). One behind a nearer return is kept while it
 // is hidden (an arm passing in front of an obstacle for seconds must not make it vanish); one outside the
 // image or the range, at most `hold` after it was last seen.
 void ObstacleMap::clear_seen_through(const DepthFrame& frame, const DepthCamera& camera, MapUpdate& u) {
@@ -166,8 +169,10 @@ void ObstacleMap::clear_seen_through(const DepthFrame& frame, const DepthCamera&
       const double z = (*px)(2);
       if (col >= 0 && row >= 0 && col < frame.depth.cols() && row < frame.depth.rows() && z >= camera.min_range &&
           z <= camera.max_range) {
-        const double d = frame.depth(row, col);
-        through = std::isnan(d) ? true : d > z + p_.voxel;
+        through = true;
+        for (Eigen::Index r = std::max<Eigen::Index>(row - 1, 0); r <= std::min(row + 1, frame.depth.rows() - 1); ++r)
+          for (Eigen::Index c = std::max<Eigen::Index>(col - 1, 0); c <= std::min(col + 1, frame.depth.cols() - 1); ++c)
+            if (const double d = frame.depth(r, c); !std::isnan(d) && d <= z + p_.voxel) through = false;
         hidden = !through;
       }
     }

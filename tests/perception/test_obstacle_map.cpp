@@ -77,6 +77,31 @@ TEST(ObstacleMap, AMovingBallIsTrackedAndLeavesNoGhost) {
   EXPECT_EQ(o.name, track) << "one track from 1 s on";
 }
 
+// A ball that an arm's link hides from the camera for 3 s (longer than `hold`) stays an obstacle: a voxel
+// behind a nearer return is kept, and one on the ball's rim, whose centre's pixel sees past the ball's
+// outline, is not taken as seen through.
+TEST(ObstacleMap, ABallHiddenBehindALinkIsKept) {
+  const DepthCamera cam = camera();
+  const Vector3d c(100, 0, 50);
+  const Obstacle ball{"ball", Sphere{c, 60}};
+  ObstacleMap map(params());
+  std::mt19937_64 rng(4);
+  double t = run(map, cam, {ball}, 0, 0.5, rng);
+  // A link 30% of the way from the ball to the camera, wide enough to hide it whole.
+  const Vector3d at = c + 0.3 * (cam.position - c);
+  const Capsule link{at - Vector3d(300, 0, 0), at + Vector3d(300, 0, 0), 80};
+  const DepthFrame seen = capture(cam, {ball}, t, rng, {link});
+  for (Eigen::Index i = 0; i < seen.points.rows(); ++i)
+    ASSERT_GT((seen.points.row(i).transpose() - c).norm(), 70.0) << "the link must hide the ball whole";
+  map.set_self({link});  // the link's own returns are not obstacles
+  const size_t before = map.occupied();
+  t = run(map, cam, {ball}, t + 1 / cam.rate, t + 3.5, rng, {link});
+  bool held = false;
+  for (const Obstacle& o : map.obstacles()) held = held || holds(o, c);
+  EXPECT_TRUE(held) << "the ball, hidden since 0.5 s, at " << t << " s";
+  EXPECT_EQ(map.occupied(), before) << "every voxel of the ball kept while hidden";
+}
+
 TEST(ObstacleMap, StrayReturnsAndTheRobotsOwnLinksAreNotObstacles) {
   const DepthCamera cam = camera();
   std::mt19937_64 rng(9);
