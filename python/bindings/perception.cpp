@@ -55,6 +55,8 @@ void bind_perception(py::module_& m) {
             (void)map.update(f, c);
           },
           py::arg("frame"), py::arg("camera"))
+      .def("set_known", &perception::ObstacleMap::set_known, py::arg("obstacles"),
+           "the declared obstacles where they are at the next frame: their returns are not obstacles again")
       .def_property_readonly("obstacles", &perception::ObstacleMap::obstacles)
       .def("voxel_centres", &perception::ObstacleMap::voxel_centres, "the occupied voxels' centres, task frame");
   m.def("perception_defaults", py::overload_cast<const Task&, const perception::DepthCamera&>(&perception_defaults),

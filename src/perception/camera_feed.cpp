@@ -9,11 +9,11 @@ CameraFeed::CameraFeed(const DepthCamera& camera, const ObstacleMapParams& param
   seen_ = map_->make_target();
 }
 
-void CameraFeed::take_frame(const RayCast& cast, std::vector<Capsule> self) {
+void CameraFeed::take_frame(const RayCast& cast, std::vector<Capsule> self, std::vector<Obstacle> known) {
   DepthFrame f = capture(camera_, cast, next_, rng_);
   ++stats_.frames;
   stats_.returns += f.points.rows();
-  in_flight_.push_back({std::move(f), std::move(self)});
+  in_flight_.push_back({std::move(f), std::move(self), std::move(known)});
   // The k-th frame's time from k, not by summing periods: no drift over long runs.
   next_ = static_cast<double>(++taken_) / camera_.rate;
 }
@@ -23,7 +23,7 @@ void CameraFeed::perceived_at(double t, std::vector<Obstacle>& out) {
   while (!in_flight_.empty() && available_at(camera_, in_flight_.front().frame) <= t + kEps) {
     InFlight& f = in_flight_.front();
     const double time = f.frame.time;
-    map_->wait(map_->submit(std::move(f.frame), std::move(f.self)));
+    map_->wait(map_->submit(std::move(f.frame), std::move(f.self), std::move(f.known)));
     in_flight_.pop_front();
     (void)map_->take(seen_);
     if (record_)

@@ -33,7 +33,7 @@ ObstacleMapThread::~ObstacleMapThread() {
   thread_.join();
 }
 
-long ObstacleMapThread::submit(DepthFrame frame, std::vector<Capsule> self) {
+long ObstacleMapThread::submit(DepthFrame frame, std::vector<Capsule> self, std::vector<Obstacle> known) {
   long number = 0;
   {
     const std::lock_guard lock(jobs_m_);
@@ -42,7 +42,7 @@ long ObstacleMapThread::submit(DepthFrame frame, std::vector<Capsule> self) {
       ++stats_.dropped;
       done_ = std::max(done_, job_->number);
     }
-    job_ = Job{number, std::move(frame), std::move(self)};
+    job_ = Job{number, std::move(frame), std::move(self), std::move(known)};
     ++stats_.submitted;
   }
   jobs_cv_.notify_one();
@@ -63,6 +63,7 @@ void ObstacleMapThread::run() {
     }
     const auto t0 = std::chrono::steady_clock::now();
     map_.set_self(std::move(job.self));
+    map_.set_known(std::move(job.known));
     MapUpdate u;
     try {
       u = map_.update(job.frame, camera_);

@@ -51,6 +51,10 @@ Eigen::Vector3d track_velocity(const Samples& history, double time, const Params
 
 std::vector<ObstacleMap::Found> ObstacleMap::find_clusters(const DepthCamera& camera, double time) {
   std::vector<Found> found;
+  // The boxes are aligned with the camera's axes (lo, hi in that frame): the shadow runs along the view, and
+  // a box along the task's axes about an oblique shadow would be a cube about a beam.
+  box_axes_ = camera_axes(camera);
+  const Eigen::Vector3d pad = 0.5 * p_.voxel * box_axes_.cwiseAbs().colwise().sum().transpose();  // a voxel's half
   std::unordered_map<std::uint64_t, int> label;
   label.reserve(voxels_.size());
   std::vector<std::uint64_t> stack;
@@ -67,8 +71,8 @@ std::vector<ObstacleMap::Found> ObstacleMap::find_clusters(const DepthCamera& ca
     while (!stack.empty()) {
       const std::uint64_t k = stack.back();
       stack.pop_back();
-      const Eigen::Vector3d c = centre(k);
-      lo = lo.cwiseMin(c), hi = hi.cwiseMax(c), sum += c, ++n;
+      const Eigen::Vector3d c = centre(k), cb = box_axes_.transpose() * c;
+      lo = lo.cwiseMin(cb), hi = hi.cwiseMax(cb), sum += c, ++n;
       if (const Voxel& vx = voxels_.at(k); vx.last_seen == time) seen_sum += vx.sum, seen += vx.returns;
       for (int dx = -r; dx <= r; ++dx)
         for (int dy = -r; dy <= r; ++dy)
@@ -78,7 +82,7 @@ std::vector<ObstacleMap::Found> ObstacleMap::find_clusters(const DepthCamera& ca
           }
     }
     if (n < p_.min_cluster_voxels) continue;
-    lo.array() -= 0.5 * p_.voxel, hi.array() += 0.5 * p_.voxel;
+    lo -= pad, hi += pad;
     // The camera sees the near side only, and what lies behind it is unknown: the box takes in its shadow,
     // along the view to the region's far side (a post seen from above reaches down to the table; a ball seen
     // from the side becomes a beam). In an unbounded region, half the visible width (a ball's half-shell
@@ -86,7 +90,7 @@ std::vector<ObstacleMap::Found> ObstacleMap::find_clusters(const DepthCamera& ca
     const Eigen::Vector3d centroid = sum / n, view = (centroid - camera.position).normalized();
     double depth = shadow_length(p_.region, centroid, view, 0.5 * (hi - lo).maxCoeff());
     if (p_.shadow_depth > 0) depth = std::min(depth, p_.shadow_depth);
-    const Eigen::Vector3d shift = view * depth;
+    const Eigen::Vector3d shift = box_axes_.transpose() * (view * depth);
     lo = lo.cwiseMin(lo + shift), hi = hi.cwiseMax(hi + shift);
     // Its centre: the mean of this frame's returns in it (the voxels' own centres move in voxel steps).
     found.push_back({lo, hi, seen > 0 ? Eigen::Vector3d(seen_sum / static_cast<double>(seen)) : centroid, seen});
@@ -152,12 +156,12 @@ void ObstacleMap::track(const std::vector<Found>& found, double time, MapUpdate&
     Eigen::Vector3d lo = f.lo, hi = f.hi;
     for (const Sample& h : t.history)
       if (time - h.time <= p_.box_memory) {
-        const Eigen::Vector3d moved = t.velocity * (time - h.time);
+        const Eigen::Vector3d moved = box_axes_.transpose() * (t.velocity * (time - h.time));
         lo = lo.cwiseMin(h.lo + moved), hi = hi.cwiseMax(h.hi + moved);
       }
     Obstacle o;
     o.name = "seen " + std::to_string(t.id);
-    o.shape = Cuboid{0.5 * (lo + hi), hi - lo, Eigen::Matrix3d::Identity()};
+    o.shape = Cuboid{box_axes_ * (0.5 * (lo + hi)), hi - lo, box_axes_};
     o.velocity = t.velocity;
     out.push_back(std::move(o));
     tracks.push_back(std::move(t));

@@ -89,13 +89,15 @@ MapUpdate ObstacleMap::update(const DepthFrame& frame, const DepthCamera& camera
   u.returns = frame.points.rows();
   const double reach = static_cast<double>(kOffset - 1) * p_.voxel;
   // The robot's own returns lie on its capsules within the depth noise: three of its std-devs (at the return's
-  // range) by default. A wider margin hides an obstacle the arm passes close by, just when it matters.
+  // range) by default, as a declared obstacle's on its surface. A wider margin hides an obstacle the arm passes close
+  // by, just when it matters.
   const auto self_margin = [&](const Eigen::Vector3d& p) {
     if (p_.self_margin > 0) return p_.self_margin;
     const double z = (p - camera.position).norm();
     return 3 * (camera.noise + camera.noise_quadratic * z * z) + 0.1 * p_.voxel;
   };
-  // Returns per voxel this frame, the robot's own and those outside the map's index range left out.
+  // Returns per voxel this frame, the robot's own, the declared obstacles' and those outside the map's index
+  // range left out.
   struct Count {
     int n = 0;
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
@@ -108,13 +110,17 @@ MapUpdate ObstacleMap::update(const DepthFrame& frame, const DepthCamera& camera
       ++u.outside_returns;
       continue;
     }
-    bool own = false;
-    if (!self_.empty()) {
-      const double margin = self_margin(p);
-      for (const Capsule& c : self_) own = own || segment_distance(c, p) <= c.radius + margin;
+    if (self_.empty() && known_.empty()) {
+      Count& c = counts[key(p)];
+      ++c.n, c.sum += p;
+      continue;
     }
-    if (own) {
-      ++u.self_returns;
+    const double margin = self_margin(p);  // the same noise about a declared obstacle's surface
+    bool own = false, known = false;
+    for (const Capsule& c : self_) own = own || segment_distance(c, p) <= c.radius + margin;
+    for (const Obstacle& o : known_) known = known || (!own && signed_distance(o, p) <= margin);
+    if (own || known) {
+      ++(own ? u.self_returns : u.known_returns);
       continue;
     }
     Count& c = counts[key(p)];

@@ -49,8 +49,9 @@ void SimCameras::at(double t, const mjModel* m, const mjData* d, std::vector<Obs
     const mjtNum hit = mj_ray(m, d, p.data(), v.data(), nullptr, 1, -1, &geom);
     return hit >= 0 ? hit / frame_.unit : INFINITY;
   };
+  const auto known = static_cast<std::ptrdiff_t>(out.size());  // the declared ones come first
   for (perception::CameraFeed& f : feeds_) {
-    if (t + 1e-12 >= f.next_frame()) f.take_frame(cast, arm_capsules(m, d, frame_));
+    if (t + 1e-12 >= f.next_frame()) f.take_frame(cast, arm_capsules(m, d, frame_), {out.begin(), out.begin() + known});
     f.perceived_at(t, out);
   }
 }

@@ -23,7 +23,8 @@ class SimCameras {
   //! One feed per task camera, with the task's perception defaults; `record` keeps each frame's result.
   SimCameras(const Task& task, const robot::TaskFrame& frame, unsigned seed, bool record);
   [[nodiscard]] bool empty() const noexcept { return feeds_.empty(); }
-  //! Takes the frames due by t from the scene as d has it, and appends the obstacles perceived by then.
+  //! Takes the frames due by t from the scene as d has it, and appends the obstacles perceived by then to
+  //! `out`, which holds the declared obstacles (their returns are dropped, as the arm's).
   void at(double t, const mjModel* m, const mjData* d, std::vector<Obstacle>& out);
   [[nodiscard]] const std::vector<perception::CameraFeed>& feeds() const noexcept { return feeds_; }
 

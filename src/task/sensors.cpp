@@ -121,10 +121,11 @@ perception::ObstacleMapParams perception_defaults(const Task& task, size_t k) {
 namespace {
 // The cameras' side of a sensed reproduction: each camera's frames of the true scene, cast exactly.
 struct Perceiver {
+  const Task& task;
   std::vector<perception::CameraFeed> feeds;
-  std::vector<Obstacle> truth_now;
+  std::vector<Obstacle> truth_now, known_then;
 
-  Perceiver(const Task& task, unsigned seed) {
+  Perceiver(const Task& task, unsigned seed) : task(task) {
     feeds.reserve(task.cameras.size());
     for (size_t k = 0; k < task.cameras.size(); ++k)
       feeds.emplace_back(task.cameras[k], perception_defaults(task, k), seed + static_cast<unsigned>(k));
@@ -134,7 +135,8 @@ struct Perceiver {
     for (perception::CameraFeed& f : feeds) {
       while (t + 1e-12 >= f.next_frame()) {
         obstacles_at(truth, f.next_frame(), truth_now);
-        f.take_frame(perception::solids_cast(truth_now));
+        known_obstacles(task, truth_now, known_then);  // the map drops what is declared
+        f.take_frame(perception::solids_cast(truth_now), {}, known_then);
       }
       f.perceived_at(t, out);
     }

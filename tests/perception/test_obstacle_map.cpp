@@ -21,7 +21,7 @@ ObstacleMapParams params() { return test::workspace_map(); }
 // Whether the box holds p (within tol).
 bool holds(const Obstacle& o, const Vector3d& p, double tol = 0) {
   const auto& b = std::get<Cuboid>(o.shape);
-  return ((p - b.center).cwiseAbs().array() <= 0.5 * b.size.array() + tol).all();
+  return ((b.rotation.transpose() * (p - b.center)).cwiseAbs().array() <= 0.5 * b.size.array() + tol).all();
 }
 
 // Feeds frames of `scene` from t0 to t1 at the camera's rate; returns the time of the last frame.

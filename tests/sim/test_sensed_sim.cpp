@@ -48,38 +48,37 @@ TEST(SensedSimulation, AnUnknownObstacleOnlyTheElbowWouldMeetIsNeverTouched) {
             << blind.metrics.peak_contact_force << " N\n";
   ASSERT_FALSE(blind.metrics.contacts.empty()) << "the controller must not know the ball without a camera";
 
-  // One camera 1.2 m from the ball, level with it and to the side, watching the arm's space above the table.
-  perception::DepthCamera cam;
-  cam.position = frame.to_task(ball_base + Vector3d(0, -1.2, 0.1));
-  cam.look_at = frame.to_task(ball_base);
-  cam.up = frame.pose.linear().transpose() * Vector3d::UnitZ();
-  cam.noise = 2, cam.dropout = 0.02, cam.latency = 0.033, cam.min_range = 200, cam.max_range = 4000;
-  s.task.cameras = {cam};
-  // An obstacle reaches at most 150 mm behind what is seen of it: over the arm's whole space, the shadow to
-  // the region's far side would make each obstacle an oblique beam across the tool's path.
-  s.task.camera_watch = {{task_box(frame, Vector3d(-0.4, -1.0, 0.05), Vector3d(1.1, 1.0, 1.3)), 150}};
-  sim::SimOptions opt;
-  opt.record_perception = true;
-  const sim::SimResult r = sim::simulate(s.arm, *s.model, s.task, opt);
-  std::cout << "seen: " << r.metrics.status << ", final error " << r.metrics.final_error << " mm, "
-            << r.metrics.contacts.size() << " contacts, " << r.metrics.camera_frames << " frames, up to "
-            << r.metrics.most_perceived << " perceived, longest update " << r.metrics.perception_update_ms_max
-            << " ms; true clearance";
-  double smallest = INFINITY;
-  for (const auto& [link, c] : r.metrics.link_clearance)
-    std::cout << " " << link << " " << c, smallest = std::min(smallest, c);
-  std::cout << " mm\n";
-  EXPECT_TRUE(r.metrics.contacts.empty());
-  EXPECT_TRUE(r.metrics.links_in_contact.empty());
-  EXPECT_GT(smallest, 0.0);
-  // Not yet asserted: that the run reaches the goal. The perceived boxes (the ball's and the known
-  // obstacles', each with 150 mm of shadow along the view) leave the elbow no way past: the link avoidance
-  // holds the arm clear and the run times out (docs/design.md, "Perception").
-  EXPECT_GT(r.metrics.camera_frames, 0);
-  ASSERT_FALSE(r.perception.empty());
-  // The ball is among the perceived boxes (its centre inside one) once the first frame has arrived.
-  bool held = false;
-  for (const Obstacle& ob : r.perception.back().obstacles)
-    held = held || signed_distance(ob, frame.to_task(ball_base)) < 0;
-  EXPECT_TRUE(held);
+  // One camera 1.2 m from the ball, level with it, on either side or in front, watching the arm's space above
+  // the table. An obstacle reaches at most 150 mm behind what is seen of it: over the arm's whole space, the
+  // shadow to the region's far side would make a beam of it across where the links pass.
+  for (const Vector3d& offset : {Vector3d(0, -1.2, 0.1), Vector3d(0, 1.2, 0.1), Vector3d(1.2, 0, 0.3)}) {
+    perception::DepthCamera cam;
+    cam.position = frame.to_task(ball_base + offset);
+    cam.look_at = frame.to_task(ball_base);
+    cam.up = frame.pose.linear().transpose() * Vector3d::UnitZ();
+    cam.noise = 2, cam.dropout = 0.02, cam.latency = 0.033, cam.min_range = 200, cam.max_range = 4000;
+    s.task.cameras = {cam};
+    s.task.camera_watch = {{task_box(frame, Vector3d(-0.4, -1.0, 0.05), Vector3d(1.1, 1.0, 1.3)), 150}};
+    sim::SimOptions opt;
+    opt.record_perception = true;
+    const sim::SimResult r = sim::simulate(s.arm, *s.model, s.task, opt);
+    std::cout << "camera at the ball + (" << offset.transpose() << ") m: " << r.metrics.status << ", final error "
+              << r.metrics.final_error << " mm, " << r.metrics.contacts.size() << " contacts, "
+              << r.metrics.camera_frames << " frames, up to " << r.metrics.most_perceived
+              << " perceived, longest update " << r.metrics.perception_update_ms_max << " ms; true clearance";
+    double smallest = INFINITY;
+    for (const auto& [link, c] : r.metrics.link_clearance)
+      std::cout << " " << link << " " << c, smallest = std::min(smallest, c);
+    std::cout << " mm\n";
+    EXPECT_TRUE(r.metrics.contacts.empty());
+    EXPECT_TRUE(r.metrics.links_in_contact.empty());
+    EXPECT_GT(smallest, 0.0);
+    EXPECT_TRUE(r.metrics.reached_goal) << r.metrics.status << ", " << r.metrics.final_error << " mm";
+    ASSERT_FALSE(r.perception.empty());
+    // The ball is among the perceived boxes (its centre inside one) at the last frame.
+    bool held = false;
+    for (const Obstacle& ob : r.perception.back().obstacles)
+      held = held || signed_distance(ob, frame.to_task(ball_base)) < 0;
+    EXPECT_TRUE(held);
+  }
 }

@@ -40,8 +40,8 @@ class CameraFeed {
   //! s: when the next frame is due (the first at 0, then every 1 / rate).
   [[nodiscard]] double next_frame() const noexcept { return next_; }
   //! Takes the frame due at next_frame() through `cast` (the scene as it is then), with the robot's own
-  //! capsules then (the map drops their returns); it arrives after the camera's latency.
-  void take_frame(const RayCast& cast, std::vector<Capsule> self = {});
+  //! capsules and the declared obstacles then (the map drops their returns); it arrives after the latency.
+  void take_frame(const RayCast& cast, std::vector<Capsule> self = {}, std::vector<Obstacle> known = {});
   //! Hands the frames that have arrived by t to the map (and waits for their update: in scene time the
   //! update overlaps nothing), then appends to `out` the newest perceived obstacles, each moved on by its
   //! velocity from its frame's time to t.
@@ -54,6 +54,7 @@ class CameraFeed {
   struct InFlight {
     DepthFrame frame;
     std::vector<Capsule> self;
+    std::vector<Obstacle> known;
   };
   DepthCamera camera_;
   std::unique_ptr<ObstacleMapThread> map_;

@@ -43,10 +43,11 @@ class ObstacleMapThread {
   ObstacleMapThread(const ObstacleMapThread&) = delete;
   ObstacleMapThread& operator=(const ObstacleMapThread&) = delete;
 
-  //! Hands a frame, with the robot's own capsules where they were when it was taken, to the map's thread,
-  //! and returns its number. Never waits for an update: a frame the map has not started on is replaced (the
-  //! newest frame wins, as on a camera driver's queue of one). Frames must come in time order.
-  long submit(DepthFrame frame, std::vector<Capsule> self);
+  //! Hands a frame, with the robot's own capsules and the declared obstacles where they were when it was
+  //! taken (ObstacleMap::set_self, set_known), to the map's thread, and returns its number. Never waits for an update:
+  //! a frame the map has not started on is replaced (the newest frame wins, as on a camera driver's queue of one).
+  //! Frames must come in time order.
+  long submit(DepthFrame frame, std::vector<Capsule> self, std::vector<Obstacle> known = {});
   //! The newest result into `out` when it is newer than out.frame; false (out untouched) when there is none,
   //! or the map's thread is publishing at this instant. Never waits, never throws; allocates nothing into a
   //! make_target() result while the obstacles fit its capacity (past it, it grows: none is ever left out).
@@ -65,6 +66,7 @@ class ObstacleMapThread {
     long number = -1;
     DepthFrame frame;
     std::vector<Capsule> self;
+    std::vector<Obstacle> known;
   };
   ObstacleMap map_;
   DepthCamera camera_;

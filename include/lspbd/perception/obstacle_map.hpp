@@ -1,8 +1,8 @@
 #pragma once
 // Obstacles from depth returns: a voxel occupancy map that the camera's returns fill and its views clear,
-// its occupied voxels grouped into clusters (voxels at most cluster_gap empty voxels apart), each cluster an
-// axis-aligned box the modulation and the arm's link avoidance use as any declared obstacle, with a velocity from the
-// cluster's motion between frames.
+// its occupied voxels grouped into clusters (voxels at most cluster_gap empty voxels apart), each cluster a
+// box aligned with the camera's axes (its shadow along the view) that the modulation and the arm's link
+// avoidance use as any declared obstacle, with a velocity from the cluster's motion between frames.
 //
 // Why not OctoMap: its log-odds ray casting updates every voxel along every ray (19,200 rays of ~50 voxels
 // per frame at 160 x 120), where the clearing here projects each occupied voxel into the depth image once
@@ -58,6 +58,7 @@ struct ObstacleMapParams {
 struct MapUpdate {
   long returns = 0;           //!< returns in the frame
   long self_returns = 0;      //!< dropped as the robot's own (inside a self capsule)
+  long known_returns = 0;     //!< dropped as on a declared obstacle (set_known)
   long outside_returns = 0;   //!< dropped outside the region
   long isolated_returns = 0;  //!< in voxels with fewer than min_returns
   long cleared = 0;           //!< voxels forgotten this frame
@@ -72,6 +73,9 @@ class ObstacleMap {
   //! The robot's own capsules (links and tool, task frame) for the next update: returns inside them are not
   //! obstacles.
   void set_self(std::vector<Capsule> self) { self_ = std::move(self); }
+  //! The declared obstacles (task frame, where they are at the next frame): their returns are not obstacles
+  //! again (a box of their seen part and shadow, larger than them, would stand beside each).
+  void set_known(std::vector<Obstacle> known) { known_ = std::move(known); }
   //! One frame from `camera` (its pose and intrinsics: the frame's depth image clears what it sees through).
   MapUpdate update(const DepthFrame& frame, const DepthCamera& camera);
   //! The clusters as obstacles (task frame, with their velocities), named "seen 1", "seen 2", ... by track.
@@ -90,7 +94,7 @@ class ObstacleMap {
   };
   struct Sample {
     double time = 0;
-    Eigen::Vector3d centre, lo, hi;  // the mean of its returns, and its box
+    Eigen::Vector3d centre, lo, hi;  // the mean of its returns (task frame), and its box (the camera's axes)
   };
   struct Track {
     int id = 0;
@@ -99,6 +103,8 @@ class ObstacleMap {
   };
   ObstacleMapParams p_;
   std::vector<Capsule> self_;
+  std::vector<Obstacle> known_;
+  Eigen::Matrix3d box_axes_ = Eigen::Matrix3d::Identity();  // the camera's axes: boxes' lo, hi are in them
   std::unordered_map<std::uint64_t, Voxel> voxels_;
   std::vector<Track> tracks_;
   std::vector<Obstacle> obstacles_;
@@ -109,7 +115,7 @@ class ObstacleMap {
   [[nodiscard]] static std::uint64_t offset(std::uint64_t key, int dx, int dy, int dz) noexcept;
   [[nodiscard]] Eigen::Vector3d centre(std::uint64_t key) const noexcept;
   void clear_seen_through(const DepthFrame& frame, const DepthCamera& camera, MapUpdate& u);
-  struct Found {  // one frame's cluster: its box, the mean of its returns, their count
+  struct Found {  // one frame's cluster: its box (the camera's axes), the mean of its returns, their count
     Eigen::Vector3d lo, hi, at;
     long seen = 0;
   };
