@@ -2,9 +2,15 @@
 // clearing, clusters, tracks) on frames of a workspace scene, and the simulated camera's ray casting beside it.
 #include <benchmark/benchmark.h>
 
+#include <atomic>
 #include <random>
+#include <thread>
 
+#include "bench_data.hpp"
+#include "lspbd/motion/lssvm_model.hpp"
+#include "lspbd/perception/map_thread.hpp"
 #include "lspbd/perception/obstacle_map.hpp"
+#include "lspbd/reproduce/generator.hpp"
 
 using namespace lspbd;
 using namespace lspbd::perception;
@@ -65,5 +71,52 @@ static void BM_DepthCapture(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(capture(s.camera, s.obstacles, t += 1 / 30.0, rng, s.self));
 }
 BENCHMARK(BM_DepthCapture)->Unit(benchmark::kMillisecond);
+
+// The 1 kHz control cycle (take the newest boxes, move them on, a second-order DS step with the modulation
+// of them) with the map idle (0) and with another thread handing it frames as fast as they are cast and the
+// map updating beside the cycle (1): the update must not slow the cycle (2 cores: the cycle, the map and the
+// camera's casting share them).
+static void BM_ControlCycleBesideTheMap(benchmark::State& state) {
+  const Scene s;
+  static const auto model = train(bench::bench_demos(), {ModelType::SecondOrderDs, {300.0, 16.0}, std::nullopt, 4});
+  ReproductionOptions o;
+  o.dt = 0.001;
+  o.velocity_field.radius = 10.0;
+  o.modulation.enabled = true;
+  o.modulation.margin = 60;
+  MotionGenerator gen(*model, o);
+  const Eigen::VectorXd start = Vector3d(340, 0, 200);
+  gen.reset(start);
+  ObstacleMapParams p;
+  p.voxel = 20;
+  p.region.min = Vector3d(-800, -800, -390);
+  p.region.max = Vector3d(800, 800, 600);
+  ObstacleMapThread map(p, s.camera);
+  std::mt19937_64 rng(1);
+  for (int f = 0; f < 10; ++f) map.wait(map.submit(capture(s.camera, s.obstacles, f / 30.0, rng, s.self), s.self));
+  std::atomic<bool> running{state.range(0) == 1};
+  std::thread camera([&] {
+    std::mt19937_64 r(2);
+    for (int f = 10; running; ++f) (void)map.submit(capture(s.camera, s.obstacles, f / 30.0, r, s.self), s.self);
+  });
+  Perceived seen = map.make_target();
+  GeneratorInput in;
+  in.obstacles.reserve(64);
+  GeneratorOutput out = gen.make_output();
+  long takes = 0, i = 0;
+  for (auto _ : state) {
+    takes += map.take(seen);
+    in.obstacles.clear();
+    extrapolate(seen, seen.time + 0.001 * static_cast<double>(i++ % 33), in.obstacles);
+    if (gen.step(in, out) != Status::Running) gen.reset(start);
+    benchmark::DoNotOptimize(out.position.data());
+  }
+  running = false;
+  camera.join();
+  state.counters["takes"] = static_cast<double>(takes);
+  state.counters["map_updates"] = static_cast<double>(map.stats().updated);
+  state.counters["obstacles"] = static_cast<double>(seen.obstacles.size());
+}
+BENCHMARK(BM_ControlCycleBesideTheMap)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();
