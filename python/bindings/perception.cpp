@@ -67,6 +67,34 @@ void bind_perception(py::module_& m) {
         "The obstacle map's settings for the task's camera `index`, over its own region (sensors[k].region) if any.");
   m.def("known_obstacles", py::overload_cast<const Task&>(&known_obstacles), py::arg("task"),
         "The obstacles the controller is given.");
+  py::class_<perception::PerceptionRecord>(m, "PerceptionRecord",
+                                           "One camera frame's result: the perceived boxes and occupied voxels.")
+      .def_readonly("camera", &perception::PerceptionRecord::camera, "which of the task's cameras")
+      .def_readonly("time", &perception::PerceptionRecord::time, "s: when the frame was taken")
+      .def_readonly("arrived", &perception::PerceptionRecord::arrived, "s: when its boxes reached the controller")
+      .def_readonly("obstacles", &perception::PerceptionRecord::obstacles, "the perceived boxes (Cuboid obstacles)")
+      .def_readonly("voxels", &perception::PerceptionRecord::voxels, "occupied voxels' centres, task frame (n x 3)");
+  py::class_<SensedRun>(m, "SensedRun", "What the cameras saw during one sensed reproduction.")
+      .def_readonly("frames", &SensedRun::frames)
+      .def_readonly("returns", &SensedRun::returns)
+      .def_readonly("most_obstacles", &SensedRun::most_obstacles)
+      .def_readonly("records", &SensedRun::records, "each frame's PerceptionRecord, by arrival");
+  m.def(
+      "perceive",
+      [](const Task& task, const MotionModel& model, const Eigen::VectorXd& start,
+         const std::optional<ReproductionOptions>& options, unsigned seed) {
+        const ReproductionOptions o = options ? *options : task_reproduction(task);
+        SensedRun report;
+        Reproduction r;
+        {
+          py::gil_scoped_release release;
+          r = reproduce_sensed(task, model, start, o, seed, &report, true);
+        }
+        return py::make_tuple(r, report);
+      },
+      py::arg("task"), py::arg("model"), py::arg("start"), py::arg("options") = py::none(), py::arg("seed") = 1,
+      "reproduce_sensed() with what the cameras saw: (Reproduction, SensedRun), its records giving each frame's "
+      "perceived boxes and occupied voxels as arrays.");
   m.def(
       "reproduce_sensed",
       [](const Task& task, const MotionModel& model, const Eigen::VectorXd& start,

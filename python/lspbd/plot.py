@@ -213,6 +213,48 @@ def streamlines(model, demos=None, bounds=None, plane=(0, 1), resolution=60, ax=
     return fig
 
 
+def box_corners(cuboid):
+    """The 8 corners (8 x 3) of a Cuboid: its centre, edge lengths along its axes, rotation's columns."""
+    signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=float)
+    return np.asarray(cuboid.center) + (signs * (0.5 * np.asarray(cuboid.size))) @ np.asarray(cuboid.rotation).T
+
+
+def perceived_boxes(record):
+    """A PerceptionRecord's boxes as arrays: centres (n x 3), sizes (n x 3), rotations (n x 3 x 3), velocities."""
+    boxes = [o for o in record.obstacles if hasattr(o.shape, "size")]
+    return (np.array([o.shape.center for o in boxes]).reshape(-1, 3), np.array([o.shape.size for o in boxes]).reshape(-1, 3),
+            np.array([o.shape.rotation for o in boxes]).reshape(-1, 3, 3), np.array([o.velocity for o in boxes]).reshape(-1, 3))
+
+
+def perception(record, truth=(), ax=None, title=None):
+    """What one camera frame gave the controller (a PerceptionRecord of lspbd.perceive or a simulation): the
+    occupied voxels' centres as points and the perceived boxes' edges, beside the true obstacles' centres
+    (`truth`: Obstacles) as stars. 3-D axes in the task frame."""
+    if ax is None:
+        fig = plt.figure(figsize=(6, 5))
+        ax = fig.add_subplot(projection="3d")
+    else:
+        fig = ax.figure
+    v = np.asarray(record.voxels).reshape(-1, 3)
+    if len(v):
+        ax.scatter(v[:, 0], v[:, 1], v[:, 2], s=4, color="0.35", label="occupied voxels")
+    edges = [(a, b) for a in range(8) for b in range(a + 1, 8) if bin(a ^ b).count("1") == 1]
+    for k, o in enumerate(o for o in record.obstacles if hasattr(o.shape, "size")):
+        c = box_corners(o.shape)
+        for a, b in edges:
+            ax.plot(*zip(c[a], c[b]), color="#d62ad6", lw=1.0, label="perceived obstacles" if k == 0 and a == 0 and b == 1 else None)
+    for k, o in enumerate(truth):
+        ax.plot(*[[x] for x in o.shape.center], marker="*", color=FAIL, markersize=10, ls="none",
+                label="true obstacles (centres)" if k == 0 else None)
+    ax.set_xlabel("x'")
+    ax.set_ylabel("y'")
+    ax.set_zlabel("z'")
+    ax.set_title(title or f"camera {record.camera}: frame of {record.time:.2f} s, used from {record.arrived:.2f} s",
+                 fontsize=9)
+    ax.legend(fontsize=7, loc="upper left")
+    return fig
+
+
 def experiment_figures(out):
     """Every figure of an experiment directory; returns the paths written."""
     results = json.load(open(os.path.join(out, "results.json")))

@@ -39,4 +39,15 @@ FeedStats CameraFeed::stats() const {
   return s;
 }
 
+std::vector<PerceptionRecord> records_of(const std::vector<CameraFeed>& feeds, double clock_start) {
+  std::vector<PerceptionRecord> out;
+  for (size_t k = 0; k < feeds.size(); ++k)
+    for (PerceptionRecord r : feeds[k].records()) {
+      r.camera = static_cast<int>(k), r.time -= clock_start, r.arrived -= clock_start;
+      out.push_back(std::move(r));
+    }
+  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.arrived < b.arrived; });
+  return out;
+}
+
 }  // namespace lspbd::perception

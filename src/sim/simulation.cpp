@@ -733,19 +733,13 @@ static SimResult simulate_unchecked(const robot::Arm& arm, const MotionModel& mo
     mt.contacts[k].touched = list;
     if (mt.contacts[k].reaction.empty()) mt.contacts[k].reaction = "none";
   }
-  for (size_t k = 0; k < cameras.feeds().size(); ++k) {
-    const perception::CameraFeed& f = cameras.feeds()[k];
+  for (const perception::CameraFeed& f : cameras.feeds()) {
     const perception::FeedStats fs = f.stats();
     mt.camera_frames += fs.frames;
     mt.most_perceived = std::max(mt.most_perceived, fs.most_obstacles);
     mt.perception_update_ms_max = std::max(mt.perception_update_ms_max, 1e3 * fs.update_seconds_max);
-    for (perception::PerceptionRecord r : f.records()) {  // the cameras' clock starts with the settling
-      r.camera = static_cast<int>(k), r.time -= o.settle, r.arrived -= o.settle;
-      res.perception.push_back(std::move(r));
-    }
   }
-  std::sort(res.perception.begin(), res.perception.end(),
-            [](const auto& a, const auto& b) { return a.arrived < b.arrived; });
+  res.perception = perception::records_of(cameras.feeds(), o.settle);  // the cameras' clock starts with the settling
   mt.steps = static_cast<int>(step);
   mt.duration = step * dt - o.settle;
   mt.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

@@ -125,10 +125,10 @@ struct Perceiver {
   std::vector<perception::CameraFeed> feeds;
   std::vector<Obstacle> truth_now, known_then;
 
-  Perceiver(const Task& task, unsigned seed) : task(task) {
+  Perceiver(const Task& task, unsigned seed, bool record) : task(task) {
     feeds.reserve(task.cameras.size());
     for (size_t k = 0; k < task.cameras.size(); ++k)
-      feeds.emplace_back(task.cameras[k], perception_defaults(task, k), seed + static_cast<unsigned>(k));
+      feeds.emplace_back(task.cameras[k], perception_defaults(task, k), seed + static_cast<unsigned>(k), record);
   }
   // The perceived obstacles at time t (task frame), moved on by their velocities since their frame.
   void at(double t, const std::vector<Obstacle>& truth, std::vector<Obstacle>& out) {
@@ -148,6 +148,7 @@ struct Perceiver {
       r.frames += s.frames, r.returns += s.returns;
       r.most_obstacles = std::max(r.most_obstacles, s.most_obstacles);
     }
+    r.records = perception::records_of(feeds);
     return r;
   }
 };
@@ -155,9 +156,9 @@ struct Perceiver {
 
 Reproduction reproduce_sensed(const Task& task, const MotionModel& model,
                               const Eigen::Ref<const Eigen::VectorXd>& start, const ReproductionOptions& options,
-                              unsigned seed, SensedRun* report) {
+                              unsigned seed, SensedRun* report, bool record) {
   const std::vector<Obstacle> known = known_obstacles(task);
-  Perceiver perceiver(task, seed);
+  Perceiver perceiver(task, seed, record);
   std::vector<Obstacle> known_now;
   const ObstacleFeed feed = [&](double t, std::vector<Obstacle>& out) {
     obstacles_at(known, t, known_now);

@@ -123,3 +123,28 @@ def test_simulation_figure_draws_the_goal_the_run_went_to(tmp_path, examples, cl
     x, y, z = (np.ravel(v) for v in star3[0].get_data_3d())
     assert (x[0], y[0], z[0]) == (goal[1], goal[2], goal[0])  # plotted as y', z', x'
     plt.close("all")
+
+
+def test_perception_gives_the_cloud_and_the_perceived_boxes_as_arrays_and_draws_them(examples):
+    task = lspbd.load_task(str(examples / "paper_task_seen.yaml"))
+    model = lspbd.train(lspbd.task_demonstrations(task), type="ds2", sigma=300, C=16)
+    options = lspbd.task_reproduction(task)
+    options.t_max = 2.0  # 60 frames: enough for the map to hold both obstacles
+    run, seen = lspbd.perceive(task, model, np.array([0.0, -600, -520]), options)
+    assert seen.frames >= 55 and len(seen.records) >= 50  # 30 Hz over 2 s, the last arrivals after its end
+    last = seen.records[-1]
+    assert last.voxels.ndim == 2 and last.voxels.shape[1] == 3 and len(last.voxels) > 10
+    centres, sizes, rotations, velocities = plot.perceived_boxes(last)
+    assert centres.shape == sizes.shape == velocities.shape and rotations.shape == (len(centres), 3, 3)
+    # Each true obstacle's centre is inside a perceived box (the box takes in the shadow behind what is seen),
+    # checked here in the box's own axes.
+    for o in task.obstacles:
+        p = np.asarray(o.shape.center)
+        inside = [np.all(np.abs(R.T @ (p - c)) <= s / 2) for c, s, R in zip(centres, sizes, rotations)]
+        assert any(inside), o.name
+    fig = plot.perception(last, truth=task.obstacles)
+    ax = fig.axes[0]
+    assert len(ax.lines) >= 12 * len(centres) + len(task.obstacles)  # a box's 12 edges, a star per obstacle
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert labels == ["occupied voxels", "perceived obstacles", "true obstacles (centres)"]
+    matplotlib.pyplot.close(fig)

@@ -68,4 +68,8 @@ class CameraFeed {
   std::vector<PerceptionRecord> records_;
 };
 
+//! The records of a run's cameras in one list by arrival, each naming its camera (its index in `feeds`), their
+//! times less `clock_start` (the scene's time when the run's own clock reads 0).
+[[nodiscard]] std::vector<PerceptionRecord> records_of(const std::vector<CameraFeed>& feeds, double clock_start = 0);
+
 }  // namespace lspbd::perception

@@ -4,6 +4,7 @@
 // the depth cameras see them, through the obstacle map (perception/). docs/design.md, "Perception".
 #include <vector>
 
+#include "lspbd/perception/camera_feed.hpp"
 #include "lspbd/perception/obstacle_map.hpp"
 #include "lspbd/reproduce/reproduction.hpp"
 #include "lspbd/task/task.hpp"
@@ -30,6 +31,8 @@ struct SensedRun {
   long frames = 0;         //!< frames captured (all cameras)
   long returns = 0;        //!< returns in them
   int most_obstacles = 0;  //!< the most perceived obstacles at once
+  //! With reproduce_sensed(..., record = true): each frame's perceived boxes and occupied voxels, by arrival
+  std::vector<perception::PerceptionRecord> records;
 };
 
 //! reproduce_task() for a task with sensors: each cycle the generator gets the known obstacles where they are
@@ -39,6 +42,6 @@ struct SensedRun {
 [[nodiscard]] Reproduction reproduce_sensed(const Task& task, const MotionModel& model,
                                             const Eigen::Ref<const Eigen::VectorXd>& start,
                                             const ReproductionOptions& options, unsigned seed = 1,
-                                            SensedRun* report = nullptr);
+                                            SensedRun* report = nullptr, bool record = false);
 
 }  // namespace lspbd
