@@ -9,6 +9,7 @@
 #include "lspbd/core/error.hpp"
 #include "lspbd/io/io.hpp"
 #include "lspbd/reproduce/reproduction.hpp"
+#include "lspbd/task/sensors.hpp"
 #include "lspbd/task/task.hpp"
 #include "lspbd/task/view.hpp"
 
@@ -81,8 +82,10 @@ void run_reproduce(const ReproduceArgs& a) {
   (void)resolve(*model, opt);  // every option checked before any work (dt longer than t_max too)
 
   std::vector<Reproduction> runs;
+  SensedRun seen;  // what the cameras saw from the first start, for the page
   for (Eigen::Index i = 0; i < starts.rows(); ++i)
-    runs.push_back(task ? reproduce_task(*task, *model, starts.row(i).transpose(), opt)
+    runs.push_back(task ? reproduce_task(*task, *model, starts.row(i).transpose(), opt,
+                                         i == 0 && !a.view.empty() ? &seen : nullptr)
                         : reproduce(*model, starts.row(i).transpose(), opt));
   nlohmann::json summary = nlohmann::json::array();
   int converged = 0;
@@ -115,6 +118,7 @@ void run_reproduce(const ReproduceArgs& a) {
     }
     scene["title"] = "reproduce: " + std::filesystem::path(a.out).filename().string();
     add_trajectory_table(scene, table, model->names(), "reproduction");
+    if (task) add_perception_log(scene, *task, seen.records);
     stage.file(a.view, view_page(view_document(nlohmann::json::array({scene})), scene["title"].get<std::string>()));
   }
   if (!a.summary.empty()) stage.file(a.summary, summary.dump(1) + "\n");

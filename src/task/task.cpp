@@ -449,8 +449,9 @@ ReproductionOptions task_reproduction(const Task& task) {
 }
 
 Reproduction reproduce_task(const Task& task, const MotionModel& model, const Eigen::Ref<const Eigen::VectorXd>& start,
-                            const ReproductionOptions& options) {
-  if (!task.cameras.empty() || has_unknown_obstacles(task)) return reproduce_sensed(task, model, start, options);
+                            const ReproductionOptions& options, SensedRun* seen) {
+  if (!task.cameras.empty() || has_unknown_obstacles(task))
+    return reproduce_sensed(task, model, start, options, 1, seen, seen != nullptr);
   return reproduce_among(model, start, options, task.obstacles);
 }
 

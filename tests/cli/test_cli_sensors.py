@@ -1,6 +1,7 @@
 """`lspbd reproduce --task` with obstacles only a depth camera sees (examples/paper_task_seen.yaml): from starts
 along the paper's line every run converges and the summary, measured against the true obstacles, reports no
-collision; a camera beyond a real one's rate is refused with exit 3, naming the key."""
+collision; `--view` writes the camera's perception into the page; a camera beyond a real one's rate is refused
+with exit 3, naming the key."""
 import json
 import os
 import subprocess
@@ -36,6 +37,15 @@ with tempfile.TemporaryDirectory() as tmp:
             s = json.load(open(summary))[0]
             check(s["status"] == "converged", "converged from %s: %s" % (start, s["status"]))
             check(s["collided"] is False and s["min_clearance"] > 0, "clear of the true obstacles from %s" % start)
+    # The page of a sensed run draws what the camera saw: the perception block, its frames and voxels.
+    page = os.path.join(tmp, "view.html")
+    r = run("reproduce", "--model", model, "--task", seen, "--start", "0,-600,-300", "-o", os.path.join(tmp, "v.csv"),
+            "--view", page)
+    check(r.returncode == 0, "reproduce --view: %s" % r.stderr)
+    if r.returncode == 0:
+        html = open(page).read()
+        check('"perception"' in html and '"voxels"' in html and '"known":false' in html,
+              "the page holds the perception and the unknown obstacles")
     bad = os.path.join(tmp, "bad.yaml")
     text = open(seen).read().replace("resolution: [160, 120]}", "resolution: [160, 120], rate: 1000}")
     with open(bad, "w") as f:

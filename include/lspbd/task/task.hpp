@@ -100,11 +100,15 @@ struct Task {
 //! when avoid_obstacles, else as written.
 [[nodiscard]] ReproductionOptions task_reproduction(const Task& task);
 
+struct SensedRun;
+
 //! One reproduction of the task from `start` among its obstacles, moving ones moving (reproduce_among):
-//! avoided when options has modulation on, measured (Reproduction::clearance) either way.
+//! avoided when options has modulation on, measured (Reproduction::clearance) either way. With sensors or
+//! unknown obstacles, reproduce_sensed() (seed 1); `seen`, when given, gets what the cameras saw, with each
+//! frame's record.
 [[nodiscard]] Reproduction reproduce_task(const Task& task, const MotionModel& model,
                                           const Eigen::Ref<const Eigen::VectorXd>& start,
-                                          const ReproductionOptions& options);
+                                          const ReproductionOptions& options, SensedRun* seen = nullptr);
 
 //! One line for each run whose tool entered an obstacle (its centre closer than the tool's radius to one): the
 //! run (1-based), the obstacle, the depth in the task's unit and the time. Empty when every run kept clear.
