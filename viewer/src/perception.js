@@ -5,7 +5,7 @@
 import * as THREE from 'three';
 import { v3, quaternionOfRows } from './geom.js';
 
-const BOX_COLOR = 0xff5a00;     // orange, redder than the arm's rods (0xf08c00)
+const BOX_COLOR = 0xd62ad6;     // magenta: apart from the measured tool path's and the arm's oranges
 const VOXEL_COLOR = 0x6a3d9a;
 const CAMERA_COLOR = 0x1b4f72;
 const css = (c) => '#' + c.toString(16).padStart(6, '0');

@@ -3,7 +3,7 @@
 // (src/task/view.cpp) makes one, then checked: no console or page errors, no request beyond the file, at
 // several times the frame shown per camera (the last arrived), the perceived boxes (centre + velocity *
 // (t - taken)) and the voxel count as computed here from DOC.json, the true obstacles where they are, the
-// legend's entries, orange boxes in the picture only once a frame has arrived, and a screenshot that is not
+// legend's entries, magenta boxes in the picture only once a frame has arrived, and a screenshot that is not
 // blank. Exit 0 when every check holds, 1 otherwise (the reasons on stderr), 77 when chromium or the bundle
 // is missing. Usage: node check-perception.mjs BUNDLE DOC.json PAGE.html SCREENSHOT.png
 import fs from 'node:fs';
@@ -48,12 +48,12 @@ function expected(t) {
   return { frames, boxes, voxels };
 }
 
-// Pixels of the perceived boxes' orange (0xff5a00, allowing for antialiasing).
-function orangePixels(png) {
+// Pixels of the perceived boxes' magenta (0xd62ad6, allowing for antialiasing).
+function boxPixels(png) {
   let n = 0;
   for (let i = 0; i < png.data.length; i += 4) {
     const [r, g, b] = [png.data[i], png.data[i + 1], png.data[i + 2]];
-    if (r > 200 && g > 40 && g < 150 && b < 70) n++;
+    if (r > 170 && g < 110 && b > 170) n++;
   }
   return n;
 }
@@ -85,11 +85,11 @@ await withPage(page_file, fail, async (page) => {
   console.log(`legend: ${legend.join(' | ')}`);
   for (const want of ['obstacles', 'unknown obstacles (true)', 'perceived obstacles', 'occupied voxels (depth camera)', 'depth camera'])
     if (!legend.includes(want)) fail(`the legend has no '${want}'`);
-  const before = orangePixels(await checkScreenshot(page, 0.2, shot_file.replace(/(\.png)?$/, '-before.png'), fail));
-  const after = orangePixels(await checkScreenshot(page, 2.0, shot_file, fail));
-  console.log(`orange pixels: ${before} before the first frame, ${after} at t = 2 s`);
+  const before = boxPixels(await checkScreenshot(page, 0.2, shot_file.replace(/(\.png)?$/, '-before.png'), fail));
+  const after = boxPixels(await checkScreenshot(page, 2.0, shot_file, fail));
+  console.log(`box pixels: ${before} before the first frame, ${after} at t = 2 s`);
   if (before > 20 || after < 200)
-    fail(`the perceived boxes are not drawn (${before} orange pixels before the first frame, ${after} with boxes)`);
+    fail(`the perceived boxes are not drawn (${before} box pixels before the first frame, ${after} with boxes)`);
 });
 if (failures.length) { console.error(`${failures.length} check(s) failed`); process.exit(1); }
 console.log('perception page ok');
